@@ -1,0 +1,11 @@
+#pragma once
+/// \file ccr.hpp
+/// The real-time core of ccr, for users: models, chain kinematics, cables.
+/// No file I/O; compiles with -fno-exceptions -fno-rtti, with float and double.
+
+#include "ccr/chart.hpp"
+#include "ccr/kinematics.hpp"
+#include "ccr/model.hpp"
+#include "ccr/section.hpp"
+#include "ccr/status.hpp"
+#include "ccr/types.hpp"

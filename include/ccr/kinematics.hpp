@@ -1,0 +1,205 @@
+#pragma once
+/// \file kinematics.hpp
+/// Forward kinematics of the backbone chain (eqs. 8-11, in torsion-free frames),
+/// the analytic tip Jacobians, backbone sampling and frame export.
+///
+/// World frame o; section i (1-based in the docs, 0-based in code) starts at the
+/// end disk of section i-1 (the base for i = 1) and ends at its own end disk.
+
+#include <cmath>
+#include <vector>
+
+#include "ccr/model.hpp"
+#include "ccr/section.hpp"
+
+namespace ccr {
+
+/// Workspace of the chain kinematics: one per thread, built once from a model.
+/// Holds the result of the last forward_kinematics call.
+template <typename S, int N>
+struct KinematicsData {
+  /// Sizes every buffer for model (the only allocation, and only for N = Dynamic).
+  explicit KinematicsData(const Model<S, N>& model) {
+    detail::resize(sections, model.n);
+    detail::resize(oRs, model.n);
+    detail::resize(ops, model.n);
+    n = model.n;
+  }
+
+  int n = 0;                                ///< number of sections
+  SectionArray<SectionState<S>, N> sections;  ///< per-section state at the last configuration
+  SectionArray<Mat3<S>, N> oRs;             ///< world from end disk of section i, rotation (torsion-free)
+  SectionArray<Vec3<S>, N> ops;             ///< world position of the end of section i [m]
+  Mat3<S> oR_tip = Mat3<S>::Identity();     ///< world from tool, rotation
+  Vec3<S> op_tip = Vec3<S>::Zero();         ///< world position of the tool point [m]
+  Status status = Status::invalid_input;    ///< status of the last forward_kinematics (invalid_input before the first)
+
+  /// Tip (tool point) position in the world frame [m].
+  const Vec3<S>& tip_position() const { return op_tip; }
+  /// Tool frame in the world frame.
+  const Mat3<S>& tip_rotation() const { return oR_tip; }
+};
+
+/// World rotation of the start frame of section i (0-based): the base for i = 0.
+template <typename S, int N>
+const Mat3<S>& section_base_rotation(const Model<S, N>& model, const KinematicsData<S, N>& data, int i) {
+  return i == 0 ? model.base_rotation : data.oRs[i - 1];
+}
+
+/// World position of the start of section i (0-based) [m].
+template <typename S, int N>
+const Vec3<S>& section_base_position(const Model<S, N>& model, const KinematicsData<S, N>& data, int i) {
+  return i == 0 ? model.base_position : data.ops[i - 1];
+}
+
+/// Forward kinematics at q (model.dof() values in the model's chart and angle
+/// convention). Fills data; allocates nothing; never throws.
+/// Returns invalid_input (data.status too, other fields unspecified) for a wrong
+/// size, a non-finite entry or a configuration outside the chart; near_singular
+/// within near_straight_angle() of straight in the theta charts; ok otherwise.
+template <typename S, int N, typename Derived>
+Status forward_kinematics(const Model<S, N>& model, KinematicsData<S, N>& data, const Eigen::MatrixBase<Derived>& q) {
+  data.status = Status::invalid_input;
+  const int d = model.dof_per_section();
+  if (q.size() != model.dof() || data.n != model.n) return Status::invalid_input;
+  Status status = Status::ok;
+  S theta_abs = S(0);
+  const bool relative = model.angles == AngleConvention::relative;
+  Mat3<S> R = model.base_rotation;
+  Vec3<S> p = model.base_position;
+  S q_i[3];
+  for (int i = 0; i < model.n; ++i) {
+    for (int c = 0; c < d; ++c) q_i[c] = q(i * d + c);
+    if (has_theta(model.chart)) {
+      const S theta = q_i[d - 1];
+      theta_abs = relative ? theta_abs + theta : theta;
+    }
+    SectionState<S>& st = data.sections[i];
+    const Status si = set_section_from_chart(model.chart, q_i, theta_abs, model.lengths[i], st);
+    if (si == Status::invalid_input) return Status::invalid_input;
+    status = worst(status, si);
+    p.noalias() += R * st.p;
+    R = (R * st.R).eval();
+    data.oRs[i] = R;
+    data.ops[i] = p;
+  }
+  data.oR_tip.noalias() = R * model.tool_rotation;
+  data.op_tip = p;
+  data.op_tip.noalias() += R * model.tool_offset;
+  data.status = status;
+  return status;
+}
+
+namespace detail {
+
+/// Shared implementation; J_w_q may be null.
+template <typename S, int N, typename JX, typename JW>
+Status tip_jacobians_impl(const Model<S, N>& model, const KinematicsData<S, N>& data, JX& J_x_q, JW* J_w_q) {
+  const int d = model.dof_per_section();
+  if (data.status == Status::invalid_input || J_x_q.cols() != model.dof() || (J_w_q && J_w_q->cols() != model.dof()))
+    return Status::invalid_input;
+  const bool relative_theta = has_theta(model.chart) && model.angles == AngleConvention::relative;
+  Vec3<S> theta_sum_x = Vec3<S>::Zero();  // suffix sums of the absolute-theta columns (relative angles)
+  Vec3<S> theta_sum_w = Vec3<S>::Zero();
+  Mat3<S> dp, dw, jx_xi, jw_xi;
+  for (int i = model.n - 1; i >= 0; --i) {
+    const SectionState<S>& st = data.sections[i];
+    const Mat3<S>& oR = section_base_rotation(model, data, i);
+    const Vec3<S> lever = data.op_tip - data.ops[i];
+    section_derivatives(st, dp, dw);
+    jw_xi.noalias() = oR * dw;
+    jx_xi.noalias() = oR * dp;
+    for (int c = 0; c < 3; ++c) jx_xi.col(c) += jw_xi.col(c).cross(lever);
+    for (int c = 0; c < d; ++c) {
+      J_x_q.col(i * d + c).noalias() = jx_xi * st.dxi_dq.col(c);
+      if (J_w_q) J_w_q->col(i * d + c).noalias() = jw_xi * st.dxi_dq.col(c);
+    }
+    if (relative_theta) {
+      // d/d(theta_rel_i) = sum over sections k >= i of d/d(theta_abs_k).
+      const int t = i * d + d - 1;
+      theta_sum_x += J_x_q.col(t);
+      J_x_q.col(t) = theta_sum_x;
+      if (J_w_q) {
+        theta_sum_w += J_w_q->col(t);
+        J_w_q->col(t) = theta_sum_w;
+      }
+    }
+  }
+  return data.status;
+}
+
+}  // namespace detail
+
+/// Tip position Jacobian J_x_q only (3 x m, pre-sized). See tip_jacobians.
+/// The output may be a matrix or a writable block (Eigen's const_cast idiom).
+template <typename S, int N, typename DX>
+Status tip_position_jacobian(const Model<S, N>& model, const KinematicsData<S, N>& data,
+                             const Eigen::MatrixBase<DX>& J_x_q) {
+  auto& jx = const_cast<Eigen::MatrixBase<DX>&>(J_x_q);
+  return detail::tip_jacobians_impl(model, data, jx, static_cast<Eigen::MatrixBase<DX>*>(nullptr));
+}
+
+/// Tip Jacobians at the configuration of the last forward_kinematics, each 3 x m and
+/// pre-sized (matrices or writable blocks): J_x_q, d(tip position)/dq [m per unit q],
+/// and J_w_q, the world-frame angular velocity of the tool per unit qdot. Linear in n;
+/// allocates nothing. Returns invalid_input if the last forward_kinematics failed or a
+/// size is wrong, else the status of that forward_kinematics.
+template <typename S, int N, typename DX, typename DW>
+Status tip_jacobians(const Model<S, N>& model, const KinematicsData<S, N>& data, const Eigen::MatrixBase<DX>& J_x_q,
+                     const Eigen::MatrixBase<DW>& J_w_q) {
+  auto& jx = const_cast<Eigen::MatrixBase<DX>&>(J_x_q);
+  auto& jw = const_cast<Eigen::MatrixBase<DW>&>(J_w_q);
+  return detail::tip_jacobians_impl(model, data, jx, &jw);
+}
+
+/// Paper frame (eqs. 8-11: T1 T1y ... Ti Tiy) of the end of section i (0-based): the
+/// torsion-free frame turned about its tangent by the absolute angle Theta_i.
+/// In the exponential charts Theta_i = atan2(v, u) (0 at straight).
+template <typename S, int N>
+Mat3<S> paper_frame_rotation(const Model<S, N>& model, const KinematicsData<S, N>& data, int i) {
+  using std::atan2;
+  const SectionState<S>& st = data.sections[i];
+  const S theta = has_theta(model.chart) ? st.theta : (st.beta > S(0) ? atan2(st.v, st.u) : S(0));
+  return data.oRs[i] * Eigen::AngleAxis<S>(theta, Vec3<S>::UnitZ()).toRotationMatrix();
+}
+
+/// Homogeneous 4x4 world-from-disk transforms along the backbone at the last
+/// forward_kinematics: the base, then per_section frames per section at arc
+/// fractions k / per_section (k = 1..per_section, so each section's end disk is
+/// included), all torsion-free. Set-up / plotting use: allocates the result.
+template <typename S, int N>
+std::vector<Mat4<S>> sample_backbone(const Model<S, N>& model, const KinematicsData<S, N>& data, int per_section) {
+  std::vector<Mat4<S>> frames;
+  if (per_section < 1 || data.status == Status::invalid_input) return frames;
+  frames.reserve(static_cast<std::size_t>(1 + model.n * per_section));
+  auto push = [&frames](const Mat3<S>& R, const Vec3<S>& p) {
+    Mat4<S> T = Mat4<S>::Identity();
+    T.template topLeftCorner<3, 3>() = R;
+    T.template topRightCorner<3, 1>() = p;
+    frames.push_back(T);
+  };
+  push(model.base_rotation, model.base_position);
+  SectionState<S> part;
+  for (int i = 0; i < model.n; ++i) {
+    const SectionState<S>& st = data.sections[i];
+    const Mat3<S>& oR = section_base_rotation(model, data, i);
+    const Vec3<S>& op = section_base_position(model, data, i);
+    for (int k = 1; k <= per_section; ++k) {
+      const S tau = S(k) / S(per_section);
+      evaluate_section(tau * st.s, tau * st.u, tau * st.v, part);
+      push(oR * part.R, op + oR * part.p);
+    }
+  }
+  return frames;
+}
+
+/// Frames as rows of 16 numbers, each 4x4 matrix column-major (the CRVisToolkit format).
+template <typename S>
+MatX<S> frames_as_rows(const std::vector<Mat4<S>>& frames) {
+  MatX<S> rows(static_cast<Eigen::Index>(frames.size()), 16);
+  for (std::size_t k = 0; k < frames.size(); ++k)
+    rows.row(static_cast<Eigen::Index>(k)) = Eigen::Map<const Eigen::Matrix<S, 1, 16>>(frames[k].data());
+  return rows;
+}
+
+}  // namespace ccr

@@ -1,0 +1,323 @@
+#pragma once
+/// \file model.hpp
+/// The robot description: a set-up specification (RobotSpec, with presets), its
+/// validation, and the immutable Model the per-step algorithms read.
+///
+/// Build a Model once with make_model (never throws; returns a status and a
+/// message naming the field and the rule), then share it, read-only, between
+/// threads; each thread owns its workspaces (KinematicsData, CableData, ...).
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "ccr/chart.hpp"
+#include "ccr/status.hpp"
+#include "ccr/types.hpp"
+
+namespace ccr {
+
+/// How a cable's length through a section is computed.
+enum class CableModel {
+  continuous,  ///< the hole traces an arc: length s - r beta cos(theta - sigma)
+  discrete,    ///< straight chords across `disk_gaps` equal gaps between disks, optional disk thickness
+};
+
+/// Name as used in scenario files and Python ("continuous" or "discrete").
+constexpr const char* to_string(CableModel m) { return m == CableModel::continuous ? "continuous" : "discrete"; }
+
+/// One driving cable: it ends on the end disk of `section` and passes through the
+/// holes of every disk of sections 1..section.
+template <typename S>
+struct CableSpec {
+  int section = 1;   ///< section the cable ends on, numbered from 1
+  S radius = S(0);   ///< pitch radius r of its hole [m]
+  S angle = S(0);    ///< hole angle sigma in the torsion-free disk frame, from x, counter-clockwise about z [rad]
+};
+
+/// Limits of one section, used by the solver (hard limits and limit avoidance).
+/// r kappa < 1 (a hole never crosses the bending axis) is enforced in addition.
+template <typename S>
+struct SectionLimits {
+  S beta_max = std::numeric_limits<S>::infinity();   ///< |beta| <= beta_max [rad]
+  S kappa_max = std::numeric_limits<S>::infinity();  ///< |kappa| <= kappa_max [1/m]
+  S s_min = S(0);                                    ///< arc length >= s_min > 0 [m] (extensible charts); 0 = 1 % of L0
+  S s_max = std::numeric_limits<S>::infinity();      ///< arc length <= s_max [m] (extensible charts)
+};
+
+/// Set-up description of a robot. Every field has a usable default except lengths.
+template <typename S>
+struct RobotSpec {
+  std::vector<S> lengths;                                 ///< nominal (rest) arc length L0 of each section [m]
+  Chart chart = Chart::paper;                             ///< joint variables
+  AngleConvention angles = AngleConvention::absolute;     ///< meaning of theta (theta charts only)
+  Mat3<S> base_rotation = Mat3<S>::Identity();            ///< world from base, rotation
+  Vec3<S> base_position = Vec3<S>::Zero();                ///< world from base, translation [m]
+  Mat3<S> tool_rotation = Mat3<S>::Identity();            ///< end disk of the last section from tool, rotation
+  Vec3<S> tool_offset = Vec3<S>::Zero();                  ///< tool point in the last end-disk frame [m]
+  std::vector<CableSpec<S>> cables;                       ///< driving cables (may be empty)
+  bool shared_holes = false;                              ///< allow cables to share a hole (the idealised paper layout only)
+  CableModel cable_model = CableModel::continuous;        ///< length model
+  int disk_gaps = 10;                                     ///< gaps between disks per section (discrete model)
+  S disk_thickness = S(0);                                ///< disk thickness [m] (discrete model)
+  std::vector<SectionLimits<S>> limits;                   ///< one per section, or empty for the defaults
+  S cable_travel = std::numeric_limits<S>::infinity();    ///< |Delta L| <= cable_travel for every cable [m]
+};
+
+/// Cable angles of the paper: 0, +2pi/3, -2pi/3 (cables 1, 2, 3 of a section, eqs. 19-23).
+template <typename S>
+constexpr S paper_cable_angle(int k) {
+  constexpr S two_thirds_pi = S(2.0943951023931954923084289221863353);
+  return k == 0 ? S(0) : (k == 1 ? two_thirds_pi : -two_thirds_pi);
+}
+
+/// The paper layout: 3 cables per section at 0, +2pi/3, -2pi/3, all at radius r (eqs. 19-23).
+/// Idealised: cables of different sections share holes, so the spec must set shared_holes.
+template <typename S>
+std::vector<CableSpec<S>> paper_cables(int sections, S radius) {
+  std::vector<CableSpec<S>> cables;
+  for (int j = 1; j <= sections; ++j)
+    for (int k = 0; k < 3; ++k) cables.push_back({j, radius, paper_cable_angle<S>(k)});
+  return cables;
+}
+
+/// Constant disks (Fig. 3): all 3n holes on one circle of radius r, section j's
+/// three cables turned by (j - 1) 2pi / (3n).
+template <typename S>
+std::vector<CableSpec<S>> constant_disk_cables(int sections, S radius) {
+  std::vector<CableSpec<S>> cables;
+  const S step = S(2) * S(EIGEN_PI) / S(3 * sections);
+  for (int j = 1; j <= sections; ++j)
+    for (int k = 0; k < 3; ++k) cables.push_back({j, radius, paper_cable_angle<S>(k) + S(j - 1) * step});
+  return cables;
+}
+
+/// Varied disks (Fig. 4): section j's three cables at 0, +2pi/3, -2pi/3 on their own circle radii[j-1].
+template <typename S>
+std::vector<CableSpec<S>> varied_disk_cables(const std::vector<S>& radii) {
+  std::vector<CableSpec<S>> cables;
+  for (std::size_t j = 0; j < radii.size(); ++j)
+    for (int k = 0; k < 3; ++k) cables.push_back({static_cast<int>(j) + 1, radii[j], paper_cable_angle<S>(k)});
+  return cables;
+}
+
+/// The robot of the paper's section 3.3: L0 = 0.3, 0.5, 0.7 m, the paper layout at
+/// r = 10 mm, the paper chart with relative angles (as the paper writes them).
+template <typename S>
+RobotSpec<S> paper_robot() {
+  RobotSpec<S> spec;
+  spec.lengths = {S(0.3), S(0.5), S(0.7)};
+  spec.chart = Chart::paper;
+  spec.angles = AngleConvention::relative;
+  spec.cables = paper_cables<S>(3, S(0.01));
+  spec.shared_holes = true;
+  return spec;
+}
+
+/// Outcome of make_model: a status and, when not ok, a message naming the field and the rule.
+struct BuildResult {
+  Status status = Status::ok;
+  std::string message;
+};
+
+/// The immutable robot model read by every algorithm. Filled by make_model only.
+template <typename S, int N>
+struct Model {
+  static_assert(N == Dynamic || N >= 1, "N is a positive section count or ccr::Dynamic");
+  using Scalar = S;
+  static constexpr int kSections = N;
+
+  int n = 0;                                        ///< number of sections
+  Chart chart = Chart::paper;                       ///< joint variables
+  AngleConvention angles = AngleConvention::absolute;
+  SectionVector<S, N> lengths;                      ///< L0 per section [m]
+  Mat3<S> base_rotation = Mat3<S>::Identity();      ///< world from base
+  Vec3<S> base_position = Vec3<S>::Zero();          ///< [m]
+  Mat3<S> tool_rotation = Mat3<S>::Identity();      ///< end disk from tool
+  Vec3<S> tool_offset = Vec3<S>::Zero();            ///< [m], in the end-disk frame
+
+  // Cables, numbered from 0 here (from 1 in files and messages).
+  int cable_count = 0;
+  Eigen::Matrix<int, Eigen::Dynamic, 1, Eigen::ColMajor, times(kMaxCablesPerSection, N), 1> cable_section;  ///< 0-based
+  CableVector<S, N> cable_radius;                   ///< r [m]
+  CableVector<S, N> cable_angle;                    ///< sigma [rad]
+  CableVector<S, N> cable_rest_length;              ///< L_rest: length with every section straight at L0 [m]
+  CableModel cable_model = CableModel::continuous;
+  int disk_gaps = 10;
+  S disk_thickness = S(0);
+  bool shared_holes = false;
+
+  // Limits per section (defaults resolved).
+  SectionVector<S, N> beta_max, kappa_max, s_min, s_max;
+  SectionVector<S, N> hole_radius_max;              ///< largest hole radius through each section's disks [m] (0 if none)
+  S cable_travel = std::numeric_limits<S>::infinity();
+
+  /// Joint variables per section.
+  int dof_per_section() const { return ccr::dof_per_section(chart); }
+  /// Length m of q.
+  int dof() const { return n * dof_per_section(); }
+};
+
+namespace detail {
+
+template <typename S>
+bool finite(const Mat3<S>& m) {
+  return m.allFinite();
+}
+
+template <typename S>
+bool is_rotation(const Mat3<S>& R) {
+  using std::abs;
+  const S tol = std::is_same<S, float>::value ? S(1e-5) : S(1e-9);
+  return R.allFinite() && (R.transpose() * R - Mat3<S>::Identity()).cwiseAbs().maxCoeff() < tol &&
+         abs(R.determinant() - S(1)) < tol;
+}
+
+inline BuildResult fail(std::string message) { return {Status::invalid_input, std::move(message)}; }
+
+template <typename S>
+std::string num(S x) {
+  return std::to_string(static_cast<double>(x));
+}
+
+/// Smallest angular distance between two angles [rad].
+template <typename S>
+S angle_distance(S a, S b) {
+  using std::abs;
+  using std::remainder;
+  return abs(remainder(a - b, S(2) * S(EIGEN_PI)));
+}
+
+}  // namespace detail
+
+/// Validates spec and, when it is valid, fills model. Never throws.
+/// Rules: at least one section (exactly N for fixed N); lengths finite and > 0;
+/// base and tool rotations proper rotations, offsets finite; the exponential charts
+/// take absolute angles only; cables: section in 1..n, radius finite and > 0, angle
+/// finite, at most kMaxCablesPerSection * N for fixed N, no two cables in one hole
+/// unless shared_holes; discrete model: disk_gaps >= 1, 0 <= disk_thickness < L0 / disk_gaps;
+/// limits: none or one per section, beta_max > 0, kappa_max > 0, 0 <= s_min < s_max
+/// (s_min = 0 means 1 % of L0); cable_travel > 0. On failure model is left unchanged.
+template <typename S, int N>
+BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
+  using detail::fail;
+  using detail::num;
+  using std::isfinite;
+  const int n = static_cast<int>(spec.lengths.size());
+  if (n < 1) return fail("robot.lengths: at least one section is required");
+  if (N != Dynamic && n != N)
+    return fail("robot.lengths: this model has " + std::to_string(N) + " sections, the spec gives " +
+                std::to_string(n));
+  for (int i = 0; i < n; ++i)
+    if (!isfinite(spec.lengths[i]) || !(spec.lengths[i] > S(0)))
+      return fail("robot.lengths[" + std::to_string(i + 1) + "] = " + num(spec.lengths[i]) +
+                  ": a section length must be finite and > 0 m");
+  if ((spec.chart == Chart::exponential || spec.chart == Chart::exponential_extensible) &&
+      spec.angles == AngleConvention::relative)
+    return fail("robot.angles: the exponential charts are defined in absolute angles; 'relative' applies to the "
+                "paper and inextensible charts only");
+  if (!detail::is_rotation(spec.base_rotation)) return fail("robot.base_rotation: must be a proper rotation matrix");
+  if (!spec.base_position.allFinite()) return fail("robot.base_position: must be finite");
+  if (!detail::is_rotation(spec.tool_rotation)) return fail("robot.tool_rotation: must be a proper rotation matrix");
+  if (!spec.tool_offset.allFinite()) return fail("robot.tool_offset: must be finite");
+
+  const int cables = static_cast<int>(spec.cables.size());
+  if (N != Dynamic && cables > kMaxCablesPerSection * N)
+    return fail("cables: a model of " + std::to_string(N) + " fixed sections holds at most " +
+                std::to_string(kMaxCablesPerSection * N) + " cables (use ccr::Dynamic for more)");
+  for (int k = 0; k < cables; ++k) {
+    const CableSpec<S>& c = spec.cables[k];
+    const std::string where = "cables[" + std::to_string(k + 1) + "]";
+    if (c.section < 1 || c.section > n)
+      return fail(where + ".section = " + std::to_string(c.section) + ": must be in 1.." + std::to_string(n));
+    if (!isfinite(c.radius) || !(c.radius > S(0)))
+      return fail(where + ".radius = " + num(c.radius) + ": must be finite and > 0 m");
+    if (!isfinite(c.angle)) return fail(where + ".angle: must be finite");
+  }
+  if (!spec.shared_holes) {
+    // Every cable passes through the disks of section 1, so no two may share (r, sigma).
+    const S tol = std::is_same<S, float>::value ? S(1e-6) : S(1e-12);
+    for (int a = 0; a < cables; ++a)
+      for (int b = a + 1; b < cables; ++b) {
+        const CableSpec<S>& ca = spec.cables[a];
+        const CableSpec<S>& cb = spec.cables[b];
+        if (std::abs(ca.radius - cb.radius) <= tol * ca.radius &&
+            ca.radius * detail::angle_distance(ca.angle, cb.angle) <= tol * ca.radius)
+          return fail("cables[" + std::to_string(a + 1) + "] and cables[" + std::to_string(b + 1) +
+                      "] share a hole (r = " + num(ca.radius) + " m, angle = " + num(ca.angle) +
+                      " rad) in the disks of section 1; only the idealised paper layout may share holes");
+      }
+  }
+  if (spec.cable_model == CableModel::discrete) {
+    if (spec.disk_gaps < 1) return fail("cables.disk_gaps = " + std::to_string(spec.disk_gaps) + ": must be >= 1");
+    if (!isfinite(spec.disk_thickness) || spec.disk_thickness < S(0))
+      return fail("cables.disk_thickness = " + num(spec.disk_thickness) + ": must be finite and >= 0 m");
+    for (int i = 0; i < n; ++i)
+      if (!(spec.disk_thickness < spec.lengths[i] / S(spec.disk_gaps)))
+        return fail("cables.disk_thickness = " + num(spec.disk_thickness) + ": must be below the gap L0/disk_gaps = " +
+                    num(spec.lengths[i] / S(spec.disk_gaps)) + " m of section " + std::to_string(i + 1));
+  }
+  if (!spec.limits.empty() && static_cast<int>(spec.limits.size()) != n)
+    return fail("limits: give one entry per section (" + std::to_string(n) + ") or none");
+  for (std::size_t i = 0; i < spec.limits.size(); ++i) {
+    const SectionLimits<S>& l = spec.limits[i];
+    const std::string where = "limits[" + std::to_string(i + 1) + "]";
+    if (std::isnan(l.beta_max) || !(l.beta_max > S(0))) return fail(where + ".beta_max: must be > 0 rad");
+    if (std::isnan(l.kappa_max) || !(l.kappa_max > S(0))) return fail(where + ".kappa_max: must be > 0 1/m");
+    if (!isfinite(l.s_min) || l.s_min < S(0)) return fail(where + ".s_min: must be finite and >= 0 m");
+    if (std::isnan(l.s_max) || !(l.s_max > l.s_min) || !(l.s_max > S(0)))
+      return fail(where + ".s_max: must exceed s_min");
+  }
+  if (std::isnan(spec.cable_travel) || !(spec.cable_travel > S(0)))
+    return fail("limits.cable_travel: must be > 0 m");
+
+  Model<S, N> m;
+  m.n = n;
+  m.chart = spec.chart;
+  m.angles = spec.angles;
+  m.lengths.resize(n);
+  for (int i = 0; i < n; ++i) m.lengths[i] = spec.lengths[i];
+  m.base_rotation = spec.base_rotation;
+  m.base_position = spec.base_position;
+  m.tool_rotation = spec.tool_rotation;
+  m.tool_offset = spec.tool_offset;
+  m.cable_count = cables;
+  m.cable_section.resize(cables);
+  m.cable_radius.resize(cables);
+  m.cable_angle.resize(cables);
+  m.cable_rest_length.resize(cables);
+  m.hole_radius_max = SectionVector<S, N>::Zero(n);
+  for (int k = 0; k < cables; ++k) {
+    const CableSpec<S>& c = spec.cables[k];
+    m.cable_section[k] = c.section - 1;
+    m.cable_radius[k] = c.radius;
+    m.cable_angle[k] = c.angle;
+    m.cable_rest_length[k] = m.lengths.head(c.section).sum();
+    for (int i = 0; i < c.section; ++i) m.hole_radius_max[i] = std::max(m.hole_radius_max[i], c.radius);
+  }
+  m.cable_model = spec.cable_model;
+  m.disk_gaps = spec.disk_gaps;
+  m.disk_thickness = spec.cable_model == CableModel::discrete ? spec.disk_thickness : S(0);
+  m.shared_holes = spec.shared_holes;
+  m.beta_max.resize(n);
+  m.kappa_max.resize(n);
+  m.s_min.resize(n);
+  m.s_max.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const SectionLimits<S> l = spec.limits.empty() ? SectionLimits<S>{} : spec.limits[i];
+    m.beta_max[i] = l.beta_max;
+    m.kappa_max[i] = l.kappa_max;
+    m.s_min[i] = l.s_min > S(0) ? l.s_min : S(0.01) * m.lengths[i];
+    m.s_max[i] = l.s_max;
+    if (!(m.s_max[i] > m.s_min[i]))
+      return fail("limits[" + std::to_string(i + 1) + "].s_max = " + num(l.s_max) +
+                  ": must exceed s_min = " + num(m.s_min[i]) + " m");
+  }
+  m.cable_travel = spec.cable_travel;
+  model = m;
+  return {};
+}
+
+}  // namespace ccr
