@@ -3,6 +3,7 @@
 /// The real-time core of ccr, for users: models, chain kinematics, cables.
 /// No file I/O; compiles with -fno-exceptions -fno-rtti, with float and double.
 
+#include "ccr/cables.hpp"
 #include "ccr/chart.hpp"
 #include "ccr/kinematics.hpp"
 #include "ccr/model.hpp"

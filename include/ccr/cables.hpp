@@ -1,0 +1,325 @@
+#pragma once
+/// \file cables.hpp
+/// The cable router: lengths of the driving cables from the configuration and the
+/// disk geometry (eqs. 18-23 generalised), their Jacobian J_l_q, its products in
+/// O(n), and the inverse map from cable changes to section configurations.
+///
+/// Through one section of arc length s, bending angle beta and absolute angle
+/// theta, a cable whose hole sits at radius r and angle sigma has length
+///   continuous: l = s - r beta cos(theta - sigma) = s - r (u cos sigma + v sin sigma)
+///   discrete:   l = sinc(phi) (s - r (u cos sigma + v sin sigma)) + m t (1 - cos phi),
+///               phi = beta / (2 m), m gaps, disk thickness t
+/// (the discrete model: straight chords between the faces of m + 1 rigid disks of
+/// thickness t centred on the backbone; the cable runs straight through each hole).
+/// Either way l = a - (r cos sigma) b - (r sin sigma) c with per-section (a, b, c),
+/// so a cable's length is a prefix sum over the sections it passes through.
+///
+/// Reported changes, positive when the cable is shorter:
+///   delta      = L_rest - L_now (rest-referenced: every section straight at L0; what a motor winds);
+///   delta_bend = sum over its sections of (s_i - l_i), the paper's bending-only change
+///                (eq. 23 for the continuous model); equal to delta when every s_i = L0.
+
+#include <cmath>
+
+#include "ccr/kinematics.hpp"
+
+namespace ccr {
+
+/// Workspace of the cable router: one per thread, built once from a model.
+template <typename S, int N>
+struct CableData {
+  /// Sizes every buffer for model (the only allocation, and only for N = Dynamic).
+  explicit CableData(const Model<S, N>& model)
+      : length(model.cable_count),
+        delta(model.cable_count),
+        delta_bend(model.cable_count),
+        a(model.n), b(model.n), c(model.n),
+        D(model.n), T(model.n), k(model.n) {}
+
+  CableVector<S, N> length;      ///< current cable length L_now [m]
+  CableVector<S, N> delta;       ///< Delta L = L_rest - L_now [m]
+  CableVector<S, N> delta_bend;  ///< Delta L_bend: the paper's bending-only change [m]
+  // Per-section terms of l = a - (r cos sigma) b - (r sin sigma) c, and of its gradient.
+  SectionVector<S, N> a, b, c;   ///< length terms [m], [rad·1], [rad·1]
+  SectionVector<S, N> D, T, k;   ///< gradient terms: sinc'(phi)/(4 m^2 phi), t sinc(phi)/(4m), sinc(phi)
+  Status status = Status::invalid_input;  ///< status of the last cable_lengths
+};
+
+namespace detail {
+
+/// Per-section length and gradient terms of the model's length model.
+template <typename S, int N>
+void cable_section_terms(const Model<S, N>& model, const SectionState<S>& st, S& a, S& b, S& c, S& D, S& T, S& k) {
+  if (model.cable_model == CableModel::continuous) {
+    a = st.s;
+    b = st.u;
+    c = st.v;
+    D = S(0);
+    T = S(0);
+    k = S(1);
+    return;
+  }
+  const S m = S(model.disk_gaps);
+  const S phi = st.beta / (S(2) * m);
+  const ArcFunctions<S> fn = arc_functions(phi, phi * phi);
+  k = fn.f;
+  a = k * st.s + m * model.disk_thickness * phi * phi * fn.g;
+  b = k * st.u;
+  c = k * st.v;
+  D = fn.df / (S(4) * m * m);
+  T = model.disk_thickness * fn.f / (S(4) * m);
+}
+
+/// Gradient of one section's cable length with respect to (s, u, v), for the hole (rc, rs) = r (cos sigma, sin sigma).
+template <typename S, int N>
+Vec3<S> cable_section_gradient(const CableData<S, N>& cd, const SectionState<S>& st, int i, S rc, S rs) {
+  const S w = st.s - rc * st.u - rs * st.v;  // continuous length through the section
+  const S D = cd.D[i], T = cd.T[i], k = cd.k[i];
+  return Vec3<S>(k, D * st.u * w + T * st.u - k * rc, D * st.v * w + T * st.v - k * rs);
+}
+
+}  // namespace detail
+
+/// Cable lengths and both changes at the configuration of the last forward_kinematics,
+/// reusing its trigonometry. O(n + cables); allocates nothing; never throws.
+/// Returns invalid_input if that forward_kinematics failed; limit_active if a hole
+/// crosses the bending axis (r kappa >= 1 in a section it passes), adjacent disks
+/// collide (discrete model with thickness) or |delta| exceeds the cable travel;
+/// else the kinematics status.
+template <typename S, int N>
+Status cable_lengths(const Model<S, N>& model, const KinematicsData<S, N>& kin, CableData<S, N>& cd) {
+  cd.status = Status::invalid_input;
+  if (kin.status == Status::invalid_input) return Status::invalid_input;
+  Status status = kin.status;
+  for (int i = 0; i < model.n; ++i) {
+    const SectionState<S>& st = kin.sections[i];
+    detail::cable_section_terms(model, st, cd.a[i], cd.b[i], cd.c[i], cd.D[i], cd.T[i], cd.k[i]);
+    if (model.hole_radius_max[i] * st.beta >= st.s) status = worst(status, Status::limit_active);  // r kappa >= 1
+  }
+  // Prefix sums in place would lose the per-section terms the gradient needs; sum per cable instead,
+  // walking the cables in section order through running sums.
+  S A = S(0), B = S(0), C = S(0), arc = S(0);
+  int done = -1;  // sections summed so far (0-based index of the last one)
+  for (int j = 0; j < model.cable_count; ++j) {
+    const int sec = model.cable_section[j];
+    if (sec < done) {  // cables out of section order: restart the sums
+      A = B = C = arc = S(0);
+      done = -1;
+    }
+    for (; done < sec; ) {
+      ++done;
+      A += cd.a[done];
+      B += cd.b[done];
+      C += cd.c[done];
+      arc += kin.sections[done].s;
+    }
+    const S rc = model.cable_radius[j] * std::cos(model.cable_angle[j]);
+    const S rs = model.cable_radius[j] * std::sin(model.cable_angle[j]);
+    cd.length[j] = A - rc * B - rs * C;
+    cd.delta[j] = model.cable_rest_length[j] - cd.length[j];
+    cd.delta_bend[j] = arc - cd.length[j];
+    if (std::abs(cd.delta[j]) > model.cable_travel) status = worst(status, Status::limit_active);
+  }
+  if (model.cable_model == CableModel::discrete && model.disk_thickness > S(0)) {
+    // Free span between two disks: (l_i - m t (1 - cos phi)) / m - t cos phi, for the innermost hole.
+    const S m = S(model.disk_gaps);
+    for (int i = 0; i < model.n; ++i) {
+      const SectionState<S>& st = kin.sections[i];
+      const S phi = st.beta / (S(2) * m);
+      const S inner = cd.k[i] * (st.s - model.hole_radius_max[i] * st.beta) / m;
+      if (inner - model.disk_thickness * std::cos(phi) <= S(0)) status = worst(status, Status::limit_active);
+    }
+  }
+  cd.status = status;
+  return status;
+}
+
+/// The explicit cable Jacobian J_l_q = d(L_now)/dq (cables x m, pre-sized) at the state of
+/// the last cable_lengths; lower block-triangular (a cable does not see the sections
+/// beyond its own). O(n * cables). d(delta)/dq = -J_l_q.
+template <typename S, int N, typename DJ>
+Status cable_jacobian(const Model<S, N>& model, const KinematicsData<S, N>& kin, const CableData<S, N>& cd,
+                      const Eigen::MatrixBase<DJ>& J_l_q_out) {
+  auto& J = const_cast<Eigen::MatrixBase<DJ>&>(J_l_q_out);
+  if (cd.status == Status::invalid_input || J.rows() != model.cable_count || J.cols() != model.dof())
+    return Status::invalid_input;
+  const int d = model.dof_per_section();
+  const bool relative_theta = has_theta(model.chart) && model.angles == AngleConvention::relative;
+  J.setZero();
+  for (int j = 0; j < model.cable_count; ++j) {
+    const S rc = model.cable_radius[j] * std::cos(model.cable_angle[j]);
+    const S rs = model.cable_radius[j] * std::sin(model.cable_angle[j]);
+    S theta_sum = S(0);
+    for (int i = model.cable_section[j]; i >= 0; --i) {
+      const SectionState<S>& st = kin.sections[i];
+      const Vec3<S> grad = detail::cable_section_gradient(cd, st, i, rc, rs);
+      for (int col = 0; col < d; ++col) J(j, i * d + col) = grad.dot(st.dxi_dq.col(col));
+      if (relative_theta) {
+        theta_sum += J(j, i * d + d - 1);
+        J(j, i * d + d - 1) = theta_sum;
+      }
+    }
+  }
+  return cd.status;
+}
+
+/// Cable length rates J_l_q qdot [m/s] (cables) at the state of the last cable_lengths,
+/// in O(n + cables) through prefix sums, without forming J_l_q. d(delta)/dt = -rates.
+template <typename S, int N, typename DQ, typename DL>
+Status cable_length_rates(const Model<S, N>& model, const KinematicsData<S, N>& kin, const CableData<S, N>& cd,
+                          const Eigen::MatrixBase<DQ>& qdot, const Eigen::MatrixBase<DL>& rates_out) {
+  auto& rates = const_cast<Eigen::MatrixBase<DL>&>(rates_out);
+  if (cd.status == Status::invalid_input || qdot.size() != model.dof() || rates.size() != model.cable_count)
+    return Status::invalid_input;
+  const int d = model.dof_per_section();
+  const bool relative_theta = has_theta(model.chart) && model.angles == AngleConvention::relative;
+  // l_dot through section i = xi_dot . (G0 + rc G1 + rs G2): prefix sums P0, P1, P2 of the three dot products.
+  S P0 = S(0), P1 = S(0), P2 = S(0), theta_rate = S(0);
+  int done = -1;
+  for (int j = 0; j < model.cable_count; ++j) {
+    const int sec = model.cable_section[j];
+    if (sec < done) {
+      P0 = P1 = P2 = theta_rate = S(0);
+      done = -1;
+    }
+    while (done < sec) {
+      ++done;
+      const SectionState<S>& st = kin.sections[done];
+      Vec3<S> xi_dot = Vec3<S>::Zero();
+      for (int col = 0; col < d; ++col) {
+        S rate = qdot(done * d + col);
+        if (relative_theta && col == d - 1) {
+          theta_rate += rate;  // absolute angle rate = sum of relative rates
+          rate = theta_rate;
+        }
+        xi_dot += st.dxi_dq.col(col) * rate;
+      }
+      const S D = cd.D[done], T = cd.T[done], k = cd.k[done];
+      const S u = st.u, v = st.v, s = st.s;
+      P0 += xi_dot[0] * k + xi_dot[1] * (D * u * s + T * u) + xi_dot[2] * (D * v * s + T * v);
+      P1 += xi_dot[1] * (-D * u * u - k) + xi_dot[2] * (-D * u * v);
+      P2 += xi_dot[1] * (-D * u * v) + xi_dot[2] * (-D * v * v - k);
+    }
+    const S rc = model.cable_radius[j] * std::cos(model.cable_angle[j]);
+    const S rs = model.cable_radius[j] * std::sin(model.cable_angle[j]);
+    rates[j] = P0 + rc * P1 + rs * P2;
+  }
+  return cd.status;
+}
+
+/// J_l_q^T y (m values) for a weight y per cable, at the state of the last cable_lengths,
+/// in O(n + cables) through suffix sums, without forming J_l_q.
+template <typename S, int N, typename DY, typename DG>
+Status cable_jacobian_transpose_times(const Model<S, N>& model, const KinematicsData<S, N>& kin,
+                                      const CableData<S, N>& cd, const Eigen::MatrixBase<DY>& y,
+                                      const Eigen::MatrixBase<DG>& out_) {
+  auto& out = const_cast<Eigen::MatrixBase<DG>&>(out_);
+  if (cd.status == Status::invalid_input || y.size() != model.cable_count || out.size() != model.dof())
+    return Status::invalid_input;
+  const int d = model.dof_per_section();
+  const bool relative_theta = has_theta(model.chart) && model.angles == AngleConvention::relative;
+  // Y0, Y1, Y2: suffix sums over cables ending at or beyond section i of y, y rc, y rs.
+  // Cables may come in any order: accumulate per ending section first, into out's storage is not
+  // possible (sizes differ), so walk sections from the tip and scan the cables of each.
+  S Y0 = S(0), Y1 = S(0), Y2 = S(0), theta_sum = S(0);
+  for (int i = model.n - 1; i >= 0; --i) {
+    for (int j = 0; j < model.cable_count; ++j) {
+      if (model.cable_section[j] != i) continue;
+      Y0 += y[j];
+      Y1 += y[j] * model.cable_radius[j] * std::cos(model.cable_angle[j]);
+      Y2 += y[j] * model.cable_radius[j] * std::sin(model.cable_angle[j]);
+    }
+    const SectionState<S>& st = kin.sections[i];
+    const S D = cd.D[i], T = cd.T[i], k = cd.k[i];
+    const S u = st.u, v = st.v, s = st.s;
+    const Vec3<S> grad(Y0 * k, Y0 * (D * u * s + T * u) + Y1 * (-D * u * u - k) + Y2 * (-D * u * v),
+                       Y0 * (D * v * s + T * v) + Y1 * (-D * u * v) + Y2 * (-D * v * v - k));
+    for (int col = 0; col < d; ++col) out[i * d + col] = grad.dot(st.dxi_dq.col(col));
+    if (relative_theta) {
+      theta_sum += out[i * d + d - 1];
+      out[i * d + d - 1] = theta_sum;
+    }
+  }
+  return cd.status;
+}
+
+/// Motor angles [rad] that wind the changes delta [m] on spools of radius spool_radius [m].
+template <typename S, int N>
+CableVector<S, N> motor_angles(const CableVector<S, N>& delta, S spool_radius) {
+  return delta / spool_radius;
+}
+
+/// Inverse cable map: the configuration q (model.dof(), in the model's chart and angle
+/// convention) that produces the rest-referenced changes delta (one per cable), for
+/// models with exactly three cables per section at non-collinear holes. Closed form,
+/// section by section from the base; in the extensible charts it recovers the arc
+/// lengths, in the fixed-length charts the recovered arc length is written to
+/// arc_lengths (if given) and otherwise ignored. A straight section has no paper-chart
+/// coordinates: it is returned at beta = near_straight_angle() with status near_singular.
+/// Returns invalid_input for a wrong size, non-finite delta, another cable layout, or
+/// changes no configuration produces (arc length <= 0, discrete chord beyond reach).
+template <typename S, int N, typename DD, typename DQ>
+Status configuration_from_cables(const Model<S, N>& model, const Eigen::MatrixBase<DD>& delta,
+                                 const Eigen::MatrixBase<DQ>& q_out, SectionVector<S, N>* arc_lengths = nullptr) {
+  using std::asin;
+  using std::atan2;
+  using std::sqrt;
+  auto& q = const_cast<Eigen::MatrixBase<DQ>&>(q_out);
+  if (delta.size() != model.cable_count || q.size() != model.dof() || !delta.allFinite()) return Status::invalid_input;
+  const int d = model.dof_per_section();
+  Status status = Status::ok;
+  Vec3<S> prev = Vec3<S>::Zero();  // (A, B, C) through the previous section
+  S theta_prev = S(0);
+  for (int i = 0; i < model.n; ++i) {
+    Mat3<S> M;
+    Vec3<S> rhs;
+    int found = 0;
+    for (int j = 0; j < model.cable_count; ++j) {
+      if (model.cable_section[j] != i) continue;
+      if (found == 3) return Status::invalid_input;
+      const S r = model.cable_radius[j];
+      M.row(found) << S(1), -r * std::cos(model.cable_angle[j]), -r * std::sin(model.cable_angle[j]);
+      rhs[found] = model.cable_rest_length[j] - delta[j];
+      ++found;
+    }
+    if (found != 3) return Status::invalid_input;
+    const S det = M.determinant();
+    const S scale = M.cwiseAbs().rowwise().sum().prod();
+    if (!(std::abs(det) > S(1e-9) * scale)) return Status::invalid_input;
+    const Vec3<S> sums = M.inverse() * rhs;
+    const Vec3<S> terms = sums - prev;  // (a, b, c) of section i
+    prev = sums;
+    // Undo the length model: continuous a = s, (b, c) = (u, v); discrete see cable_lengths.
+    S s = terms[0], u = terms[1], v = terms[2];
+    if (model.cable_model == CableModel::discrete) {
+      const S m = S(model.disk_gaps);
+      const S chord = sqrt(u * u + v * v) / (S(2) * m);  // = sin(phi)
+      if (!(chord <= S(1))) return Status::invalid_input;
+      const S phi = asin(chord);
+      const detail::ArcFunctions<S> fn = detail::arc_functions(phi, phi * phi);
+      u /= fn.f;
+      v /= fn.f;
+      s = (terms[0] - m * model.disk_thickness * phi * phi * fn.g) / fn.f;
+    }
+    if (!(s > S(0))) return Status::invalid_input;
+    if (arc_lengths) (*arc_lengths)[i] = s;
+    S beta = sqrt(u * u + v * v);
+    S theta = atan2(v, u);
+    if (has_theta(model.chart) && beta < near_straight_angle<S>()) {
+      status = worst(status, Status::near_singular);
+      if (model.chart == Chart::paper) beta = near_straight_angle<S>();
+      theta = beta > S(0) && (u != S(0) || v != S(0)) ? theta : S(0);
+    }
+    const S theta_out = model.angles == AngleConvention::relative ? theta - theta_prev : theta;
+    theta_prev = theta;
+    switch (model.chart) {
+      case Chart::paper: q(i * d) = beta / s; q(i * d + 1) = beta; q(i * d + 2) = theta_out; break;
+      case Chart::inextensible: q(i * d) = beta; q(i * d + 1) = theta_out; break;
+      case Chart::exponential: q(i * d) = u; q(i * d + 1) = v; break;
+      case Chart::exponential_extensible: q(i * d) = u; q(i * d + 1) = v; q(i * d + 2) = s; break;
+    }
+  }
+  return status;
+}
+
+}  // namespace ccr
