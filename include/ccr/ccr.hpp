@@ -1,12 +1,14 @@
 #pragma once
 /// \file ccr.hpp
-/// The real-time core of ccr, for users: models, chain kinematics, cables.
+/// The real-time core of ccr, for users: models, chain kinematics, cables, paths and the CLIK solver.
 /// No file I/O; compiles with -fno-exceptions -fno-rtti, with float and double.
 
 #include "ccr/cables.hpp"
 #include "ccr/chart.hpp"
+#include "ccr/clik.hpp"
 #include "ccr/kinematics.hpp"
 #include "ccr/model.hpp"
+#include "ccr/paths.hpp"
 #include "ccr/section.hpp"
 #include "ccr/status.hpp"
 #include "ccr/types.hpp"

@@ -1,0 +1,688 @@
+#pragma once
+/// \file clik.hpp
+/// Closed-loop inverse kinematics (eq. 17), integrated with fixed-step RK4:
+///   qdot = J* (xd_dot + Kp (xd - x)) + (I - J* J) q0dot,
+///   J* = J^T (J J^T + lambda^2 I)^-1  (damped least squares),
+/// the task-size matrix factored once per evaluation and reused for the null-space
+/// term, so no m x m projector is ever formed. Also the hard limits, the secondary
+/// objectives for q0dot, a one-shot IK to a point, and a run that streams each step.
+///
+/// Real-time contract: after construction, rate(), step(), solve_to() and run() allocate
+/// nothing (for fixed N and for Dynamic), throw nothing and return a Status. One solver
+/// per thread; the model it reads may be shared.
+///
+/// Damping bias: with the null-space term, the tip velocity error is
+///   xd_dot - J qdot = lambda^2 A^-1 (v - J q0dot) ... see docs/solver.md; in steady
+/// tracking the error settles at |e| <= lambda^2 / (sigma_min^2 + lambda^2) (|xd_dot| + |J q0dot|) / kp_min.
+
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include "ccr/cables.hpp"
+#include "ccr/kinematics.hpp"
+#include "ccr/paths.hpp"
+
+namespace ccr {
+
+/// What the tip must follow.
+enum class Task {
+  position,   ///< tip position (3 rows), the paper's task
+  direction,  ///< tip position and the direction of the tool z axis (5-DoF; 6 rows of rank 5)
+  pose,       ///< tip position and the full tool orientation (6-DoF)
+};
+
+/// Rows of a task's Jacobian.
+constexpr int task_rows(Task task) { return task == Task::position ? 3 : 6; }
+
+/// Name as used in scenario files and Python.
+constexpr const char* to_string(Task task) {
+  return task == Task::position ? "position" : (task == Task::direction ? "direction" : "pose");
+}
+
+/// How lambda is chosen at each evaluation.
+enum class DampingMode {
+  constant,  ///< lambda = damping
+  adaptive,  ///< lambda^2 = damping^2 + (1 - (sigma_min / singular_threshold)^2) damping_max^2 below the threshold
+};
+
+/// Solver parameters. docs/solver.md explains each and what it trades.
+template <typename S>
+struct SolverOptions {
+  S dt = S(1e-3);                                              ///< RK4 step h [s], > 0
+  Eigen::Matrix<S, 6, 6> gain = S(10) * Eigen::Matrix<S, 6, 6>::Identity();  ///< Kp [1/s], SPD; top-left task block used
+  S damping = S(1e-3);                                         ///< lambda (constant) or its floor (adaptive), >= 0
+  DampingMode damping_mode = DampingMode::constant;
+  S damping_max = S(0.05);                                     ///< adaptive: extra lambda at sigma_min = 0
+  S singular_threshold = S(0.05);                              ///< adaptive: sigma_min [m per unit q] where damping starts
+  S rest_gain = S(0);                                          ///< k_rest [1/s]: q0dot = -k_rest (q - q_rest)
+  VecX<S> q_rest;                                              ///< rest configuration in the model's chart (empty: none)
+  S limit_gain = S(0);                                         ///< k_lim: q0dot -= k_lim grad H (limit avoidance)
+  S limit_margin = S(0.1);                                     ///< avoidance acts within this fraction of a limit (of L0 for s)
+  bool enforce_limits = true;                                  ///< project onto the hard limits after each stage
+  Vec3<S> target_direction = Vec3<S>::UnitZ();                 ///< direction task: desired tool z axis (world, unit)
+  Mat3<S> target_rotation = Mat3<S>::Identity();               ///< pose task: desired tool rotation (world)
+  S unreachable_error = S(1e-2);                               ///< task error [m] above which a stall means unreachable
+  int unreachable_window = 200;                                ///< evaluations without progress that make a stall
+  // One-shot IK (solve_to)
+  S ik_tolerance = S(std::is_same<S, float>::value ? 1e-5 : 1e-9);  ///< [m] (and rad for orientation rows)
+  int ik_max_iterations = 200;
+  S ik_max_step = S(0.2);                                      ///< largest |dq| per iteration (units of q)
+};
+
+/// Result of the one-shot IK.
+template <typename S>
+struct IkResult {
+  Status status = Status::invalid_input;  ///< ok, limit_active (converged with a limit active), unreachable, invalid_input
+  int iterations = 0;
+  S error = std::numeric_limits<S>::infinity();  ///< final task error norm
+};
+
+/// One recorded instant of a run (DESIGN section 6's CSV row).
+template <typename S, int N>
+struct StepRecord {
+  S t = S(0);                 ///< [s]
+  Vec3<S> xd, xd_dot;         ///< desired tip position [m] and velocity [m/s]
+  Vec3<S> x;                  ///< tip position reached [m]
+  Vec3<S> e;                  ///< tracking error xd - x [m]
+  S orientation_error = S(0); ///< |orientation rows of the task error| (direction, pose tasks)
+  JointVector<S, N> q;        ///< configuration, in the model's chart and angle convention
+  JointVector<S, N> qdot;     ///< its rate (eq. 17) [units of q / s]
+  SectionVector<S, N> s;      ///< arc lengths [m]
+  CableVector<S, N> delta;       ///< rest-referenced change Delta L [m]
+  CableVector<S, N> delta_bend;  ///< the paper's bending-only change [m]
+  CableVector<S, N> speed;       ///< d(Delta L)/dt [m/s]
+  CableVector<S, N> accel;       ///< d^2(Delta L)/dt^2 [m/s^2]
+  Status status = Status::ok;    ///< the step's status
+};
+
+/// Checks options against a model (sizes, signs, SPD gain). Never throws.
+template <typename S, int N>
+BuildResult check_solver_options(const Model<S, N>& model, const SolverOptions<S>& o, Task task) {
+  using detail::fail;
+  const int r = task_rows(task);
+  if (!std::isfinite(o.dt) || !(o.dt > S(0))) return fail("solver.dt: must be finite and > 0 s");
+  if (!o.gain.allFinite()) return fail("solver.gain: must be finite");
+  const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> K = o.gain.topLeftCorner(r, r);
+  if (((K - K.transpose()).cwiseAbs().maxCoeff()) > S(1e-9) * (S(1) + K.cwiseAbs().maxCoeff()))
+    return fail("solver.gain: Kp must be symmetric");
+  Eigen::LLT<Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>> llt(K);
+  if (llt.info() != Eigen::Success) return fail("solver.gain: Kp must be positive definite");
+  if (!std::isfinite(o.damping) || o.damping < S(0)) return fail("solver.damping: must be finite and >= 0");
+  if (!std::isfinite(o.damping_max) || o.damping_max < S(0)) return fail("solver.damping_max: must be finite and >= 0");
+  if (!std::isfinite(o.singular_threshold) || !(o.singular_threshold > S(0)))
+    return fail("solver.singular_threshold: must be finite and > 0");
+  if (o.damping_mode == DampingMode::constant && !(o.damping > S(0)))
+    return fail("solver.damping: constant damping must be > 0 (lambda = 0 is undamped and fails at singularities)");
+  if (!std::isfinite(o.rest_gain) || o.rest_gain < S(0)) return fail("solver.rest_gain: must be finite and >= 0");
+  if (o.q_rest.size() != 0 && o.q_rest.size() != model.dof())
+    return fail("solver.q_rest: has " + std::to_string(o.q_rest.size()) + " values, the model has " +
+                std::to_string(model.dof()) + " joint variables");
+  if (!o.q_rest.allFinite()) return fail("solver.q_rest: must be finite");
+  if (o.rest_gain > S(0) && o.q_rest.size() == 0) return fail("solver.q_rest: required when rest_gain > 0");
+  if (!std::isfinite(o.limit_gain) || o.limit_gain < S(0)) return fail("solver.limit_gain: must be finite and >= 0");
+  if (!std::isfinite(o.limit_margin) || !(o.limit_margin > S(0)) || !(o.limit_margin < S(1)))
+    return fail("solver.limit_margin: must be in (0, 1)");
+  if (!o.target_direction.allFinite() || std::abs(o.target_direction.norm() - S(1)) > S(1e-6))
+    return fail("solver.target_direction: must be a unit vector");
+  if (!detail::is_rotation(o.target_rotation)) return fail("solver.target_rotation: must be a proper rotation matrix");
+  if (!std::isfinite(o.unreachable_error) || !(o.unreachable_error > S(0)))
+    return fail("solver.unreachable_error: must be > 0 m");
+  if (o.unreachable_window < 1) return fail("solver.unreachable_window: must be >= 1");
+  if (!std::isfinite(o.ik_tolerance) || !(o.ik_tolerance > S(0))) return fail("solver.ik_tolerance: must be > 0");
+  if (o.ik_max_iterations < 1) return fail("solver.ik_max_iterations: must be >= 1");
+  if (!std::isfinite(o.ik_max_step) || !(o.ik_max_step > S(0))) return fail("solver.ik_max_step: must be > 0");
+  return {};
+}
+
+/// Projects q onto the model's hard limits: |beta| <= beta_max, |kappa| <= min(kappa_max,
+/// (1 - 1e-6) / r_max) (r kappa < 1), s in [s_min, s_max] in the extensible charts.
+/// Returns true when q was changed. Allocates nothing.
+template <typename S, int N, typename Derived>
+bool project_to_limits(const Model<S, N>& model, Eigen::MatrixBase<Derived>& q) {
+  using std::abs;
+  using std::copysign;
+  using std::sqrt;
+  const int d = model.dof_per_section();
+  bool changed = false;
+  auto clamp = [&changed](S& x, S lo, S hi) {
+    if (x < lo) {
+      x = lo;
+      changed = true;
+    } else if (x > hi) {
+      x = hi;
+      changed = true;
+    }
+  };
+  for (int i = 0; i < model.n; ++i) {
+    const S kappa_lim = model.hole_radius_max[i] > S(0)
+                            ? std::min(model.kappa_max[i], (S(1) - S(1e-6)) / model.hole_radius_max[i])
+                            : model.kappa_max[i];
+    const S L = model.lengths[i];
+    switch (model.chart) {
+      case Chart::paper: {
+        S& kappa = q(i * d);
+        S& beta = q(i * d + 1);
+        clamp(beta, -model.beta_max[i], model.beta_max[i]);
+        // Feasible |kappa| for this beta: [|beta| / s_max, min(kappa_lim, |beta| / s_min)], sign of beta.
+        if (beta == S(0)) break;  // outside the chart; forward_kinematics reports it
+        const S b = abs(beta);
+        if (b > kappa_lim * model.s_max[i]) {
+          beta = copysign(kappa_lim * model.s_max[i], beta);
+          changed = true;
+        }
+        const S lo = abs(beta) / model.s_max[i];
+        const S hi = std::min(kappa_lim, abs(beta) / model.s_min[i]);
+        S k = (kappa * beta > S(0)) ? abs(kappa) : S(0);  // opposite signs mean s < 0: push to s_min side
+        if (!(kappa * beta > S(0))) {
+          k = hi;
+          changed = true;
+        }
+        clamp(k, lo, hi);
+        if (k > S(0)) kappa = copysign(k, beta);
+        break;
+      }
+      case Chart::inextensible: {
+        const S b_lim = std::min(model.beta_max[i], kappa_lim * L);
+        clamp(q(i * d), -b_lim, b_lim);
+        break;
+      }
+      case Chart::exponential:
+      case Chart::exponential_extensible: {
+        if (model.chart == Chart::exponential_extensible) clamp(q(i * d + 2), model.s_min[i], model.s_max[i]);
+        const S s = model.chart == Chart::exponential_extensible ? q(i * d + 2) : L;
+        const S b_lim = std::min(model.beta_max[i], kappa_lim * s);
+        const S b = sqrt(q(i * d) * q(i * d) + q(i * d + 1) * q(i * d + 1));
+        if (b > b_lim) {
+          q(i * d) *= b_lim / b;
+          q(i * d + 1) *= b_lim / b;
+          changed = true;
+        }
+        break;
+      }
+    }
+  }
+  return changed;
+}
+
+/// Closed-loop IK solver for a model, a task and options; holds every buffer it needs.
+template <typename S, int N, Task T = Task::position>
+class ClikSolver {
+ public:
+  static constexpr int kRows = task_rows(T);
+  using Joints = JointVector<S, N>;
+  using TaskVector = Eigen::Matrix<S, kRows, 1>;
+  using TaskMatrix = Eigen::Matrix<S, kRows, kRows>;
+  using TaskJacobian = Eigen::Matrix<S, kRows, Eigen::Dynamic, Eigen::ColMajor, kRows, times(3, N)>;
+  using Record = StepRecord<S, N>;
+
+  /// Sizes the workspace for model (which must outlive the solver) and checks options:
+  /// see setup(). The only allocations happen here (Dynamic N).
+  ClikSolver(const Model<S, N>& model, const SolverOptions<S>& options)
+      : model_(&model),
+        options_(options),
+        setup_(check_solver_options(model, options, T)),
+        kin_(model),
+        cables_(model),
+        J_x_(3, model.dof()),
+        J_w_(3, model.dof()),
+        J_(kRows, model.dof()),
+        q_rest_(model.dof()),
+        q0dot_(model.dof()),
+        k1_(model.dof()), k2_(model.dof()), k3_(model.dof()), k4_(model.dof()),
+        stage_(model.dof()), start_(model.dof()),
+        qdot_plus_(model.dof()), qdot_minus_(model.dof()),
+        speed_plus_(model.cable_count), speed_minus_(model.cable_count) {
+    gain_ = options.gain.template topLeftCorner<kRows, kRows>();
+    if (options.q_rest.size() == model.dof()) q_rest_ = options.q_rest;
+    else q_rest_.setZero();
+    detail::resize(blocking_, model.n);
+    stage_scratch_.setZero(model.dof());
+    // Size the record once, so that filling it never allocates.
+    record_.q.setZero(model.dof());
+    record_.qdot.setZero(model.dof());
+    record_.s.setZero(model.n);
+    record_.delta.setZero(model.cable_count);
+    record_.delta_bend.setZero(model.cable_count);
+    record_.speed.setZero(model.cable_count);
+    record_.accel.setZero(model.cable_count);
+    reset();
+  }
+
+  /// Outcome of the set-up checks: a solver whose setup() failed returns invalid_input everywhere.
+  const BuildResult& setup() const { return setup_; }
+  const Model<S, N>& model() const { return *model_; }
+  const SolverOptions<S>& options() const { return options_; }
+  /// Kinematics at the configuration of the last evaluation.
+  const KinematicsData<S, N>& kinematics() const { return kin_; }
+  /// Task error (xd - x, then the orientation rows) at the last evaluation.
+  const TaskVector& task_error() const { return error_; }
+  /// Desired point at the last evaluation.
+  const PathPoint<S>& desired() const { return desired_; }
+  /// lambda used at the last evaluation.
+  S damping() const { return lambda_; }
+
+  /// Forgets the stall history used to detect unreachable targets.
+  void reset() {
+    best_error_ = std::numeric_limits<S>::infinity();
+    stall_ = 0;
+  }
+
+  /// Eq. (17) at (t, q): writes qdot. Leaves kinematics() at q. Allocates nothing.
+  template <typename Path>
+  Status rate(const Path& path, S t, const Joints& q, Joints& qdot) {
+    if (setup_.status != Status::ok || q.size() != model_->dof() || qdot.size() != model_->dof())
+      return Status::invalid_input;
+    desired_ = evaluate_path(path, t);
+    if (!desired_.position.allFinite() || !desired_.velocity.allFinite()) return Status::invalid_input;
+    Status status = forward_kinematics(*model_, kin_, q);
+    if (status == Status::invalid_input) return status;
+    task_jacobian_and_error();
+    TaskVector v = gain_ * error_;
+    v.template head<3>() += desired_.velocity;
+    // A = J J^T + lambda^2 I, factored once; used for J* v and the null-space term.
+    TaskMatrix A;
+    A.noalias() = J_ * J_.transpose();
+    lambda_ = options_.damping;
+    if (options_.damping_mode == DampingMode::adaptive) {
+      const S sigma_min = smallest_singular_value(A);
+      const S ratio = sigma_min / options_.singular_threshold;
+      if (ratio < S(1)) {
+        lambda_ = std::sqrt(lambda_ * lambda_ + (S(1) - ratio * ratio) * options_.damping_max * options_.damping_max);
+        status = worst(status, Status::near_singular);
+      }
+    }
+    secondary_objective(q);
+    bool limited = false;
+    if (!clamped_damped_solve(A, lambda_, v, qdot, limited)) return Status::invalid_input;
+    if (limited) status = worst(status, Status::limit_active);
+    if (!qdot.allFinite()) return Status::invalid_input;
+    return worst(status, stall_status());
+  }
+
+  /// One RK4 step of size options().dt from (t, q); q is advanced in place. With
+  /// enforce_limits every stage is projected onto the hard limits. Allocates nothing.
+  /// On invalid_input q is left unchanged.
+  template <typename Path>
+  Status step(const Path& path, S t, Joints& q) {
+    const Status s1 = rate(path, t, q, k1_);
+    if (s1 == Status::invalid_input) return s1;
+    return advance(path, t, q, s1);
+  }
+
+  /// One-shot IK: iterates the damped step dq = J* e (no path velocity) toward a fixed
+  /// target position (and the options' orientation target for the orientation tasks)
+  /// until |e| < ik_tolerance. Returns unreachable when the error stops decreasing
+  /// above the tolerance, ok (or limit_active) when converged. Allocates nothing.
+  IkResult<S> solve_to(const Vec3<S>& target, Joints& q) {
+    IkResult<S> result;
+    if (setup_.status != Status::ok || q.size() != model_->dof() || !target.allFinite() || !q.allFinite())
+      return result;
+    const PathPoint<S> fixed{target, Vec3<S>::Zero()};
+    S last_error = std::numeric_limits<S>::infinity();
+    int no_progress = 0;
+    bool limited = false;
+    for (int it = 0; it <= options_.ik_max_iterations; ++it) {
+      desired_ = fixed;
+      if (forward_kinematics(*model_, kin_, q) == Status::invalid_input) return result;
+      task_jacobian_and_error();
+      const S err = error_.norm();
+      result.iterations = it;
+      result.error = err;
+      if (err < options_.ik_tolerance) {
+        result.status = limited ? Status::limit_active : Status::ok;
+        return result;
+      }
+      no_progress = err < last_error * (S(1) - S(1e-4)) ? 0 : no_progress + 1;
+      if (no_progress >= 10 || it == options_.ik_max_iterations) break;
+      last_error = std::min(last_error, err);
+      // Levenberg-Marquardt-like damping that shrinks as the error does; limits that
+      // block the step are clamped as in rate().
+      const S lambda = std::max(options_.damping, std::min(S(0.1), err));
+      q0dot_.setZero();
+      if (!ik_step(lambda, stage_)) return result;
+      const S step_norm = stage_.norm();
+      if (step_norm > options_.ik_max_step) stage_ *= options_.ik_max_step / step_norm;
+      q += stage_;
+      if (options_.enforce_limits && project_to_limits(*model_, q)) limited = true;
+    }
+    result.status = Status::unreachable;
+    return result;
+  }
+
+  /// Runs from q at t0 to t_end, calling sink(const StepRecord&) at t0 and after every
+  /// record_every-th step (and at the end). With start_on_path, first solves the one-shot
+  /// IK to the path's start and returns unreachable (sink never called) if that fails.
+  /// q ends at the final configuration. The record is owned by the solver: copy what
+  /// you keep. Returns the worst step status. Allocates nothing.
+  template <typename Path, typename Sink>
+  Status run(const Path& path, Joints& q, S t0, S t_end, Sink&& sink, int record_every = 1,
+             bool start_on_path = true) {
+    if (setup_.status != Status::ok || !(t_end >= t0) || record_every < 1 || q.size() != model_->dof())
+      return Status::invalid_input;
+    reset();
+    Status worst_status = Status::ok;
+    if (start_on_path) {
+      const IkResult<S> ik = solve_to(evaluate_path(path, t0).position, q);
+      if (ik.status == Status::unreachable || ik.status == Status::invalid_input) return ik.status;
+      worst_status = worst(worst_status, ik.status);
+    }
+    const long steps = static_cast<long>(std::ceil((t_end - t0) / options_.dt - S(1e-9)));
+    for (long k = 0;; ++k) {
+      const S t = t0 + S(k) * options_.dt;
+      const bool last = k == steps;
+      const bool record = last || k % record_every == 0;
+      Status st = Status::ok;
+      if (record) {
+        st = cable_acceleration(path, t, q);
+        if (st == Status::invalid_input) return st;
+      }
+      const Status s1 = rate(path, t, q, k1_);
+      if (s1 == Status::invalid_input) return s1;
+      st = worst(st, s1);
+      if (record) {
+        st = worst(st, fill_record(t, q, s1));
+        worst_status = worst(worst_status, st);
+        sink(static_cast<const Record&>(record_));
+      }
+      if (last) break;
+      const Status sa = advance(path, t, q, s1);
+      if (sa == Status::invalid_input) return sa;
+      worst_status = worst(worst_status, sa);
+    }
+    return worst_status;
+  }
+
+ private:
+  /// Fills J_ (task Jacobian) and error_ (task error) at the kinematics in kin_.
+  void task_jacobian_and_error() {
+    if (T == Task::position) {
+      tip_position_jacobian(*model_, kin_, J_x_);
+      J_ = J_x_.template topRows<kRows>();
+    } else {
+      tip_jacobians(*model_, kin_, J_x_, J_w_);
+      J_.template topRows<3>() = J_x_;
+    }
+    error_.template head<3>() = desired_.position - kin_.op_tip;
+    if (T == Task::direction) {
+      // z_dot = w x z = -[z]x w: rows -[z]x J_w (rank 2); error z_d - z.
+      const Vec3<S> z = kin_.oR_tip.col(2);
+      for (int c = 0; c < J_.cols(); ++c) J_.col(c).template tail<3>() = -z.cross(J_w_.col(c));
+      error_.template tail<3>() = options_.target_direction - z;
+    } else if (T == Task::pose) {
+      J_.template bottomRows<3>() = J_w_;
+      const Mat3<S>& R = kin_.oR_tip;
+      const Mat3<S>& Rd = options_.target_rotation;
+      error_.template tail<3>() =
+          S(0.5) * (R.col(0).cross(Rd.col(0)) + R.col(1).cross(Rd.col(1)) + R.col(2).cross(Rd.col(2)));
+    }
+  }
+
+  /// One IK iteration's step dq = J* e (error_), limits clamped; J_ and error_ current.
+  bool ik_step(S lambda, Joints& dq) {
+    TaskMatrix A;
+    A.noalias() = J_ * J_.transpose();
+    bool limited = false;
+    return clamped_damped_solve(A, lambda, error_, dq, limited) && dq.allFinite();
+  }
+
+  /// qdot = J* v + (I - J* J) q0dot_ with A = J J^T (undamped on entry) + lambda^2 I,
+  /// factored once. Limits at their bound that qdot pushes beyond are clamped: solved
+  /// again with J P and P q0dot, P the block-diagonal per-section projector off their
+  /// gradients (sets limited). Modifies J_ and q0dot_ then. False if A is not SPD.
+  bool clamped_damped_solve(TaskMatrix A, S lambda, const TaskVector& v, Joints& qdot, bool& limited) {
+    A.diagonal().array() += lambda * lambda;
+    llt_.compute(A);
+    if (llt_.info() != Eigen::Success) return false;
+    damped_solve(v, qdot);
+    if (!options_.enforce_limits || !find_blocking_limits(qdot)) return true;
+    for (int r = 0; r < kRows; ++r) {
+      stage_scratch_ = J_.row(r).transpose();
+      apply_limit_projector(stage_scratch_);
+      J_.row(r) = stage_scratch_.transpose();
+    }
+    apply_limit_projector(q0dot_);
+    A.noalias() = J_ * J_.transpose();
+    A.diagonal().array() += lambda * lambda;
+    llt_.compute(A);
+    if (llt_.info() != Eigen::Success) return false;
+    damped_solve(v, qdot);
+    apply_limit_projector(qdot);  // removes round-off along the clamped directions
+    limited = true;
+    return true;
+  }
+
+  /// qdot = J* v + (I - J* J) q0dot with the factored A = J J^T + lambda^2 I.
+  void damped_solve(const TaskVector& v, Joints& qdot) {
+    TaskVector Jq0;
+    Jq0.noalias() = J_ * q0dot_;
+    const TaskVector y = llt_.solve(v - Jq0);
+    qdot = q0dot_;
+    qdot.noalias() += J_.transpose() * y;
+  }
+
+  /// Collects, per section, the unit gradients (in that section's joint variables) of the
+  /// limits g >= 0 that sit at their bound (g <= tolerance) while qdot decreases them:
+  /// arc length (extensible charts), bending angle, curvature. Orthonormalised within
+  /// the section; sections do not share variables (these limits do not depend on theta).
+  /// Returns true if any limit blocks.
+  bool find_blocking_limits(const Joints& qdot) {
+    const int d = model_->dof_per_section();
+    bool any = false;
+    for (int i = 0; i < model_->n; ++i) {
+      LimitBasis& basis = blocking_[i];
+      basis.count = 0;
+      const SectionState<S>& st = kin_.sections[i];
+      const S kappa_lim = curvature_limit(i);
+      auto consider = [&](S g, S scale, const Vec3<S>& grad_xi) {
+        if (!(g <= S(1e-7) * scale)) return;
+        Vec3<S> a = Vec3<S>::Zero();
+        for (int c = 0; c < d; ++c) a[c] = grad_xi.dot(st.dxi_dq.col(c));
+        S rate_g = S(0);
+        for (int c = 0; c < d; ++c) rate_g += a[c] * qdot[i * d + c];
+        if (!(rate_g < S(0))) return;
+        for (int j = 0; j < basis.count; ++j) a -= basis.axes.col(j).dot(a) * basis.axes.col(j);
+        const S norm = a.norm();
+        if (!(norm > S(1e-12))) return;
+        basis.axes.col(basis.count++) = a / norm;
+        any = true;
+      };
+      const S L = model_->lengths[i];
+      if (is_extensible(model_->chart)) {
+        consider(st.s - model_->s_min[i], L, Vec3<S>(S(1), S(0), S(0)));
+        if (std::isfinite(model_->s_max[i])) consider(model_->s_max[i] - st.s, L, Vec3<S>(S(-1), S(0), S(0)));
+      }
+      if (st.beta > S(0)) {
+        const Vec3<S> dbeta(S(0), st.u / st.beta, st.v / st.beta);
+        if (std::isfinite(model_->beta_max[i])) consider(model_->beta_max[i] - st.beta, model_->beta_max[i], -dbeta);
+        if (std::isfinite(kappa_lim)) {
+          const S kappa = st.beta / st.s;
+          const Vec3<S> dkappa = Vec3<S>(-kappa / st.s, S(0), S(0)) + dbeta / st.s;
+          consider(kappa_lim - kappa, kappa_lim, -dkappa);
+        }
+      }
+    }
+    return any;
+  }
+
+  /// x <- P x: removes from each section's block its components along the blocking limits.
+  void apply_limit_projector(Joints& x) const {
+    const int d = model_->dof_per_section();
+    for (int i = 0; i < model_->n; ++i) {
+      const LimitBasis& basis = blocking_[i];
+      for (int j = 0; j < basis.count; ++j) {
+        S dot = S(0);
+        for (int c = 0; c < d; ++c) dot += basis.axes(c, j) * x[i * d + c];
+        for (int c = 0; c < d; ++c) x[i * d + c] -= dot * basis.axes(c, j);
+      }
+    }
+  }
+
+  /// |kappa| limit of section i: the model's, and r kappa < 1 for its largest hole.
+  S curvature_limit(int i) const {
+    return model_->hole_radius_max[i] > S(0)
+               ? std::min(model_->kappa_max[i], (S(1) - S(1e-6)) / model_->hole_radius_max[i])
+               : model_->kappa_max[i];
+  }
+
+  /// sigma_min of J from A = J J^T (before damping).
+  static S smallest_singular_value(const TaskMatrix& A) {
+    Eigen::SelfAdjointEigenSolver<TaskMatrix> eig;
+    eig.computeDirect(A, Eigen::EigenvaluesOnly);  // closed form for 3 x 3, iterative otherwise
+    return std::sqrt(std::max(eig.eigenvalues()[0], S(0)));
+  }
+
+  /// q0dot_ = -k_rest (q - q_rest) - k_lim grad H(q), H the limit-avoidance cost.
+  void secondary_objective(const Joints& q) {
+    q0dot_.setZero();
+    if (options_.rest_gain > S(0)) q0dot_ = -options_.rest_gain * (q - q_rest_);
+    if (!(options_.limit_gain > S(0))) return;
+    const int d = model_->dof_per_section();
+    for (int i = 0; i < model_->n; ++i) {
+      const SectionState<S>& st = kin_.sections[i];
+      // grad H in natural coordinates (s, u, v), then dxi/dq^T.
+      Vec3<S> grad = Vec3<S>::Zero();
+      const S m = options_.limit_margin;
+      if (is_extensible(model_->chart)) {
+        const S ms = m * model_->lengths[i];
+        grad[0] += barrier_slope(st.s, model_->s_min[i], model_->s_max[i], ms);
+      }
+      if (st.beta > S(0)) {
+        const Vec3<S> dbeta(S(0), st.u / st.beta, st.v / st.beta);
+        if (std::isfinite(model_->beta_max[i]))
+          grad += barrier_slope(st.beta, -model_->beta_max[i], model_->beta_max[i], m * model_->beta_max[i]) * dbeta;
+        const S kappa_lim = curvature_limit(i);
+        if (std::isfinite(kappa_lim)) {
+          const S kappa = st.beta / st.s;
+          const Vec3<S> dkappa = Vec3<S>(-kappa / st.s, S(0), S(0)) + dbeta / st.s;
+          grad += barrier_slope(kappa, -kappa_lim, kappa_lim, m * kappa_lim) * dkappa;
+        }
+      }
+      for (int c = 0; c < d; ++c) q0dot_[i * d + c] -= options_.limit_gain * grad.dot(st.dxi_dq.col(c));
+    }
+  }
+
+  /// d/dx of ((lo + m - x)/m)^2 below lo + m and ((x - hi + m)/m)^2 above hi - m.
+  static S barrier_slope(S x, S lo, S hi, S m) {
+    if (x < lo + m) return -S(2) * (lo + m - x) / (m * m);
+    if (x > hi - m) return S(2) * (x - hi + m) / (m * m);
+    return S(0);
+  }
+
+  /// Updates the stall counter from the error at the last evaluation.
+  Status stall_status() {
+    const S err = error_.norm();
+    if (err < options_.unreachable_error || err < best_error_ * (S(1) - S(1e-4))) {
+      best_error_ = std::min(best_error_, err);
+      if (err < options_.unreachable_error) best_error_ = err;
+      stall_ = 0;
+      return Status::ok;
+    }
+    ++stall_;
+    return stall_ >= options_.unreachable_window ? Status::unreachable : Status::ok;
+  }
+
+  /// The rest of an RK4 step once k1_ = rate(t, q) is known.
+  template <typename Path>
+  Status advance(const Path& path, S t, Joints& q, Status status) {
+    const S h = options_.dt;
+    start_ = q;
+    bool limited = false;
+    auto stage = [&](const Joints& k, S factor) {
+      stage_ = start_;
+      stage_.noalias() += factor * k;
+      if (options_.enforce_limits && project_to_limits(*model_, stage_)) limited = true;
+    };
+    stage(k1_, h / S(2));
+    Status s = rate(path, t + h / S(2), stage_, k2_);
+    if (s == Status::invalid_input) return s;
+    status = worst(status, s);
+    stage(k2_, h / S(2));
+    s = rate(path, t + h / S(2), stage_, k3_);
+    if (s == Status::invalid_input) return s;
+    status = worst(status, s);
+    stage(k3_, h);
+    s = rate(path, t + h, stage_, k4_);
+    if (s == Status::invalid_input) return s;
+    status = worst(status, s);
+    q = start_;
+    q.noalias() += (h / S(6)) * (k1_ + S(2) * k2_ + S(2) * k3_ + k4_);
+    if (options_.enforce_limits && project_to_limits(*model_, q)) limited = true;
+    if (!q.allFinite()) {
+      q = start_;
+      return Status::invalid_input;
+    }
+    return limited ? worst(status, Status::limit_active) : status;
+  }
+
+  /// record_.accel: central difference of the cable speeds along the flow,
+  /// (speed(t + eps, q + eps qdot) - speed(t - eps, q - eps qdot)) / (2 eps): O(eps^2).
+  template <typename Path>
+  Status cable_acceleration(const Path& path, S t, const Joints& q) {
+    if (model_->cable_count == 0) return Status::ok;
+    Status s = rate(path, t, q, k1_);
+    if (s == Status::invalid_input) return s;
+    const S eps = std::cbrt(std::numeric_limits<S>::epsilon()) * std::max(S(1), std::abs(t));
+    for (int sign = -1; sign <= 1; sign += 2) {
+      Joints& qdot = sign > 0 ? qdot_plus_ : qdot_minus_;
+      CableVector<S, N>& speed = sign > 0 ? speed_plus_ : speed_minus_;
+      stage_ = q + (S(sign) * eps) * k1_;
+      if (options_.enforce_limits) project_to_limits(*model_, stage_);
+      s = rate(path, t + S(sign) * eps, stage_, qdot);
+      if (s == Status::invalid_input) return s;
+      cable_lengths(*model_, kin_, cables_);
+      cable_length_rates(*model_, kin_, cables_, qdot, speed);
+    }
+    record_.accel = -(speed_plus_ - speed_minus_) / (S(2) * eps);
+    return Status::ok;
+  }
+
+  /// Fills record_ at (t, q) from the evaluation just made (kin_ at q, k1_ = qdot).
+  Status fill_record(S t, const Joints& q, Status status) {
+    record_.t = t;
+    record_.xd = desired_.position;
+    record_.xd_dot = desired_.velocity;
+    record_.x = kin_.op_tip;
+    record_.e = error_.template head<3>();
+    record_.orientation_error = kRows > 3 ? error_.template tail<kRows - 3>().norm() : S(0);
+    record_.q = q;
+    record_.qdot = k1_;
+    for (int i = 0; i < model_->n; ++i) record_.s[i] = kin_.sections[i].s;
+    status = worst(status, cable_lengths(*model_, kin_, cables_));
+    record_.delta = cables_.delta;
+    record_.delta_bend = cables_.delta_bend;
+    cable_length_rates(*model_, kin_, cables_, k1_, record_.speed);
+    record_.speed = -record_.speed;
+    record_.status = status;
+    return status;
+  }
+
+  const Model<S, N>* model_;
+  SolverOptions<S> options_;
+  BuildResult setup_;
+  KinematicsData<S, N> kin_;
+  CableData<S, N> cables_;
+  TipJacobian<S, N> J_x_, J_w_;
+  TaskJacobian J_;
+  TaskMatrix gain_;
+  Eigen::LLT<TaskMatrix> llt_;
+  TaskVector error_ = TaskVector::Zero();
+  PathPoint<S> desired_{};
+  S lambda_ = S(0);
+  Joints q_rest_, q0dot_, k1_, k2_, k3_, k4_, stage_, start_, qdot_plus_, qdot_minus_;
+  CableVector<S, N> speed_plus_, speed_minus_;
+  Record record_{};
+  /// Orthonormal gradients of the limits blocking one section (first `count` columns).
+  struct LimitBasis {
+    Mat3<S> axes = Mat3<S>::Zero();
+    int count = 0;
+  };
+  SectionArray<LimitBasis, N> blocking_;
+  Joints stage_scratch_;
+  S best_error_ = S(0);
+  int stall_ = 0;
+};
+
+}  // namespace ccr
