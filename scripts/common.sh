@@ -1,0 +1,44 @@
+# Shared helpers of scripts/test.sh and scripts/run.sh (sourced, not run).
+# Both configure and build build/release the same way, so they share it.
+
+CCR_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+CCR_JOBS="${CCR_JOBS:-$(nproc)}"
+CCR_RELEASE_DIR="$CCR_ROOT/build/release"
+CCR_RELEASE_ARGS=(-DCMAKE_BUILD_TYPE=Release -DCCR_BUILD_PYTHON=OFF)
+
+# ccr_configure <build dir> <cmake args...>
+# Configures with Ninja only when needed: no cache yet, or different
+# arguments than last time. Otherwise the build tree is kept as it is and
+# `cmake --build` re-runs CMake by itself when a CMakeLists.txt changed.
+ccr_configure() {
+  local dir="$1"
+  shift
+  local stamp="$dir/.ccr-configure-args" want
+  want="$(printf '%s\n' "$@")"
+  if [[ -f "$dir/CMakeCache.txt" && -f "$dir/build.ninja" && -f "$stamp" && "$(cat "$stamp")" == "$want" ]]; then
+    echo "configure: $dir is up to date"
+    return 0
+  fi
+  if [[ -f "$dir/CMakeCache.txt" ]] && ! grep -q '^CMAKE_GENERATOR:INTERNAL=Ninja$' "$dir/CMakeCache.txt"; then
+    echo "configure: $dir was not made with Ninja, starting it afresh"
+    rm -rf "$dir"
+  fi
+  rm -f "$stamp"
+  cmake -S "$CCR_ROOT" -B "$dir" -G Ninja "$@"
+  printf '%s\n' "$@" >"$stamp"
+}
+
+# ccr_build <build dir>
+ccr_build() {
+  cmake --build "$1" -j "$CCR_JOBS"
+}
+
+ccr_build_release() {
+  ccr_configure "$CCR_RELEASE_DIR" "${CCR_RELEASE_ARGS[@]}"
+  ccr_build "$CCR_RELEASE_DIR"
+}
+
+# ccr_pip_install_project: build and install the Python package into .venv.
+ccr_pip_install_project() {
+  (cd "$CCR_ROOT" && .venv/bin/pip install --disable-pip-version-check --no-build-isolation -v .)
+}

@@ -1,0 +1,102 @@
+#!/usr/bin/env bash
+# Every test: the Release build with its CTest suite, the sanitizer build
+# (ASan + UBSan) with its CTest suite, the Python package and its pytest
+# suite, and scripts/test_extra.sh when present. Installs what is missing
+# first (scripts/deps.sh). Re-running is incremental.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+# shellcheck source=scripts/common.sh
+source scripts/common.sh
+
+STAGE_SUMMARY=()
+CURRENT_STAGE=""
+CURRENT_STAGE_START=0
+TOTAL_START=$SECONDS
+
+on_exit() {
+  local rc=$?
+  if [[ $rc -ne 0 && -n "$CURRENT_STAGE" ]]; then
+    STAGE_SUMMARY+=("$CURRENT_STAGE: FAILED after $((SECONDS - CURRENT_STAGE_START)) s")
+  fi
+  echo
+  echo "==== test.sh summary ===="
+  local line
+  for line in "${STAGE_SUMMARY[@]}"; do
+    echo "  [stage] $line"
+  done
+  echo "  total: $((SECONDS - TOTAL_START)) s"
+  if [[ $rc -ne 0 ]]; then
+    echo "test.sh: FAILED (exit $rc)"
+  else
+    echo "test.sh: all stages passed"
+  fi
+}
+trap on_exit EXIT
+
+# stage <name> <command...>: runs the command, prints its duration.
+stage() {
+  CURRENT_STAGE="$1"
+  shift
+  CURRENT_STAGE_START=$SECONDS
+  echo
+  echo "==== [stage] $CURRENT_STAGE ===="
+  "$@"
+  local dt=$((SECONDS - CURRENT_STAGE_START))
+  echo "[stage] $CURRENT_STAGE: $dt s"
+  STAGE_SUMMARY+=("$CURRENT_STAGE: $dt s")
+  CURRENT_STAGE=""
+}
+
+stage_deps() {
+  bash scripts/deps.sh
+}
+
+stage_release() {
+  ccr_build_release
+  ctest --test-dir "$CCR_RELEASE_DIR" --output-on-failure --no-tests=error -j2
+}
+
+stage_asan() {
+  # -O1 -g (no NDEBUG, so Eigen's asserts incl. EIGEN_RUNTIME_NO_MALLOC are live).
+  (
+    export ASAN_OPTIONS="detect_leaks=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+    export UBSAN_OPTIONS="print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
+    export CCR_SWEEP_SCALE=0.05
+    ccr_configure "$CCR_ROOT/build/asan" \
+      -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" \
+      -DCCR_SANITIZE=ON -DCCR_BUILD_PYTHON=OFF -DCCR_BUILD_BENCH=OFF
+    ccr_build "$CCR_ROOT/build/asan"
+    ctest --test-dir "$CCR_ROOT/build/asan" --output-on-failure --no-tests=error -j2
+  )
+}
+
+stage_python() {
+  ccr_pip_install_project
+  if [[ -d tests/python ]]; then
+    local rc=0
+    .venv/bin/python -m pytest -q tests/python || rc=$?
+    if [[ $rc -eq 5 ]]; then
+      echo "python: pytest collected no tests in tests/python"
+    elif [[ $rc -ne 0 ]]; then
+      return "$rc"
+    fi
+  else
+    echo "python: no tests/python directory"
+  fi
+}
+
+stage_extra() {
+  bash scripts/test_extra.sh
+}
+
+stage deps stage_deps
+stage release stage_release
+stage asan stage_asan
+if [[ -f pyproject.toml ]]; then
+  stage python stage_python
+else
+  echo "[stage] python: skipped (no pyproject.toml)"
+fi
+if [[ -f scripts/test_extra.sh ]]; then
+  stage extra stage_extra
+fi

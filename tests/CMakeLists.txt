@@ -1,0 +1,140 @@
+# ccr tests: Catch2 unit tests (one executable per tests/test_*.cpp), the
+# allocation-counter self-test, realtime no-exceptions builds, a downstream
+# find_package(ccr) check and the README snippet check.
+
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+# ---------------------------------------------------------------------------
+# Settings shared by every test executable.
+add_library(ccr_test_options INTERFACE)
+target_link_libraries(ccr_test_options INTERFACE ccr::ccr)
+target_compile_definitions(ccr_test_options INTERFACE
+  EIGEN_RUNTIME_NO_MALLOC
+  CCR_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# "support/alloc_counter.hpp" and "alloc_counter.hpp" both resolve.
+target_include_directories(ccr_test_options INTERFACE
+  "${CMAKE_CURRENT_SOURCE_DIR}"
+  "${CMAKE_CURRENT_SOURCE_DIR}/support")
+
+# The Catch2 main, compiled once.
+add_library(ccr_catch_main OBJECT support/catch_main.cpp)
+target_link_libraries(ccr_catch_main PUBLIC Catch2::Catch2)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 + sanitizers: false -Wmaybe-uninitialized inside <regex>, used by Catch2.
+  target_compile_options(ccr_catch_main PRIVATE -Wno-maybe-uninitialized)
+endif()
+
+# Counting global operator new/delete + ccr_test::AllocationGuard. An object
+# library, so that its replacement operators always end up in the binary.
+add_library(ccr_alloc_counter OBJECT support/alloc_counter.cpp)
+target_link_libraries(ccr_alloc_counter PUBLIC ccr_test_options)
+
+# Environment of every discovered Catch2 test (catch_discover_tests splits
+# lists, so only one variable fits here; CCR_SWEEP_SCALE and the sanitizer
+# options are inherited from the caller of ctest).
+set(CCR_TEST_ENVIRONMENT "CCR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+# ccr_add_catch_test(<name> <sources>...)
+function(ccr_add_catch_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE ccr::ccr ccr_test_options ccr_catch_main ccr_alloc_counter Catch2::Catch2)
+  if(TARGET ccr_io)
+    target_link_libraries(${name} PRIVATE ccr_io)
+  endif()
+  catch_discover_tests(${name}
+    TEST_PREFIX "${name}:"
+    PROPERTIES ENVIRONMENT "${CCR_TEST_ENVIRONMENT}" TIMEOUT 900)
+endfunction()
+
+file(GLOB CCR_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
+list(SORT CCR_TEST_SOURCES)
+foreach(src IN LISTS CCR_TEST_SOURCES)
+  get_filename_component(name "${src}" NAME_WE)
+  ccr_add_catch_test(${name} "${src}")
+endforeach()
+
+ccr_add_catch_test(test_alloc_counter_selftest support/test_alloc_counter_selftest.cpp)
+
+# ---------------------------------------------------------------------------
+# realtime_no_exceptions: the real-time path must build and run without
+# exceptions and RTTI, for float and for double. Plain main, no Catch2.
+set(CCR_REALTIME_SOURCE "${CMAKE_CURRENT_SOURCE_DIR}/realtime/no_exceptions.cpp")
+if(EXISTS "${CCR_REALTIME_SOURCE}")
+  foreach(scalar IN ITEMS float double)
+    set(tgt realtime_no_exceptions_${scalar})
+    add_executable(${tgt} "${CCR_REALTIME_SOURCE}")
+    target_link_libraries(${tgt} PRIVATE ccr::ccr ccr_test_options ccr_alloc_counter)
+    target_compile_definitions(${tgt} PRIVATE CCR_TEST_SCALAR=${scalar})
+    if(MSVC)
+      target_compile_options(${tgt} PRIVATE /EHs-c- /GR-)
+    else()
+      target_compile_options(${tgt} PRIVATE -fno-exceptions -fno-rtti)
+      if(CCR_SANITIZE)
+        # UBSan's vptr check needs RTTI.
+        target_compile_options(${tgt} PRIVATE -fno-sanitize=vptr)
+      endif()
+    endif()
+    add_test(NAME ${tgt} COMMAND ${tgt})
+    set_tests_properties(${tgt} PROPERTIES ENVIRONMENT "${CCR_TEST_ENVIRONMENT}" TIMEOUT 900)
+  endforeach()
+endif()
+
+# ---------------------------------------------------------------------------
+# downstream_find_package: install this build tree to a temporary prefix,
+# then configure, build and run tests/downstream against it.
+find_program(CCR_NINJA_EXECUTABLE NAMES ninja ninja-build)
+mark_as_advanced(CCR_NINJA_EXECUTABLE)
+if(CCR_SANITIZE)
+  string(JOIN " " CCR_DOWNSTREAM_CXX_FLAGS ${CCR_SANITIZE_FLAGS})
+else()
+  set(CCR_DOWNSTREAM_CXX_FLAGS "")
+endif()
+add_test(NAME downstream_find_package
+  COMMAND "${CMAKE_COMMAND}"
+    "-DCCR_BUILD_DIR=${PROJECT_BINARY_DIR}"
+    "-DCCR_CONFIG=$<CONFIG>"
+    "-DCCR_DOWNSTREAM_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/downstream"
+    "-DCCR_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/downstream_work"
+    "-DCCR_EXPECTED_VERSION=${PROJECT_VERSION}"
+    "-DCCR_CXX_COMPILER=${CMAKE_CXX_COMPILER}"
+    "-DCCR_CXX_FLAGS=${CCR_DOWNSTREAM_CXX_FLAGS}"
+    "-DCCR_NINJA=${CCR_NINJA_EXECUTABLE}"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/downstream/run.cmake")
+set_tests_properties(downstream_find_package PROPERTIES TIMEOUT 900)
+
+# ---------------------------------------------------------------------------
+# readme_snippets: every ```cpp block of README.md must compile against the
+# in-tree headers with the project's compiler and run successfully; a README
+# without one fails.
+find_program(CCR_PYTHON3_EXECUTABLE NAMES python3 python REQUIRED)
+mark_as_advanced(CCR_PYTHON3_EXECUTABLE)
+set(CCR_SNIPPET_FLAGS -std=c++17 -O1)
+if(CCR_SANITIZE)
+  list(APPEND CCR_SNIPPET_FLAGS ${CCR_SANITIZE_FLAGS})
+endif()
+# Commas inside generator expressions must be spelled $<COMMA>.
+set(_json_sep "\"$<COMMA>\n    \"")
+string(REPLACE "," "$<COMMA>" CCR_SNIPPET_FLAGS_GENEX "${CCR_SNIPPET_FLAGS}")
+set(CCR_SNIPPET_CONFIG "${CMAKE_CURRENT_BINARY_DIR}/readme/$<CONFIG>/snippet_config.json")
+file(GENERATE OUTPUT "${CCR_SNIPPET_CONFIG}" CONTENT "{
+  \"cxx\": \"${CMAKE_CXX_COMPILER}\",
+  \"flags\": [
+    \"$<JOIN:${CCR_SNIPPET_FLAGS_GENEX},${_json_sep}>\"
+  ],
+  \"include_dirs\": [
+    \"$<JOIN:$<REMOVE_DUPLICATES:$<TARGET_PROPERTY:ccr,INTERFACE_INCLUDE_DIRECTORIES>>,${_json_sep}>\"
+  ],
+  \"system_include_dirs\": [
+    \"$<JOIN:$<REMOVE_DUPLICATES:$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>>,${_json_sep}>\"
+  ],
+  \"definitions\": [
+    \"$<JOIN:$<REMOVE_DUPLICATES:$<TARGET_PROPERTY:ccr,INTERFACE_COMPILE_DEFINITIONS>>,${_json_sep}>\"
+  ]
+}
+")
+add_test(NAME readme_snippets
+  COMMAND "${CCR_PYTHON3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/readme/extract_snippets.py"
+    "${PROJECT_SOURCE_DIR}/README.md" "${CMAKE_CURRENT_BINARY_DIR}/readme/snippets"
+    --config "${CCR_SNIPPET_CONFIG}")
+set_tests_properties(readme_snippets PROPERTIES TIMEOUT 900)
