@@ -13,13 +13,14 @@
 //
 // Two mechanisms, because Eigen allocates with std::malloc, not with
 // operator new:
-//  - count(): number of global operator new calls (any thread) since the
-//    guard was constructed. Works in every build type.
+//  - count(): number of global operator new calls and, on glibc without
+//    AddressSanitizer, of malloc/calloc/realloc/aligned allocations (any
+//    thread) since the guard was constructed.
 //  - Eigen::internal::set_is_malloc_allowed(false) while the guard lives:
 //    test executables are compiled with EIGEN_RUNTIME_NO_MALLOC, so Eigen
 //    asserts on a dynamic allocation. eigen_assert is compiled out under
 //    NDEBUG, so this check is live in the sanitizer build (-O1 -g, no
-//    NDEBUG) and in Debug builds, not in Release.
+//    NDEBUG, where ASan owns malloc) and in Debug builds.
 //
 // Guards nest: each one restores the Eigen malloc flag it found.
 // The header is usable with -fno-exceptions and -fno-rtti.
@@ -32,6 +33,10 @@ namespace ccr_test {
 
 // Total number of calls to any global operator new / new[] since start-up.
 std::size_t global_new_calls() noexcept;
+// Total number of malloc-family calls since start-up (0 where not interposed).
+std::size_t global_malloc_calls() noexcept;
+// True where malloc is interposed and counted (glibc without AddressSanitizer).
+bool malloc_is_counted() noexcept;
 // Total number of calls to any global operator delete / delete[] with a
 // non-null pointer since start-up.
 std::size_t global_delete_calls() noexcept;
@@ -43,7 +48,7 @@ class AllocationGuard {
   AllocationGuard(const AllocationGuard&) = delete;
   AllocationGuard& operator=(const AllocationGuard&) = delete;
 
-  // Number of global operator new calls since construction.
+  // Number of heap allocations (operator new, and malloc where interposed) since construction.
   std::size_t count() const noexcept;
 
  private:

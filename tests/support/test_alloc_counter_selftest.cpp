@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <Eigen/Core>
+#include <cstdlib>
 
 #include <cstddef>
 #include <memory>
@@ -107,4 +108,29 @@ TEST_CASE("Deletes are counted", "[alloc_counter]") {
     g_sink = p.get();
   }
   CHECK(ccr_test::global_delete_calls() - before == 1);
+}
+
+TEST_CASE("AllocationGuard counts malloc, hence Eigen's heap use, where malloc is interposed", "[alloc_counter]") {
+  if (!ccr_test::malloc_is_counted()) {
+    WARN("malloc is not interposed in this build (AddressSanitizer owns it); the Eigen assert checks instead");
+    return;
+  }
+  {
+    static void* volatile block = nullptr;  // volatile: the compiler may not elide the pair
+    ccr_test::AllocationGuard guard;
+    block = std::malloc(64);
+    CHECK(guard.count() == 1);
+    std::free(block);
+  }
+#if defined(NDEBUG)
+  // Eigen's own assert is compiled out here, so the counter must see its allocation.
+  std::size_t seen = 0;
+  {
+    ccr_test::AllocationGuard guard;
+    Eigen::VectorXd v = Eigen::VectorXd::Ones(100);
+    seen = guard.count();
+    CHECK(v.sum() == 100.0);
+  }
+  CHECK(seen >= 1);
+#endif
 }
