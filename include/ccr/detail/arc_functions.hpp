@@ -27,21 +27,29 @@ constexpr S series_threshold() {
   return S(0.5);
 }
 
-/// Sum_{k=0}^{8} c_k x^k by Horner, c_k = sign^k * num(k) / den(k), with
-/// the coefficient rule given as a factorial offset: c_k = (-1)^k a(k) / (2k + d)!.
-template <typename S, int Offset, bool DerivativeForm>
-constexpr S series(S x) {
-  // Coefficients (-1)^k / (2k + Offset)!   (value form), or
-  //              (-1)^(k+1) (2k + 2) / (2k + Offset)!   (derivative form).
-  constexpr int kTerms = 9;
-  S result = S(0);
-  for (int k = kTerms - 1; k >= 0; --k) {
-    double factorial = 1.0;
-    for (int j = 2; j <= 2 * k + Offset; ++j) factorial *= j;
-    double c = (k % 2 == 0 ? 1.0 : -1.0) / factorial;
-    if (DerivativeForm) c *= -(2.0 * k + 2.0);
-    result = result * x + S(c);
+/// Taylor coefficients in x = b^2, computed at compile time: c_k = (-1)^k / (2k + Offset)!
+/// (value form) or (-1)^(k+1) (2k + 2) / (2k + Offset)! (derivative form), k = 0..8.
+template <int Offset, bool DerivativeForm>
+struct SeriesCoefficients {
+  static constexpr int kTerms = 9;
+  double c[kTerms] = {};
+  constexpr SeriesCoefficients() {
+    for (int k = 0; k < kTerms; ++k) {
+      double factorial = 1.0;
+      for (int j = 2; j <= 2 * k + Offset; ++j) factorial *= j;
+      c[k] = (k % 2 == 0 ? 1.0 : -1.0) / factorial;
+      if (DerivativeForm) c[k] *= -(2.0 * k + 2.0);
+    }
   }
+};
+
+/// Sum_k c_k x^k by Horner with the compile-time coefficients above.
+template <typename S, int Offset, bool DerivativeForm>
+S series(S x) {
+  static constexpr SeriesCoefficients<Offset, DerivativeForm> coefficients{};
+  S result = S(coefficients.c[SeriesCoefficients<Offset, DerivativeForm>::kTerms - 1]);
+  for (int k = SeriesCoefficients<Offset, DerivativeForm>::kTerms - 2; k >= 0; --k)
+    result = result * x + S(coefficients.c[k]);
   return result;
 }
 
