@@ -22,6 +22,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "ccr/cables.hpp"
+#include "ccr/detail/spd_solver.hpp"
 #include "ccr/kinematics.hpp"
 #include "ccr/paths.hpp"
 
@@ -283,8 +284,7 @@ class ClikSolver {
     TaskVector v = gain_ * error_;
     v.template head<3>() += desired_.velocity;
     // A = J J^T + lambda^2 I, factored once; used for J* v and the null-space term.
-    TaskMatrix A;
-    A.noalias() = J_ * J_.transpose();
+    TaskMatrix A = gram();
     lambda_ = options_.damping;
     if (options_.damping_mode == DampingMode::adaptive) {
       const S sigma_min = smallest_singular_value(A);
@@ -323,7 +323,8 @@ class ClikSolver {
     const PathPoint<S> fixed{target, Vec3<S>::Zero()};
     S last_error = std::numeric_limits<S>::infinity();
     int no_progress = 0;
-    bool limited = false;
+    // Start inside the hard limits: a converged q must satisfy them even when the start does not.
+    bool limited = options_.enforce_limits && project_to_limits(*model_, q);
     for (int it = 0; it <= options_.ik_max_iterations; ++it) {
       desired_ = fixed;
       if (forward_kinematics(*model_, kin_, q) == Status::invalid_input) return result;
@@ -342,6 +343,7 @@ class ClikSolver {
       // block the step are clamped as in rate().
       const S lambda = std::max(options_.damping, std::min(S(0.1), err));
       q0dot_.setZero();
+      q0dot_is_zero_ = true;
       if (!ik_step(lambda, stage_)) return result;
       const S step_norm = stage_.norm();
       if (step_norm > options_.ik_max_step) stage_ *= options_.ik_max_step / step_norm;
@@ -398,20 +400,19 @@ class ClikSolver {
  private:
   /// Fills J_ (task Jacobian) and error_ (task error) at the kinematics in kin_.
   void task_jacobian_and_error() {
-    if (T == Task::position) {
-      tip_position_jacobian(*model_, kin_, J_x_);
-      J_ = J_x_.template topRows<kRows>();
+    if constexpr (T == Task::position) {
+      tip_position_jacobian(*model_, kin_, J_);
     } else {
       tip_jacobians(*model_, kin_, J_x_, J_w_);
       J_.template topRows<3>() = J_x_;
     }
     error_.template head<3>() = desired_.position - kin_.op_tip;
-    if (T == Task::direction) {
+    if constexpr (T == Task::direction) {
       // z_dot = w x z = -[z]x w: rows -[z]x J_w (rank 2); error z_d - z.
       const Vec3<S> z = kin_.oR_tip.col(2);
       for (int c = 0; c < J_.cols(); ++c) J_.col(c).template tail<3>() = -z.cross(J_w_.col(c));
       error_.template tail<3>() = options_.target_direction - z;
-    } else if (T == Task::pose) {
+    } else if constexpr (T == Task::pose) {
       J_.template bottomRows<3>() = J_w_;
       const Mat3<S>& R = kin_.oR_tip;
       const Mat3<S>& Rd = options_.target_rotation;
@@ -422,8 +423,7 @@ class ClikSolver {
 
   /// One IK iteration's step dq = J* e (error_), limits clamped; J_ and error_ current.
   bool ik_step(S lambda, Joints& dq) {
-    TaskMatrix A;
-    A.noalias() = J_ * J_.transpose();
+    TaskMatrix A = gram();
     bool limited = false;
     return clamped_damped_solve(A, lambda, error_, dq, limited) && dq.allFinite();
   }
@@ -434,8 +434,7 @@ class ClikSolver {
   /// gradients (sets limited). Modifies J_ and q0dot_ then. False if A is not SPD.
   bool clamped_damped_solve(TaskMatrix A, S lambda, const TaskVector& v, Joints& qdot, bool& limited) {
     A.diagonal().array() += lambda * lambda;
-    llt_.compute(A);
-    if (llt_.info() != Eigen::Success) return false;
+    if (!llt_.compute(A)) return false;
     damped_solve(v, qdot);
     if (!options_.enforce_limits || !find_blocking_limits(qdot)) return true;
     for (int r = 0; r < kRows; ++r) {
@@ -443,11 +442,10 @@ class ClikSolver {
       apply_limit_projector(stage_scratch_);
       J_.row(r) = stage_scratch_.transpose();
     }
-    apply_limit_projector(q0dot_);
-    A.noalias() = J_ * J_.transpose();
+    if (!q0dot_is_zero_) apply_limit_projector(q0dot_);
+    A = gram();
     A.diagonal().array() += lambda * lambda;
-    llt_.compute(A);
-    if (llt_.info() != Eigen::Success) return false;
+    if (!llt_.compute(A)) return false;
     damped_solve(v, qdot);
     apply_limit_projector(qdot);  // removes round-off along the clamped directions
     limited = true;
@@ -456,11 +454,28 @@ class ClikSolver {
 
   /// qdot = J* v + (I - J* J) q0dot with the factored A = J J^T + lambda^2 I.
   void damped_solve(const TaskVector& v, Joints& qdot) {
+    if (q0dot_is_zero_) {
+      qdot.noalias() = J_.transpose() * llt_.solve(v);
+      return;
+    }
     TaskVector Jq0;
     Jq0.noalias() = J_ * q0dot_;
     const TaskVector y = llt_.solve(v - Jq0);
     qdot = q0dot_;
     qdot.noalias() += J_.transpose() * y;
+  }
+
+  /// J J^T, only the lower triangle computed (then mirrored).
+  TaskMatrix gram() const {
+    TaskMatrix A;
+    for (int r = 0; r < kRows; ++r)
+      for (int c = 0; c <= r; ++c) {
+        S sum = S(0);
+        for (int k = 0; k < J_.cols(); ++k) sum += J_(r, k) * J_(c, k);
+        A(r, c) = sum;
+        A(c, r) = sum;
+      }
+    return A;
   }
 
   /// Collects, per section, the unit gradients (in that section's joint variables) of the
@@ -536,6 +551,8 @@ class ClikSolver {
 
   /// q0dot_ = -k_rest (q - q_rest) - k_lim grad H(q), H the limit-avoidance cost.
   void secondary_objective(const Joints& q) {
+    q0dot_is_zero_ = !(options_.rest_gain > S(0)) && !(options_.limit_gain > S(0));
+    if (q0dot_is_zero_) return;
     q0dot_.setZero();
     if (options_.rest_gain > S(0)) q0dot_ = -options_.rest_gain * (q - q_rest_);
     if (!(options_.limit_gain > S(0))) return;
@@ -667,7 +684,7 @@ class ClikSolver {
   TipJacobian<S, N> J_x_, J_w_;
   TaskJacobian J_;
   TaskMatrix gain_;
-  Eigen::LLT<TaskMatrix> llt_;
+  detail::SpdSolver<S, kRows> llt_;
   TaskVector error_ = TaskVector::Zero();
   PathPoint<S> desired_{};
   S lambda_ = S(0);
@@ -683,6 +700,7 @@ class ClikSolver {
   Joints stage_scratch_;
   S best_error_ = S(0);
   int stall_ = 0;
+  bool q0dot_is_zero_ = true;  ///< no secondary objective: q0dot_ is 0 and its term is skipped
 };
 
 }  // namespace ccr

@@ -57,25 +57,23 @@ const Vec3<S>& section_base_position(const Model<S, N>& model, const KinematicsD
 /// Returns invalid_input (data.status too, other fields unspecified) for a wrong
 /// size, a non-finite entry or a configuration outside the chart; near_singular
 /// within near_straight_angle() of straight in the theta charts; ok otherwise.
-template <typename S, int N, typename Derived>
-Status forward_kinematics(const Model<S, N>& model, KinematicsData<S, N>& data, const Eigen::MatrixBase<Derived>& q) {
-  data.status = Status::invalid_input;
-  const int d = model.dof_per_section();
-  if (q.size() != model.dof() || data.n != model.n) return Status::invalid_input;
+namespace detail {
+
+/// forward_kinematics for a chart known at compile time.
+template <Chart C, typename S, int N, typename Derived>
+Status forward_kinematics_in(const Model<S, N>& model, KinematicsData<S, N>& data, const Eigen::MatrixBase<Derived>& q) {
+  constexpr int d = dof_per_section(C);
   Status status = Status::ok;
   S theta_abs = S(0);
   const bool relative = model.angles == AngleConvention::relative;
   Mat3<S> R = model.base_rotation;
   Vec3<S> p = model.base_position;
-  S q_i[3];
+  S q_i[d];
   for (int i = 0; i < model.n; ++i) {
     for (int c = 0; c < d; ++c) q_i[c] = q(i * d + c);
-    if (has_theta(model.chart)) {
-      const S theta = q_i[d - 1];
-      theta_abs = relative ? theta_abs + theta : theta;
-    }
+    if constexpr (has_theta(C)) theta_abs = relative ? theta_abs + q_i[d - 1] : q_i[d - 1];
     SectionState<S>& st = data.sections[i];
-    const Status si = set_section_from_chart(model.chart, q_i, theta_abs, model.lengths[i], st);
+    const Status si = set_section_from_chart<C>(q_i, theta_abs, model.lengths[i], st);
     if (si == Status::invalid_input) return Status::invalid_input;
     status = worst(status, si);
     p.noalias() += R * st.p;
@@ -86,19 +84,40 @@ Status forward_kinematics(const Model<S, N>& model, KinematicsData<S, N>& data, 
   data.oR_tip.noalias() = R * model.tool_rotation;
   data.op_tip = p;
   data.op_tip.noalias() += R * model.tool_offset;
+  return status;
+}
+
+}  // namespace detail
+
+/// Forward kinematics at q (model.dof() values in the model's chart and angle
+/// convention). Fills data; allocates nothing; never throws.
+/// Returns invalid_input (data.status too, other fields unspecified) for a wrong
+/// size, a non-finite entry or a configuration outside the chart; near_singular
+/// within near_straight_angle() of straight in the theta charts; ok otherwise.
+template <typename S, int N, typename Derived>
+Status forward_kinematics(const Model<S, N>& model, KinematicsData<S, N>& data, const Eigen::MatrixBase<Derived>& q) {
+  data.status = Status::invalid_input;
+  if (q.size() != model.dof() || data.n != model.n) return Status::invalid_input;
+  Status status = Status::invalid_input;
+  switch (model.chart) {
+    case Chart::paper: status = detail::forward_kinematics_in<Chart::paper>(model, data, q); break;
+    case Chart::inextensible: status = detail::forward_kinematics_in<Chart::inextensible>(model, data, q); break;
+    case Chart::exponential: status = detail::forward_kinematics_in<Chart::exponential>(model, data, q); break;
+    case Chart::exponential_extensible:
+      status = detail::forward_kinematics_in<Chart::exponential_extensible>(model, data, q);
+      break;
+  }
   data.status = status;
   return status;
 }
 
 namespace detail {
 
-/// Shared implementation; J_w_q may be null.
-template <typename S, int N, typename JX, typename JW>
-Status tip_jacobians_impl(const Model<S, N>& model, const KinematicsData<S, N>& data, JX& J_x_q, JW* J_w_q) {
-  const int d = model.dof_per_section();
-  if (data.status == Status::invalid_input || J_x_q.cols() != model.dof() || (J_w_q && J_w_q->cols() != model.dof()))
-    return Status::invalid_input;
-  const bool relative_theta = has_theta(model.chart) && model.angles == AngleConvention::relative;
+/// tip_jacobians for a chart known at compile time; J_w_q may be null.
+template <Chart C, typename S, int N, typename JX, typename JW>
+void tip_jacobians_in(const Model<S, N>& model, const KinematicsData<S, N>& data, JX& J_x_q, JW* J_w_q) {
+  constexpr int d = dof_per_section(C);
+  const bool relative_theta = has_theta(C) && model.angles == AngleConvention::relative;
   Vec3<S> theta_sum_x = Vec3<S>::Zero();  // suffix sums of the absolute-theta columns (relative angles)
   Vec3<S> theta_sum_w = Vec3<S>::Zero();
   Mat3<S> dp, dw, jx_xi, jw_xi;
@@ -107,12 +126,15 @@ Status tip_jacobians_impl(const Model<S, N>& model, const KinematicsData<S, N>& 
     const Mat3<S>& oR = section_base_rotation(model, data, i);
     const Vec3<S> lever = data.op_tip - data.ops[i];
     section_derivatives(st, dp, dw);
-    jw_xi.noalias() = oR * dw;
+    // World-frame derivatives by (s, u, v); d/ds does not turn the frame.
     jx_xi.noalias() = oR * dp;
-    for (int c = 0; c < 3; ++c) jx_xi.col(c) += jw_xi.col(c).cross(lever);
+    jw_xi.col(0).setZero();
+    jw_xi.template rightCols<2>().noalias() = oR * dw.template rightCols<2>();
+    jx_xi.col(1) += jw_xi.col(1).cross(lever);
+    jx_xi.col(2) += jw_xi.col(2).cross(lever);
     for (int c = 0; c < d; ++c) {
-      J_x_q.col(i * d + c).noalias() = jx_xi * st.dxi_dq.col(c);
-      if (J_w_q) J_w_q->col(i * d + c).noalias() = jw_xi * st.dxi_dq.col(c);
+      J_x_q.col(i * d + c) = chart_column<C>(jx_xi, st.dxi_dq, c);
+      if (J_w_q) J_w_q->col(i * d + c) = chart_column<C>(jw_xi, st.dxi_dq, c);
     }
     if (relative_theta) {
       // d/d(theta_rel_i) = sum over sections k >= i of d/d(theta_abs_k).
@@ -124,6 +146,19 @@ Status tip_jacobians_impl(const Model<S, N>& model, const KinematicsData<S, N>& 
         J_w_q->col(t) = theta_sum_w;
       }
     }
+  }
+}
+
+/// Checks sizes and dispatches on the chart; J_w_q may be null.
+template <typename S, int N, typename JX, typename JW>
+Status tip_jacobians_impl(const Model<S, N>& model, const KinematicsData<S, N>& data, JX& J_x_q, JW* J_w_q) {
+  if (data.status == Status::invalid_input || J_x_q.cols() != model.dof() || (J_w_q && J_w_q->cols() != model.dof()))
+    return Status::invalid_input;
+  switch (model.chart) {
+    case Chart::paper: tip_jacobians_in<Chart::paper>(model, data, J_x_q, J_w_q); break;
+    case Chart::inextensible: tip_jacobians_in<Chart::inextensible>(model, data, J_x_q, J_w_q); break;
+    case Chart::exponential: tip_jacobians_in<Chart::exponential>(model, data, J_x_q, J_w_q); break;
+    case Chart::exponential_extensible: tip_jacobians_in<Chart::exponential_extensible>(model, data, J_x_q, J_w_q); break;
   }
   return data.status;
 }

@@ -9,6 +9,7 @@
 #include <variant>
 #include <vector>
 
+#include "ccr/detail/sincos.hpp"
 #include "ccr/model.hpp"
 #include "ccr/types.hpp"
 
@@ -25,9 +26,8 @@ struct PathPoint {
 template <typename S>
 struct PaperPath {
   PathPoint<S> operator()(S t) const {
-    using std::cos;
-    using std::sin;
-    const S st = sin(t), ct = cos(t);
+    S st, ct;
+    detail::sincos(t, st, ct);
     return {Vec3<S>(S(0.6) + S(0.2) * st, S(0.1) + S(0.5) * ct, S(0.4) - S(0.1) * ct),
             Vec3<S>(S(0.2) * ct, S(-0.5) * st, S(0.1) * st)};
   }
@@ -44,10 +44,8 @@ struct CirclePath {
   S omega = S(1);
   S phase = S(0);
   PathPoint<S> operator()(S t) const {
-    using std::cos;
-    using std::sin;
-    const S a = phase + omega * t;
-    const S c = cos(a), s = sin(a);
+    S s, c;
+    detail::sincos(phase + omega * t, s, c);
     return {center + radius * (c * e1 + s * e2), radius * omega * (-s * e1 + c * e2)};
   }
 };

@@ -71,49 +71,72 @@ void section_derivatives(const SectionState<S>& st, Mat3<S>& dp_dxi, Mat3<S>& dw
       S(0), -g * v, g * u;
 }
 
-/// Maps one section's chart variables q_i (dof_per_section(chart) values) to natural
+/// Maps one section's chart variables q_i (dof_per_section(C) values) to natural
 /// coordinates, evaluates the section and fills dxi_dq. theta_abs is the absolute
 /// angle for the theta charts (the caller sums relative angles), L0 the nominal length.
 /// Returns invalid_input outside the chart (paper: kappa = 0 or s = beta/kappa <= 0;
 /// exponential_extensible: s <= 0; any non-finite value) without touching st,
 /// near_singular within near_straight_angle() of straight for the theta charts.
+/// The chart is a template parameter so that the per-step code knows its structure.
+template <Chart C, typename S>
+Status set_section_from_chart(const S* q_i, S theta_abs, S L0, SectionState<S>& st) {
+  using std::isfinite;
+  if constexpr (has_theta(C)) {
+    constexpr bool paper = C == Chart::paper;
+    const S kappa = paper ? q_i[0] : S(0);
+    const S beta = paper ? q_i[1] : q_i[0];
+    const S s = paper ? beta / kappa : L0;
+    if (!isfinite(s) || !(s > S(0)) || !isfinite(beta) || !isfinite(theta_abs)) return Status::invalid_input;
+    S st_, ct;
+    detail::sincos(theta_abs, st_, ct);
+    evaluate_section(s, beta * ct, beta * st_, st);
+    st.theta = theta_abs;
+    st.dxi_dq.setZero();
+    constexpr int b = paper ? 1 : 0;
+    if (paper) st.dxi_dq(0, 0) = -s / kappa;
+    st.dxi_dq.col(b) << (paper ? S(1) / kappa : S(0)), ct, st_;
+    st.dxi_dq.col(b + 1) << S(0), -st.v, st.u;
+    return st.beta < near_straight_angle<S>() ? Status::near_singular : Status::ok;
+  } else {
+    constexpr bool ext = C == Chart::exponential_extensible;
+    const S s = ext ? q_i[2] : L0;
+    if (!isfinite(q_i[0]) || !isfinite(q_i[1]) || !isfinite(s) || !(s > S(0))) return Status::invalid_input;
+    evaluate_section(s, q_i[0], q_i[1], st);
+    st.theta = S(0);
+    st.dxi_dq << S(0), S(0), S(1),  //
+        S(1), S(0), S(0),           //
+        S(0), S(1), S(0);
+    return Status::ok;
+  }
+}
+
+/// The same with the chart chosen at run time.
 template <typename S>
 Status set_section_from_chart(Chart chart, const S* q_i, S theta_abs, S L0, SectionState<S>& st) {
-  using std::cos;
-  using std::isfinite;
-  using std::sin;
   switch (chart) {
-    case Chart::paper:
-    case Chart::inextensible: {
-      const bool paper = chart == Chart::paper;
-      const S kappa = paper ? q_i[0] : S(0);
-      const S beta = paper ? q_i[1] : q_i[0];
-      const S s = paper ? beta / kappa : L0;
-      if (!isfinite(s) || !(s > S(0)) || !isfinite(beta) || !isfinite(theta_abs)) return Status::invalid_input;
-      const S ct = cos(theta_abs), st_ = sin(theta_abs);
-      evaluate_section(s, beta * ct, beta * st_, st);
-      st.theta = theta_abs;
-      st.dxi_dq.setZero();
-      const int b = paper ? 1 : 0;
-      if (paper) st.dxi_dq(0, 0) = -s / kappa;
-      st.dxi_dq.col(b) << (paper ? S(1) / kappa : S(0)), ct, st_;
-      st.dxi_dq.col(b + 1) << S(0), -st.v, st.u;
-      return st.beta < near_straight_angle<S>() ? Status::near_singular : Status::ok;
-    }
-    case Chart::exponential:
-    case Chart::exponential_extensible: {
-      const bool ext = chart == Chart::exponential_extensible;
-      const S s = ext ? q_i[2] : L0;
-      if (!isfinite(q_i[0]) || !isfinite(q_i[1]) || !isfinite(s) || !(s > S(0))) return Status::invalid_input;
-      evaluate_section(s, q_i[0], q_i[1], st);
-      st.theta = S(0);
-      st.dxi_dq << S(0), S(0), S(1),  //
-          S(1), S(0), S(0),           //
-          S(0), S(1), S(0);
-      return Status::ok;
-    }
+    case Chart::paper: return set_section_from_chart<Chart::paper>(q_i, theta_abs, L0, st);
+    case Chart::inextensible: return set_section_from_chart<Chart::inextensible>(q_i, theta_abs, L0, st);
+    case Chart::exponential: return set_section_from_chart<Chart::exponential>(q_i, theta_abs, L0, st);
+    case Chart::exponential_extensible:
+      return set_section_from_chart<Chart::exponential_extensible>(q_i, theta_abs, L0, st);
   }
   return Status::invalid_input;
+}
+
+/// M dxi/dq_c for column c of a section's chart: the combination of M's columns
+/// (d/ds, d/du, d/dv) the chart's column c makes, skipping the entries the chart
+/// keeps at zero.
+template <Chart C, typename S, typename M>
+Vec3<S> chart_column(const M& m, const Mat3<S>& dxi_dq, int c) {
+  if constexpr (C == Chart::paper) {
+    if (c == 0) return m.col(0) * dxi_dq(0, 0);
+    if (c == 1) return m.col(0) * dxi_dq(0, 1) + m.col(1) * dxi_dq(1, 1) + m.col(2) * dxi_dq(2, 1);
+    return m.col(1) * dxi_dq(1, 2) + m.col(2) * dxi_dq(2, 2);
+  } else if constexpr (C == Chart::inextensible) {
+    return m.col(1) * dxi_dq(1, c) + m.col(2) * dxi_dq(2, c);
+  } else {
+    return m.col(c == 2 ? 0 : c + 1);  // exponential charts: (u, v[, s]) are natural coordinates
+  }
 }
 
 }  // namespace ccr

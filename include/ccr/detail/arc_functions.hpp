@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include "ccr/detail/sincos.hpp"
+
 namespace ccr {
 namespace detail {
 
@@ -56,12 +58,10 @@ S series(S x) {
 /// All arc functions of b (b >= 0; b2 = b * b).
 template <typename S>
 ArcFunctions<S> arc_functions(S b, S b2) {
-  using std::cos;
-  using std::sin;
   ArcFunctions<S> a;
   const S half = b / S(2);
-  const S sh = sin(half);
-  const S ch = cos(half);
+  S sh, ch;
+  sincos(half, sh, ch);
   a.sin_b = S(2) * sh * ch;
   a.cos_b = S(1) - S(2) * sh * sh;
   if (b < series_threshold<S>()) {

@@ -1,0 +1,74 @@
+#pragma once
+/// \file detail/sincos.hpp
+/// sin and cos of one angle in one call, without a library call for the angles
+/// kinematics meets (|x| <= 2^19 pi/2): Cody-Waite reduction by pi/2 in three parts,
+/// then fdlibm's minimax kernels on [-pi/4, pi/4] (error below 1 ulp of the kernel,
+/// about 1-2 ulp overall). Larger or non-finite arguments fall back to std::sin/cos.
+/// float is computed in double and rounded.
+
+#include <cmath>
+
+namespace ccr {
+namespace detail {
+
+/// sin(r), cos(r) for |r| <= pi/4 (fdlibm __kernel_sin / __kernel_cos coefficients).
+inline void sincos_kernel(double r, double& s, double& c) {
+  constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
+                   S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
+                   S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
+  constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
+                   C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
+                   C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+  const double z = r * r;
+  const double ps = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+  s = r + r * z * (S1 + z * ps);
+  const double pc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+  // cos r = 1 - z/2 + z pc, summed so that the rounding of 1 - z/2 is recovered (fdlibm's w trick).
+  const double hz = 0.5 * z;
+  const double w = 1.0 - hz;
+  c = w + (((1.0 - w) - hz) + z * pc);
+}
+
+/// s = sin(x), c = cos(x).
+inline void sincos(double x, double& s, double& c) {
+  constexpr double kLimit = 823549.6644;  // 2^19 pi/2: the three-part reduction is exact below
+  if (!(std::abs(x) <= kLimit)) {
+    s = std::sin(x);
+    c = std::cos(x);
+    return;
+  }
+  constexpr double kTwoOverPi = 6.36619772367581382433e-01;
+  constexpr double kPio2_1 = 1.57079632673412561417e+00;   // first 33 bits of pi/2
+  constexpr double kPio2_2 = 6.07710050630396597660e-11;   // next 33 bits
+  constexpr double kPio2_3 = 2.02226624871116645580e-21;   // the rest
+  const double n = std::nearbyint(x * kTwoOverPi);
+  const double r = ((x - n * kPio2_1) - n * kPio2_2) - n * kPio2_3;
+  double sr, cr;
+  sincos_kernel(r, sr, cr);
+  switch (static_cast<long>(n) & 3) {
+    case 0: s = sr; c = cr; break;
+    case 1: s = cr; c = -sr; break;
+    case 2: s = -sr; c = -cr; break;
+    default: s = -cr; c = sr; break;
+  }
+}
+
+/// float: computed in double, then rounded.
+inline void sincos(float x, float& s, float& c) {
+  double sd, cd;
+  sincos(static_cast<double>(x), sd, cd);
+  s = static_cast<float>(sd);
+  c = static_cast<float>(cd);
+}
+
+/// Any other scalar (e.g. long double, autodiff types): the standard functions.
+template <typename S>
+void sincos(S x, S& s, S& c) {
+  using std::cos;
+  using std::sin;
+  s = sin(x);
+  c = cos(x);
+}
+
+}  // namespace detail
+}  // namespace ccr
