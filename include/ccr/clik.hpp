@@ -465,16 +465,10 @@ class ClikSolver {
     qdot.noalias() += J_.transpose() * y;
   }
 
-  /// J J^T, only the lower triangle computed (then mirrored).
+  /// J J^T as a sum of column outer products (the columns are contiguous).
   TaskMatrix gram() const {
-    TaskMatrix A;
-    for (int r = 0; r < kRows; ++r)
-      for (int c = 0; c <= r; ++c) {
-        S sum = S(0);
-        for (int k = 0; k < J_.cols(); ++k) sum += J_(r, k) * J_(c, k);
-        A(r, c) = sum;
-        A(c, r) = sum;
-      }
+    TaskMatrix A = TaskMatrix::Zero();
+    for (int k = 0; k < J_.cols(); ++k) A.noalias() += J_.col(k) * J_.col(k).transpose();
     return A;
   }
 

@@ -41,7 +41,9 @@ inline void sincos(double x, double& s, double& c) {
   constexpr double kPio2_1 = 1.57079632673412561417e+00;   // first 33 bits of pi/2
   constexpr double kPio2_2 = 6.07710050630396597660e-11;   // next 33 bits
   constexpr double kPio2_3 = 2.02226624871116645580e-21;   // the rest
-  const double n = std::nearbyint(x * kTwoOverPi);
+  // Round to nearest by the 1.5 * 2^52 trick (exact for |x 2/pi| < 2^51; no libm call).
+  constexpr double kRound = 6755399441055744.0;
+  const double n = (x * kTwoOverPi + kRound) - kRound;
   const double r = ((x - n * kPio2_1) - n * kPio2_2) - n * kPio2_3;
   double sr, cr;
   sincos_kernel(r, sr, cr);
