@@ -10,7 +10,9 @@
 ///   discrete:   l = sinc(phi) (s - r (u cos sigma + v sin sigma)) + m t (1 - cos phi),
 ///               phi = beta / (2 m), m gaps, disk thickness t
 /// (the discrete model: straight chords between the faces of m + 1 rigid disks of
-/// thickness t centred on the backbone; the cable runs straight through each hole).
+/// thickness t centred on the backbone; the cable runs straight through each hole;
+/// lengths are counted mid-plane to mid-plane, one thickness per gap, so that a
+/// straight section measures exactly L0).
 /// Either way l = a - (r cos sigma) b - (r sin sigma) c with per-section (a, b, c),
 /// so a cable's length is a prefix sum over the sections it passes through.
 ///
@@ -34,7 +36,9 @@ struct CableData {
         delta(model.cable_count),
         delta_bend(model.cable_count),
         a(model.n), b(model.n), c(model.n),
-        D(model.n), T(model.n), k(model.n) {}
+        D(model.n), T(model.n), k(model.n),
+        prefix_a(model.n), prefix_b(model.n), prefix_c(model.n), prefix_s(model.n),
+        scratch0(model.n), scratch1(model.n), scratch2(model.n) {}
 
   CableVector<S, N> length;      ///< current cable length L_now [m]
   CableVector<S, N> delta;       ///< Delta L = L_rest - L_now [m]
@@ -42,7 +46,10 @@ struct CableData {
   // Per-section terms of l = a - (r cos sigma) b - (r sin sigma) c, and of its gradient.
   SectionVector<S, N> a, b, c;   ///< length terms [m], [rad·1], [rad·1]
   SectionVector<S, N> D, T, k;   ///< gradient terms: sinc'(phi)/(4 m^2 phi), t sinc(phi)/(4m), sinc(phi)
+  SectionVector<S, N> prefix_a, prefix_b, prefix_c, prefix_s;  ///< sums of a, b, c, s over sections 1..i
   Status status = Status::invalid_input;  ///< status of the last cable_lengths
+  /// Per-section scratch of the O(n) products (not part of the results).
+  mutable SectionVector<S, N> scratch0, scratch1, scratch2;
 };
 
 namespace detail {
@@ -96,28 +103,18 @@ Status cable_lengths(const Model<S, N>& model, const KinematicsData<S, N>& kin, 
     detail::cable_section_terms(model, st, cd.a[i], cd.b[i], cd.c[i], cd.D[i], cd.T[i], cd.k[i]);
     if (model.hole_radius_max[i] * st.beta >= st.s) status = worst(status, Status::limit_active);  // r kappa >= 1
   }
-  // Prefix sums in place would lose the per-section terms the gradient needs; sum per cable instead,
-  // walking the cables in section order through running sums.
   S A = S(0), B = S(0), C = S(0), arc = S(0);
-  int done = -1;  // sections summed so far (0-based index of the last one)
+  for (int i = 0; i < model.n; ++i) {
+    cd.prefix_a[i] = A += cd.a[i];
+    cd.prefix_b[i] = B += cd.b[i];
+    cd.prefix_c[i] = C += cd.c[i];
+    cd.prefix_s[i] = arc += kin.sections[i].s;
+  }
   for (int j = 0; j < model.cable_count; ++j) {
     const int sec = model.cable_section[j];
-    if (sec < done) {  // cables out of section order: restart the sums
-      A = B = C = arc = S(0);
-      done = -1;
-    }
-    for (; done < sec; ) {
-      ++done;
-      A += cd.a[done];
-      B += cd.b[done];
-      C += cd.c[done];
-      arc += kin.sections[done].s;
-    }
-    const S rc = model.cable_radius[j] * std::cos(model.cable_angle[j]);
-    const S rs = model.cable_radius[j] * std::sin(model.cable_angle[j]);
-    cd.length[j] = A - rc * B - rs * C;
+    cd.length[j] = cd.prefix_a[sec] - model.cable_rc[j] * cd.prefix_b[sec] - model.cable_rs[j] * cd.prefix_c[sec];
     cd.delta[j] = model.cable_rest_length[j] - cd.length[j];
-    cd.delta_bend[j] = arc - cd.length[j];
+    cd.delta_bend[j] = cd.prefix_s[sec] - cd.length[j];
     if (std::abs(cd.delta[j]) > model.cable_travel) status = worst(status, Status::limit_active);
   }
   if (model.cable_model == CableModel::discrete && model.disk_thickness > S(0)) {
@@ -147,8 +144,8 @@ Status cable_jacobian(const Model<S, N>& model, const KinematicsData<S, N>& kin,
   const bool relative_theta = has_theta(model.chart) && model.angles == AngleConvention::relative;
   J.setZero();
   for (int j = 0; j < model.cable_count; ++j) {
-    const S rc = model.cable_radius[j] * std::cos(model.cable_angle[j]);
-    const S rs = model.cable_radius[j] * std::sin(model.cable_angle[j]);
+    const S rc = model.cable_rc[j];
+    const S rs = model.cable_rs[j];
     S theta_sum = S(0);
     for (int i = model.cable_section[j]; i >= 0; --i) {
       const SectionState<S>& st = kin.sections[i];
@@ -175,34 +172,26 @@ Status cable_length_rates(const Model<S, N>& model, const KinematicsData<S, N>& 
   const bool relative_theta = has_theta(model.chart) && model.angles == AngleConvention::relative;
   // l_dot through section i = xi_dot . (G0 + rc G1 + rs G2): prefix sums P0, P1, P2 of the three dot products.
   S P0 = S(0), P1 = S(0), P2 = S(0), theta_rate = S(0);
-  int done = -1;
+  for (int i = 0; i < model.n; ++i) {
+    const SectionState<S>& st = kin.sections[i];
+    Vec3<S> xi_dot = Vec3<S>::Zero();
+    for (int col = 0; col < d; ++col) {
+      S rate = qdot(i * d + col);
+      if (relative_theta && col == d - 1) {
+        theta_rate += rate;  // absolute angle rate = sum of relative rates
+        rate = theta_rate;
+      }
+      xi_dot += st.dxi_dq.col(col) * rate;
+    }
+    const S D = cd.D[i], T = cd.T[i], k = cd.k[i];
+    const S u = st.u, v = st.v, s = st.s;
+    cd.scratch0[i] = P0 += xi_dot[0] * k + xi_dot[1] * (D * u * s + T * u) + xi_dot[2] * (D * v * s + T * v);
+    cd.scratch1[i] = P1 += xi_dot[1] * (-D * u * u - k) + xi_dot[2] * (-D * u * v);
+    cd.scratch2[i] = P2 += xi_dot[1] * (-D * u * v) + xi_dot[2] * (-D * v * v - k);
+  }
   for (int j = 0; j < model.cable_count; ++j) {
     const int sec = model.cable_section[j];
-    if (sec < done) {
-      P0 = P1 = P2 = theta_rate = S(0);
-      done = -1;
-    }
-    while (done < sec) {
-      ++done;
-      const SectionState<S>& st = kin.sections[done];
-      Vec3<S> xi_dot = Vec3<S>::Zero();
-      for (int col = 0; col < d; ++col) {
-        S rate = qdot(done * d + col);
-        if (relative_theta && col == d - 1) {
-          theta_rate += rate;  // absolute angle rate = sum of relative rates
-          rate = theta_rate;
-        }
-        xi_dot += st.dxi_dq.col(col) * rate;
-      }
-      const S D = cd.D[done], T = cd.T[done], k = cd.k[done];
-      const S u = st.u, v = st.v, s = st.s;
-      P0 += xi_dot[0] * k + xi_dot[1] * (D * u * s + T * u) + xi_dot[2] * (D * v * s + T * v);
-      P1 += xi_dot[1] * (-D * u * u - k) + xi_dot[2] * (-D * u * v);
-      P2 += xi_dot[1] * (-D * u * v) + xi_dot[2] * (-D * v * v - k);
-    }
-    const S rc = model.cable_radius[j] * std::cos(model.cable_angle[j]);
-    const S rs = model.cable_radius[j] * std::sin(model.cable_angle[j]);
-    rates[j] = P0 + rc * P1 + rs * P2;
+    rates[j] = cd.scratch0[sec] + model.cable_rc[j] * cd.scratch1[sec] + model.cable_rs[j] * cd.scratch2[sec];
   }
   return cd.status;
 }
@@ -218,17 +207,22 @@ Status cable_jacobian_transpose_times(const Model<S, N>& model, const Kinematics
     return Status::invalid_input;
   const int d = model.dof_per_section();
   const bool relative_theta = has_theta(model.chart) && model.angles == AngleConvention::relative;
-  // Y0, Y1, Y2: suffix sums over cables ending at or beyond section i of y, y rc, y rs.
-  // Cables may come in any order: accumulate per ending section first, into out's storage is not
-  // possible (sizes differ), so walk sections from the tip and scan the cables of each.
+  // Y0, Y1, Y2: suffix sums over cables ending at or beyond section i of y, y rc, y rs;
+  // first collected per ending section, in one pass over the cables.
+  cd.scratch0.setZero();
+  cd.scratch1.setZero();
+  cd.scratch2.setZero();
+  for (int j = 0; j < model.cable_count; ++j) {
+    const int sec = model.cable_section[j];
+    cd.scratch0[sec] += y[j];
+    cd.scratch1[sec] += y[j] * model.cable_rc[j];
+    cd.scratch2[sec] += y[j] * model.cable_rs[j];
+  }
   S Y0 = S(0), Y1 = S(0), Y2 = S(0), theta_sum = S(0);
   for (int i = model.n - 1; i >= 0; --i) {
-    for (int j = 0; j < model.cable_count; ++j) {
-      if (model.cable_section[j] != i) continue;
-      Y0 += y[j];
-      Y1 += y[j] * model.cable_radius[j] * std::cos(model.cable_angle[j]);
-      Y2 += y[j] * model.cable_radius[j] * std::sin(model.cable_angle[j]);
-    }
+    Y0 += cd.scratch0[i];
+    Y1 += cd.scratch1[i];
+    Y2 += cd.scratch2[i];
     const SectionState<S>& st = kin.sections[i];
     const S D = cd.D[i], T = cd.T[i], k = cd.k[i];
     const S u = st.u, v = st.v, s = st.s;
@@ -277,8 +271,7 @@ Status configuration_from_cables(const Model<S, N>& model, const Eigen::MatrixBa
     for (int j = 0; j < model.cable_count; ++j) {
       if (model.cable_section[j] != i) continue;
       if (found == 3) return Status::invalid_input;
-      const S r = model.cable_radius[j];
-      M.row(found) << S(1), -r * std::cos(model.cable_angle[j]), -r * std::sin(model.cable_angle[j]);
+      M.row(found) << S(1), -model.cable_rc[j], -model.cable_rs[j];
       rhs[found] = model.cable_rest_length[j] - delta[j];
       ++found;
     }

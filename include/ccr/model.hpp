@@ -144,6 +144,7 @@ struct Model {
   CableVector<S, N> cable_radius;                   ///< r [m]
   CableVector<S, N> cable_angle;                    ///< sigma [rad]
   CableVector<S, N> cable_rest_length;              ///< L_rest: length with every section straight at L0 [m]
+  CableVector<S, N> cable_rc, cable_rs;             ///< hole position r cos(sigma), r sin(sigma) in the disk frame [m]
   CableModel cable_model = CableModel::continuous;
   int disk_gaps = 10;
   S disk_thickness = S(0);
@@ -288,6 +289,8 @@ BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
   m.cable_radius.resize(cables);
   m.cable_angle.resize(cables);
   m.cable_rest_length.resize(cables);
+  m.cable_rc.resize(cables);
+  m.cable_rs.resize(cables);
   m.hole_radius_max = SectionVector<S, N>::Zero(n);
   for (int k = 0; k < cables; ++k) {
     const CableSpec<S>& c = spec.cables[k];
@@ -295,6 +298,8 @@ BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
     m.cable_radius[k] = c.radius;
     m.cable_angle[k] = c.angle;
     m.cable_rest_length[k] = m.lengths.head(c.section).sum();
+    m.cable_rc[k] = c.radius * std::cos(c.angle);
+    m.cable_rs[k] = c.radius * std::sin(c.angle);
     for (int i = 0; i < c.section; ++i) m.hole_radius_max[i] = std::max(m.hole_radius_max[i], c.radius);
   }
   m.cable_model = spec.cable_model;

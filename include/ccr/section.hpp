@@ -76,7 +76,7 @@ void section_derivatives(const SectionState<S>& st, Mat3<S>& dp_dxi, Mat3<S>& dw
 /// angle for the theta charts (the caller sums relative angles), L0 the nominal length.
 /// Returns invalid_input outside the chart (paper: kappa = 0 or s = beta/kappa <= 0;
 /// exponential_extensible: s <= 0; any non-finite value) without touching st,
-/// near_singular within near_straight_angle() of straight for the theta charts.
+/// near_singular at most near_straight_angle() from straight for the theta charts.
 /// The chart is a template parameter so that the per-step code knows its structure.
 template <Chart C, typename S>
 Status set_section_from_chart(const S* q_i, S theta_abs, S L0, SectionState<S>& st) {
@@ -96,7 +96,7 @@ Status set_section_from_chart(const S* q_i, S theta_abs, S L0, SectionState<S>& 
     if (paper) st.dxi_dq(0, 0) = -s / kappa;
     st.dxi_dq.col(b) << (paper ? S(1) / kappa : S(0)), ct, st_;
     st.dxi_dq.col(b + 1) << S(0), -st.v, st.u;
-    return st.beta < near_straight_angle<S>() ? Status::near_singular : Status::ok;
+    return st.beta <= near_straight_angle<S>() ? Status::near_singular : Status::ok;
   } else {
     constexpr bool ext = C == Chart::exponential_extensible;
     const S s = ext ? q_i[2] : L0;

@@ -63,7 +63,7 @@ void raw_free(void* p) noexcept {
 #if defined(CCR_TEST_INTERPOSE_MALLOC)
   __libc_free(p);
 #else
-  raw_free(p);
+  std::free(p);
 #endif
 }
 
