@@ -59,31 +59,31 @@ const Vec3<S>& section_base_position(const Model<S, N>& model, const KinematicsD
 /// within near_straight_angle() of straight in the theta charts; ok otherwise.
 namespace detail {
 
-/// forward_kinematics for a chart known at compile time.
+/// forward_kinematics for a chart known at compile time (and, for fixed N, a
+/// compile-time section count).
 template <Chart C, typename S, int N, typename Derived>
 Status forward_kinematics_in(const Model<S, N>& model, KinematicsData<S, N>& data, const Eigen::MatrixBase<Derived>& q) {
   constexpr int d = dof_per_section(C);
+  const int n = N == Dynamic ? model.n : N;
   Status status = Status::ok;
   S theta_abs = S(0);
   const bool relative = model.angles == AngleConvention::relative;
-  Mat3<S> R = model.base_rotation;
-  Vec3<S> p = model.base_position;
   S q_i[d];
-  for (int i = 0; i < model.n; ++i) {
+  for (int i = 0; i < n; ++i) {
     for (int c = 0; c < d; ++c) q_i[c] = q(i * d + c);
     if constexpr (has_theta(C)) theta_abs = relative ? theta_abs + q_i[d - 1] : q_i[d - 1];
     SectionState<S>& st = data.sections[i];
     const Status si = set_section_from_chart<C>(q_i, theta_abs, model.lengths[i], st);
     if (si == Status::invalid_input) return Status::invalid_input;
     status = worst(status, si);
-    p.noalias() += R * st.p;
-    R = (R * st.R).eval();
-    data.oRs[i] = R;
-    data.ops[i] = p;
+    const Mat3<S>& Rb = section_base_rotation(model, data, i);
+    data.ops[i] = section_base_position(model, data, i);
+    data.ops[i].noalias() += Rb * st.p;
+    data.oRs[i].noalias() = Rb * st.R;
   }
-  data.oR_tip.noalias() = R * model.tool_rotation;
-  data.op_tip = p;
-  data.op_tip.noalias() += R * model.tool_offset;
+  data.oR_tip.noalias() = data.oRs[n - 1] * model.tool_rotation;
+  data.op_tip = data.ops[n - 1];
+  data.op_tip.noalias() += data.oRs[n - 1] * model.tool_offset;
   return status;
 }
 
@@ -113,38 +113,81 @@ Status forward_kinematics(const Model<S, N>& model, KinematicsData<S, N>& data, 
 
 namespace detail {
 
+/// World-frame tool velocity (dx) and angular velocity (dw) per unit rate of each of
+/// one section's chart variables (theta absolute), in the chart's column order.
+template <typename S>
+struct SectionColumns {
+  Vec3<S> dx[3];
+  Vec3<S> dw[3];
+};
+
+/// SectionColumns of section st with base frame Rb and end frame Re (world), lever the
+/// vector from its end to the tool point. The theta charts use the geometry of the
+/// torsion-free frames directly: turning theta turns the section about its base z axis zb
+/// and untwists it about its end tangent ze; bending at fixed theta turns it about
+/// a = Rb (-sin theta, cos theta, 0); neither needs the derivative arc functions.
+template <Chart C, typename S>
+void section_columns(const SectionState<S>& st, const Mat3<S>& Rb, const Mat3<S>& Re, const Vec3<S>& lever,
+                     SectionColumns<S>& out) {
+  const Vec3<S> chord = Rb * st.p;  // start to end of the section, world
+  if constexpr (has_theta(C)) {
+    constexpr int b = C == Chart::paper ? 1 : 0;  // the beta column; theta follows it
+    const S ct = st.dxi_dq(1, b), sn = st.dxi_dq(2, b);
+    const Vec3<S> zb = Rb.col(2);
+    const Vec3<S> ze = Re.col(2);
+    out.dw[b + 1] = zb - ze;
+    out.dx[b + 1] = zb.cross(chord) + out.dw[b + 1].cross(lever);
+    out.dw[b] = ct * Rb.col(1) - sn * Rb.col(0);
+    if constexpr (C == Chart::paper) {
+      // beta at fixed kappa moves the end along its tangent by ds = dbeta / kappa; kappa at
+      // fixed beta scales the chord: d/dkappa = -chord / kappa.
+      const S inv_kappa = st.dxi_dq(0, 1);
+      out.dx[1] = inv_kappa * ze + out.dw[1].cross(lever);
+      out.dx[0] = -inv_kappa * chord;
+      out.dw[0].setZero();
+    } else {
+      // beta (signed) at fixed s: dp/dbeta = s ((f - g) cos theta, (f - g) sin theta, beta f'(beta)/beta).
+      const S fg = st.fn.f - st.fn.g;
+      const S beta_df = (st.u * ct + st.v * sn) * (detail::arc_c2(st.beta, st.fn) - st.fn.g);
+      const Vec3<S> dp(st.s * fg * ct, st.s * fg * sn, st.s * beta_df);
+      out.dx[0] = Rb * dp + out.dw[0].cross(lever);
+    }
+  } else {
+    Mat3<S> dp, dw;
+    section_derivatives(st, dp, dw);
+    for (int c = 0; c < 2; ++c) {  // u, v
+      out.dw[c] = Rb * dw.col(c + 1);
+      out.dx[c] = Rb * dp.col(c + 1) + out.dw[c].cross(lever);
+    }
+    if constexpr (C == Chart::exponential_extensible) {  // s: the chord grows, no turn
+      out.dx[2] = chord / st.s;
+      out.dw[2].setZero();
+    }
+  }
+}
+
 /// tip_jacobians for a chart known at compile time; J_w_q may be null.
 template <Chart C, typename S, int N, typename JX, typename JW>
 void tip_jacobians_in(const Model<S, N>& model, const KinematicsData<S, N>& data, JX& J_x_q, JW* J_w_q) {
   constexpr int d = dof_per_section(C);
+  const int n = N == Dynamic ? model.n : N;
   const bool relative_theta = has_theta(C) && model.angles == AngleConvention::relative;
   Vec3<S> theta_sum_x = Vec3<S>::Zero();  // suffix sums of the absolute-theta columns (relative angles)
   Vec3<S> theta_sum_w = Vec3<S>::Zero();
-  Mat3<S> dp, dw, jx_xi, jw_xi;
-  for (int i = model.n - 1; i >= 0; --i) {
-    const SectionState<S>& st = data.sections[i];
-    const Mat3<S>& oR = section_base_rotation(model, data, i);
+  SectionColumns<S> cols;
+  for (int i = n - 1; i >= 0; --i) {
     const Vec3<S> lever = data.op_tip - data.ops[i];
-    section_derivatives(st, dp, dw);
-    // World-frame derivatives by (s, u, v); d/ds does not turn the frame.
-    jx_xi.noalias() = oR * dp;
-    jw_xi.col(0).setZero();
-    jw_xi.template rightCols<2>().noalias() = oR * dw.template rightCols<2>();
-    jx_xi.col(1) += jw_xi.col(1).cross(lever);
-    jx_xi.col(2) += jw_xi.col(2).cross(lever);
-    for (int c = 0; c < d; ++c) {
-      J_x_q.col(i * d + c) = chart_column<C>(jx_xi, st.dxi_dq, c);
-      if (J_w_q) J_w_q->col(i * d + c) = chart_column<C>(jw_xi, st.dxi_dq, c);
-    }
+    section_columns<C>(data.sections[i], section_base_rotation(model, data, i), data.oRs[i], lever, cols);
     if (relative_theta) {
       // d/d(theta_rel_i) = sum over sections k >= i of d/d(theta_abs_k).
-      const int t = i * d + d - 1;
-      theta_sum_x += J_x_q.col(t);
-      J_x_q.col(t) = theta_sum_x;
-      if (J_w_q) {
-        theta_sum_w += J_w_q->col(t);
-        J_w_q->col(t) = theta_sum_w;
-      }
+      theta_sum_x += cols.dx[d - 1];
+      cols.dx[d - 1] = theta_sum_x;
+      theta_sum_w += cols.dw[d - 1];
+      cols.dw[d - 1] = theta_sum_w;
+    }
+    for (int c = 0; c < d; ++c) {
+      J_x_q.col(i * d + c) = cols.dx[c];
+      if (J_w_q) J_w_q->col(i * d + c) = cols.dw[c];
     }
   }
 }

@@ -32,28 +32,40 @@ struct SectionState {
   S v = S(0);      ///< beta sin(theta) [rad]
   S beta = S(0);   ///< bending angle |(u, v)| >= 0 [rad]
   S theta = S(0);  ///< absolute orientation angle [rad] (theta charts; 0 in the exponential charts)
-  detail::ArcFunctions<S> fn{};          ///< arc functions of beta
+  detail::ArcValues<S> fn{};             ///< sin, cos, f, g of beta
   Mat3<S> R = Mat3<S>::Identity();       ///< end frame in the section's base frame (torsion-free)
   Vec3<S> p = Vec3<S>::Zero();           ///< tip in the section's base frame [m]
   Mat3<S> dxi_dq = Mat3<S>::Zero();      ///< d(s, u, v) / d(this section's chart variables, absolute theta); dof columns used
 };
 
-/// Sets the natural coordinates and evaluates p and R (no chart data).
+/// Sets the natural coordinates and evaluates p and R (no chart data); beta = |(u, v)|.
 template <typename S>
-void evaluate_section(S s, S u, S v, SectionState<S>& st) {
-  using std::sqrt;
+void evaluate_section(S s, S u, S v, S beta, SectionState<S>& st) {
   st.s = s;
   st.u = u;
   st.v = v;
-  const S b2 = u * u + v * v;
-  st.beta = sqrt(b2);
-  st.fn = detail::arc_functions(st.beta, b2);
+  st.beta = beta;
+  st.fn = detail::arc_values(beta);
   const S f = st.fn.f;
-  const S g = st.fn.g;
-  st.R << S(1) - g * u * u, -g * u * v, f * u,  //
-      -g * u * v, S(1) - g * v * v, f * v,      //
-      -f * u, -f * v, S(1) - g * b2;
-  st.p << s * u * g, s * v * g, s * f;
+  const S gu = st.fn.g * u, gv = st.fn.g * v;
+  Mat3<S>& R = st.R;
+  R(0, 0) = S(1) - gu * u;
+  R(1, 0) = -gu * v;
+  R(2, 0) = -f * u;
+  R(0, 1) = R(1, 0);
+  R(1, 1) = S(1) - gv * v;
+  R(2, 1) = -f * v;
+  R(0, 2) = -R(2, 0);
+  R(1, 2) = -R(2, 1);
+  R(2, 2) = st.fn.cos_b;
+  st.p = Vec3<S>(s * gu, s * gv, s * f);
+}
+
+/// The same, beta computed from (u, v).
+template <typename S>
+void evaluate_section(S s, S u, S v, SectionState<S>& st) {
+  using std::sqrt;
+  evaluate_section(s, u, v, sqrt(u * u + v * v), st);
 }
 
 /// Derivatives of the tip (dp_dxi) and the spatial angular velocity (dw_dxi) with
@@ -61,11 +73,12 @@ void evaluate_section(S s, S u, S v, SectionState<S>& st) {
 /// dw_dxi = J_l(w) dw/dxi with the left Jacobian J_l = I + g [w]x + c2 [w]x^2.
 template <typename S>
 void section_derivatives(const SectionState<S>& st, Mat3<S>& dp_dxi, Mat3<S>& dw_dxi) {
+  const detail::ArcFunctions<S> fn = detail::arc_functions(st.beta, st.fn);
   const S u = st.u, v = st.v, s = st.s;
-  const S g = st.fn.g, c2 = st.fn.c2, df = st.fn.df, dg = st.fn.dg;
+  const S g = fn.g, c2 = fn.c2, df = fn.df, dg = fn.dg;
   dp_dxi << u * g, s * (g + u * u * dg), s * u * v * dg,  //
       v * g, s * u * v * dg, s * (g + v * v * dg),        //
-      st.fn.f, s * u * df, s * v * df;
+      fn.f, s * u * df, s * v * df;
   dw_dxi << S(0), -c2 * u * v, S(-1) + c2 * u * u,  //
       S(0), S(1) - c2 * v * v, c2 * u * v,           //
       S(0), -g * v, g * u;
@@ -80,23 +93,35 @@ void section_derivatives(const SectionState<S>& st, Mat3<S>& dp_dxi, Mat3<S>& dw
 /// The chart is a template parameter so that the per-step code knows its structure.
 template <Chart C, typename S>
 Status set_section_from_chart(const S* q_i, S theta_abs, S L0, SectionState<S>& st) {
+  using std::abs;
   using std::isfinite;
   if constexpr (has_theta(C)) {
     constexpr bool paper = C == Chart::paper;
-    const S kappa = paper ? q_i[0] : S(0);
     const S beta = paper ? q_i[1] : q_i[0];
-    const S s = paper ? beta / kappa : L0;
-    if (!isfinite(s) || !(s > S(0)) || !isfinite(beta) || !isfinite(theta_abs)) return Status::invalid_input;
+    const S s = paper ? beta / q_i[0] : L0;
+    // s in (0, inf) also rejects kappa = 0 and NaN.
+    if (!(s > S(0)) || !isfinite(s) || !isfinite(beta) || !isfinite(theta_abs)) return Status::invalid_input;
+    const S inv_kappa = paper ? S(1) / q_i[0] : S(0);
     S st_, ct;
     detail::sincos(theta_abs, st_, ct);
-    evaluate_section(s, beta * ct, beta * st_, st);
+    const S b = abs(beta);
+    evaluate_section(s, beta * ct, beta * st_, b, st);
     st.theta = theta_abs;
-    st.dxi_dq.setZero();
-    constexpr int b = paper ? 1 : 0;
-    if (paper) st.dxi_dq(0, 0) = -s / kappa;
-    st.dxi_dq.col(b) << (paper ? S(1) / kappa : S(0)), ct, st_;
-    st.dxi_dq.col(b + 1) << S(0), -st.v, st.u;
-    return st.beta <= near_straight_angle<S>() ? Status::near_singular : Status::ok;
+    Mat3<S>& D = st.dxi_dq;
+    constexpr int c = paper ? 1 : 0;  // the beta column
+    if (paper) {
+      D(0, 0) = -s * inv_kappa;
+      D(1, 0) = S(0);
+      D(2, 0) = S(0);
+    }
+    D(0, c) = inv_kappa;
+    D(1, c) = ct;
+    D(2, c) = st_;
+    D(0, c + 1) = S(0);
+    D(1, c + 1) = -st.v;
+    D(2, c + 1) = st.u;
+    if (!paper) D.col(2).setZero();
+    return b <= near_straight_angle<S>() ? Status::near_singular : Status::ok;
   } else {
     constexpr bool ext = C == Chart::exponential_extensible;
     const S s = ext ? q_i[2] : L0;
@@ -121,22 +146,6 @@ Status set_section_from_chart(Chart chart, const S* q_i, S theta_abs, S L0, Sect
       return set_section_from_chart<Chart::exponential_extensible>(q_i, theta_abs, L0, st);
   }
   return Status::invalid_input;
-}
-
-/// M dxi/dq_c for column c of a section's chart: the combination of M's columns
-/// (d/ds, d/du, d/dv) the chart's column c makes, skipping the entries the chart
-/// keeps at zero.
-template <Chart C, typename S, typename M>
-Vec3<S> chart_column(const M& m, const Mat3<S>& dxi_dq, int c) {
-  if constexpr (C == Chart::paper) {
-    if (c == 0) return m.col(0) * dxi_dq(0, 0);
-    if (c == 1) return m.col(0) * dxi_dq(0, 1) + m.col(1) * dxi_dq(1, 1) + m.col(2) * dxi_dq(2, 1);
-    return m.col(1) * dxi_dq(1, 2) + m.col(2) * dxi_dq(2, 2);
-  } else if constexpr (C == Chart::inextensible) {
-    return m.col(1) * dxi_dq(1, c) + m.col(2) * dxi_dq(2, c);
-  } else {
-    return m.col(c == 2 ? 0 : c + 1);  // exponential charts: (u, v[, s]) are natural coordinates
-  }
 }
 
 }  // namespace ccr

@@ -31,6 +31,10 @@ inline void sincos_kernel(double r, double& s, double& c) {
 
 /// s = sin(x), c = cos(x).
 inline void sincos(double x, double& s, double& c) {
+  if (std::abs(x) <= 0.785398163397448279) {  // pi/4 (rounded down): no reduction
+    sincos_kernel(x, s, c);
+    return;
+  }
   constexpr double kLimit = 823549.6644;  // 2^19 pi/2: the three-part reduction is exact below
   if (!(std::abs(x) <= kLimit)) {
     s = std::sin(x);
