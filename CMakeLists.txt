@@ -36,6 +36,23 @@ endif()
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
+# Python builds (pip install .) on a machine without a system Eigen: the
+# cmeel-eigen wheel (a build requirement in pyproject.toml) installs Eigen's
+# CMake package under <site-packages>/cmeel.prefix. Make every such prefix on
+# the interpreter's sys.path findable; a system Eigen is still preferred.
+if(CCR_BUILD_PYTHON)
+  find_package(Eigen3 3.4 QUIET NO_MODULE)
+  if(NOT Eigen3_FOUND)
+    if(NOT Python_EXECUTABLE)
+      find_package(Python COMPONENTS Interpreter REQUIRED)
+    endif()
+    execute_process(
+      COMMAND "${Python_EXECUTABLE}" -c
+        "import os, sys; print(';'.join(sorted({os.path.join(p, 'cmeel.prefix') for p in sys.path if os.path.isdir(os.path.join(p, 'cmeel.prefix'))})))"
+      OUTPUT_VARIABLE CCR_CMEEL_PREFIXES OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND CMAKE_PREFIX_PATH ${CCR_CMEEL_PREFIXES})
+  endif()
+endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 # ---------------------------------------------------------------------------

@@ -1,0 +1,185 @@
+/// \file bind_cables.cpp
+/// cables.hpp: cable lengths and changes (single and batch), the cable Jacobian and its
+/// O(n) products, the inverse cable map and motor angles.
+
+#include "common.hpp"
+
+namespace pyccr {
+
+namespace {
+
+template <typename M>
+using CableDataOf = ccr::CableData<double, sections_of<M>>;
+
+/// Kinematics and cable lengths at q (checked), both workspaces returned.
+template <typename M>
+auto checked_cables(const M& model, const double* q, const std::string& name) {
+  auto kin = checked_forward(model, q, name);
+  CableDataOf<M> cd(model);
+  ccr::cable_lengths(model, kin, cd);
+  return std::make_pair(std::move(kin), std::move(cd));
+}
+
+}  // namespace
+
+void bind_cables(py::module_& m) {
+  auto robot = py::reinterpret_borrow<py::class_<Robot>>(m.attr("Robot"));
+
+  robot.def(
+      "cable_lengths",
+      [](const Robot& self, py::object q) {
+        const Array qa = joints_arg(self, q);
+        return self.visit([&](const auto& model) {
+          const auto [kin, cd] = checked_cables(model, qa.data(), "q");
+          (void)kin;
+          py::dict d;
+          d["length"] = to_numpy(cd.length);
+          d["delta"] = to_numpy(cd.delta);
+          d["delta_bend"] = to_numpy(cd.delta_bend);
+          d["status"] = py::cast(cd.status);
+          return d;
+        });
+      },
+      py::arg("q"),
+      R"doc(Cable lengths at q (m,) (eqs. 18-23 generalised). Returns a dict of arrays, each (k,) [m]:
+length (L_now), delta (Delta L = L_rest - L_now, rest-referenced: what a motor winds;
+positive = shorter) and delta_bend (the paper's bending-only change, eq. 23), and
+status (limit_active when a hole crosses the bending axis, r kappa >= 1, disks
+collide, or |delta| exceeds cable_travel).)doc");
+
+  robot.def(
+      "cable_jacobian",
+      [](const Robot& self, py::object q) {
+        const Array qa = joints_arg(self, q);
+        const py::ssize_t k = self.cable_count(), dof = self.dof();
+        py::array_t<double> out = new_array({k, dof});
+        self.visit([&](const auto& model) {
+          const auto [kin, cd] = checked_cables(model, qa.data(), "q");
+          RowMajorMap J(out.mutable_data(), k, dof);
+          ccr::cable_jacobian(model, kin, cd, J);
+        });
+        return out;
+      },
+      py::arg("q"),
+      R"doc(The cable Jacobian J_l_q = d(L_now)/dq at q (m,), shape (k, m) [m per unit of q]; lower
+block-triangular. d(delta)/dq = -J_l_q.)doc");
+
+  robot.def(
+      "cable_length_rates",
+      [](const Robot& self, py::object q, py::object qdot) {
+        const Array qa = joints_arg(self, q);
+        const Array qd = joints_arg(self, qdot, "qdot");
+        const py::ssize_t k = self.cable_count(), dof = self.dof();
+        py::array_t<double> out = new_array({k});
+        self.visit([&](const auto& model) {
+          const auto [kin, cd] = checked_cables(model, qa.data(), "q");
+          const Eigen::Map<const Eigen::VectorXd> v(qd.data(), dof);
+          Eigen::Map<Eigen::VectorXd> rates(out.mutable_data(), k);
+          ccr::cable_length_rates(model, kin, cd, v, rates);
+        });
+        return out;
+      },
+      py::arg("q"), py::arg("qdot"),
+      R"doc(Cable length rates J_l_q qdot at q (m,) for qdot (m,) [units of q / s]: shape (k,) [m/s],
+in O(n) without forming J_l_q. d(delta)/dt = -rates.)doc");
+
+  robot.def(
+      "cable_jacobian_transpose_times",
+      [](const Robot& self, py::object q, py::object y) {
+        const Array qa = joints_arg(self, q);
+        const py::ssize_t k = self.cable_count(), dof = self.dof();
+        const Array ya = vector_arg(y, "y", k, "k=" + std::to_string(k));
+        py::array_t<double> out = new_array({dof});
+        self.visit([&](const auto& model) {
+          const auto [kin, cd] = checked_cables(model, qa.data(), "q");
+          const Eigen::Map<const Eigen::VectorXd> w(ya.data(), k);
+          Eigen::Map<Eigen::VectorXd> g(out.mutable_data(), dof);
+          ccr::cable_jacobian_transpose_times(model, kin, cd, w, g);
+        });
+        return out;
+      },
+      py::arg("q"), py::arg("y"),
+      R"doc(J_l_q^T y at q (m,) for one weight per cable y (k,) (e.g. cable tensions [N] give joint
+generalised forces): shape (m,), in O(n) without forming J_l_q.)doc");
+
+  robot.def(
+      "configuration_from_cables",
+      [](const Robot& self, py::object delta) {
+        const py::ssize_t k = self.cable_count(), dof = self.dof();
+        const Array da = vector_arg(delta, "delta", k, "k=" + std::to_string(k));
+        py::array_t<double> q = new_array({dof});
+        py::array_t<double> arcs = new_array({static_cast<py::ssize_t>(self.n())});
+        const ccr::Status status = self.visit([&](const auto& model) {
+          const Eigen::Map<const Eigen::VectorXd> d(da.data(), k);
+          Eigen::Map<Eigen::VectorXd> qm(q.mutable_data(), dof);
+          ccr::SectionVector<double, sections_of<decltype(model)>> s(model.n);
+          const ccr::Status st = ccr::configuration_from_cables(model, d, qm, &s);
+          for (int i = 0; i < model.n; ++i) arcs.mutable_data()[i] = s[i];
+          return st;
+        });
+        if (status == ccr::Status::invalid_input)
+          fail("delta: no configuration produces these cable changes (the inverse map needs exactly three "
+               "cables per section at non-collinear holes, and changes that give every section an arc "
+               "length > 0)");
+        return py::make_tuple(q, arcs, py::cast(status));
+      },
+      py::arg("delta"),
+      R"doc(Inverse cable map: the configuration q (m,) that produces the rest-referenced changes
+delta (k,) [m], section by section from the base (closed form; three cables per section).
+Returns (q, arc_lengths (n,) [m], status); a straight section comes back at beta = 1e-6
+with Status.near_singular in the theta charts. Raises CcrError when no configuration
+produces delta.)doc");
+
+  robot.def(
+      "cable_lengths_batch",
+      [](const Robot& self, py::object Q) {
+        const Array qa = joints_batch_arg(self, Q);
+        const py::ssize_t K = qa.shape(0), dof = self.dof(), k = self.cable_count();
+        py::array_t<double> length = new_array({K, k}), delta = new_array({K, k}), bend = new_array({K, k});
+        py::array_t<std::int8_t> status({K});
+        double *L = length.mutable_data(), *D = delta.mutable_data(), *B = bend.mutable_data();
+        std::int8_t* st = status.mutable_data();
+        const double* q = qa.data();
+        self.visit([&](const auto& model) {
+          ccr::KinematicsData<double, sections_of<decltype(model)>> kin(model);
+          CableDataOf<std::decay_t<decltype(model)>> cd(model);
+          const py::ssize_t bad = batch_loop(K, [&](py::ssize_t r) {
+            const Eigen::Map<const Eigen::VectorXd> qr(q + r * dof, dof);
+            if (ccr::forward_kinematics(model, kin, qr) == ccr::Status::invalid_input) return false;
+            st[r] = static_cast<std::int8_t>(ccr::cable_lengths(model, kin, cd));
+            for (py::ssize_t j = 0; j < k; ++j) {
+              L[r * k + j] = cd.length[j];
+              D[r * k + j] = cd.delta[j];
+              B[r * k + j] = cd.delta_bend[j];
+            }
+            return true;
+          });
+          if (bad >= 0) fail(explain_invalid_configuration(model, q + bad * dof, "Q[" + std::to_string(bad) + "]"));
+        });
+        py::dict d;
+        d["length"] = length;
+        d["delta"] = delta;
+        d["delta_bend"] = bend;
+        d["status"] = status;
+        return d;
+      },
+      py::arg("Q"),
+      R"doc(Cable lengths of a batch Q (K, m), computed in C++ without the GIL: dict of length,
+delta, delta_bend, each (K, k) [m], and status (K,) int8 codes of Status.)doc");
+
+  m.def(
+      "motor_angles",
+      [](py::object delta, double spool_radius) {
+        if (!std::isfinite(spool_radius) || !(spool_radius > 0.0))
+          fail("spool_radius: must be finite and > 0 m, got " + std::to_string(spool_radius));
+        const Array d = to_array(delta, "delta");
+        require_finite(d, "delta");
+        py::array_t<double> out(std::vector<py::ssize_t>(d.shape(), d.shape() + d.ndim()));
+        for (py::ssize_t i = 0; i < d.size(); ++i) out.mutable_data()[i] = d.data()[i] / spool_radius;
+        return out;
+      },
+      py::arg("delta"), py::arg("spool_radius"),
+      "Motor angles [rad] that wind the cable changes delta [m] (any shape) on spools of spool_radius [m].");
+}
+
+}  // namespace pyccr

@@ -1,0 +1,307 @@
+/// \file bind_model.cpp
+/// model.hpp, chart.hpp, status.hpp: the enums, pyccr.Robot and the cable-layout presets.
+
+#include <limits>
+
+#include "common.hpp"
+
+namespace pyccr {
+
+namespace {
+
+/// (k, 3) rows (section, radius [m], angle [rad]) of a cable list.
+py::array_t<double> cables_to_numpy(const std::vector<ccr::CableSpec<double>>& cables) {
+  py::array_t<double> out({static_cast<py::ssize_t>(cables.size()), py::ssize_t(3)});
+  double* p = out.mutable_data();
+  for (const ccr::CableSpec<double>& c : cables) {
+    *p++ = c.section;
+    *p++ = c.radius;
+    *p++ = c.angle;
+  }
+  return out;
+}
+
+std::vector<ccr::CableSpec<double>> cables_from_python(py::handle obj) {
+  std::vector<ccr::CableSpec<double>> cables;
+  if (obj.is_none()) return cables;
+  Array a = to_array(obj, "cables");
+  if (a.size() == 0) return cables;
+  if (a.ndim() != 2 || a.shape(1) != 3)
+    fail("cables: expected rows (section, radius [m], angle [rad]), shape (k, 3), got " + shape_string(a));
+  require_finite(a, "cables");
+  for (py::ssize_t k = 0; k < a.shape(0); ++k) {
+    const double section = a.at(k, 0);
+    if (section != std::floor(section) || std::abs(section) > 1e9)
+      fail("cables[" + std::to_string(k) + "]: the section number " + std::to_string(section) +
+           " must be an integer (sections are numbered from 1)");
+    cables.push_back({static_cast<int>(section), a.at(k, 1), a.at(k, 2)});
+  }
+  return cables;
+}
+
+std::vector<ccr::SectionLimits<double>> limits_from_python(py::handle obj, int n) {
+  std::vector<ccr::SectionLimits<double>> limits;
+  if (obj.is_none()) return limits;
+  if (!py::isinstance<py::dict>(obj))
+    fail("limits: expected a dict with keys beta_max, kappa_max, s_min, s_max (each a scalar or one value per section)");
+  limits.assign(static_cast<std::size_t>(n), ccr::SectionLimits<double>{});
+  for (auto item : obj.cast<py::dict>()) {
+    const std::string key = py::str(item.first).cast<std::string>();
+    double ccr::SectionLimits<double>::*field = nullptr;
+    if (key == "beta_max") field = &ccr::SectionLimits<double>::beta_max;
+    else if (key == "kappa_max") field = &ccr::SectionLimits<double>::kappa_max;
+    else if (key == "s_min") field = &ccr::SectionLimits<double>::s_min;
+    else if (key == "s_max") field = &ccr::SectionLimits<double>::s_max;
+    else
+      fail("limits: unknown key '" + key + "' (expected beta_max, kappa_max, s_min, s_max" +
+           (key == "cable_travel" ? "; the cable travel is the cable_travel argument)" : ")"));
+    const std::string name = "limits['" + key + "']";
+    Array a = to_array(item.second, name);
+    if (!(a.ndim() == 0 || (a.ndim() == 1 && (a.shape(0) == n || a.shape(0) == 1))))
+      fail(name + ": expected a scalar or shape (n=" + std::to_string(n) + ",), got " + shape_string(a));
+    for (int i = 0; i < n; ++i) {
+      const double v = a.data()[a.size() == 1 ? 0 : i];
+      if (std::isnan(v)) fail(name + " is NaN");
+      limits[static_cast<std::size_t>(i)].*field = v;
+    }
+  }
+  return limits;
+}
+
+double cable_travel_arg(py::handle obj) {
+  const Array a = to_array(obj, "cable_travel");
+  if (a.size() != 1 || a.ndim() > 1) fail("cable_travel: expected a scalar [m], got shape " + shape_string(a));
+  if (std::isnan(a.data()[0])) fail("cable_travel is NaN");
+  return a.data()[0];
+}
+
+int int_index(py::handle obj, const std::string& name) {
+  if (!py::isinstance<py::bool_>(obj)) {
+    try {
+      return py::module_::import("operator").attr("index")(obj).cast<int>();
+    } catch (py::error_already_set&) {
+    } catch (py::cast_error&) {
+    }
+  }
+  fail(name + ": expected an integer, got " + py::repr(obj).cast<std::string>());
+}
+
+py::array_t<double> section_vector_numpy(const double* p, int n) {
+  py::array_t<double> out({static_cast<py::ssize_t>(n)});
+  std::copy(p, p + n, out.mutable_data());
+  return out;
+}
+
+std::string repr_vector(const std::vector<double>& v) {
+  std::string s = "[";
+  for (std::size_t k = 0; k < v.size(); ++k) s += (k ? ", " : "") + py::repr(py::float_(v[k])).cast<std::string>();
+  return s + "]";
+}
+
+const char* kRobotDoc = R"doc(A cable-driven multi-section continuum robot (immutable).
+
+Parameters
+----------
+lengths : array_like, shape (n,)
+    Nominal (rest) arc length L0 of each section [m], > 0.
+chart : str or Chart
+    Joint variables per section: "paper" (kappa [1/m], beta [rad], theta [rad]; arc
+    length beta/kappa free, eq. 12), "inextensible" (beta, theta; arc length L0),
+    "exponential" ((u, v) = beta (cos theta, sin theta), arc length L0) or
+    "exponential_extensible" (u, v, s [m]).
+angles : str or AngleConvention
+    "absolute" (torsion-free angles, physical; default) or "relative" (the paper's
+    increments: the absolute angle of section i is theta_1 + ... + theta_i).
+cables : None, list of (section, radius, angle) or array_like (k, 3)
+    Driving cables: the section it ends on (numbered from 1), pitch radius r [m] and
+    hole angle sigma [rad] in the torsion-free disk frame (from x, counter-clockwise).
+    Presets: paper_cables, constant_disk_cables, varied_disk_cables.
+cable_model : str or CableModel
+    "continuous" (the hole traces an arc) or "discrete" (straight chords across
+    disk_gaps gaps per section, disks of thickness disk_thickness [m]).
+shared_holes : bool
+    Allow cables to share a hole: the idealised paper layout only.
+base_rotation, base_position : array_like (3, 3), (3,), optional
+    World from base transform (rotation, translation [m]); identity by default.
+tool_rotation, tool_offset : array_like (3, 3), (3,), optional
+    Tool frame in the end disk of the last section (rotation, offset [m]).
+limits : dict, optional
+    Per-section solver limits: beta_max [rad], kappa_max [1/m], s_min [m] (0 = 1 % of
+    L0), s_max [m], each a scalar or shape (n,). r kappa < 1 is always enforced.
+cable_travel : float
+    Largest |Delta L| of any cable [m] (inf: none).
+dynamic : bool
+    Use the ccr::Dynamic instantiation even for n <= 4 (the same numbers, for tests).
+
+Raises CcrError naming the field and the rule it broke (e.g. a length <= 0, two
+cables in one hole without shared_holes). Models with n <= 4 sections (and at most
+4 n cables) run on fixed-size C++ instantiations, larger ones on ccr::Dynamic.)doc";
+
+}  // namespace
+
+void bind_model(py::module_& m) {
+  py::native_enum<ccr::Status>(m, "Status", "enum.IntEnum",
+                               "Outcome of a call, ordered by severity (ccr::Status).")
+      .value("ok", ccr::Status::ok, "The call did what was asked.")
+      .value("limit_active", ccr::Status::limit_active, "Result valid, but a limit is active.")
+      .value("near_singular", ccr::Status::near_singular, "Result valid, but close to a singular configuration.")
+      .value("unreachable", ccr::Status::unreachable, "The target lies beyond reach: the error stopped decreasing.")
+      .value("invalid_input", ccr::Status::invalid_input, "NaN or Inf, a wrong size, a bad option, or outside the chart.")
+      .finalize();
+  py::native_enum<ccr::Chart>(m, "Chart", "enum.Enum", "Joint variables of each section (ccr::Chart).")
+      .value("paper", ccr::Chart::paper, "(kappa [1/m], beta [rad], theta [rad]), arc length beta/kappa free (eq. 12).")
+      .value("inextensible", ccr::Chart::inextensible, "(beta [rad], theta [rad]), arc length fixed at L0.")
+      .value("exponential", ccr::Chart::exponential, "(u, v) = beta (cos theta, sin theta) [rad], arc length L0.")
+      .value("exponential_extensible", ccr::Chart::exponential_extensible, "(u [rad], v [rad], s [m]).")
+      .finalize();
+  py::native_enum<ccr::AngleConvention>(m, "AngleConvention", "enum.Enum",
+                                        "How theta is written (ccr::AngleConvention).")
+      .value("absolute", ccr::AngleConvention::absolute, "Torsion-free angle of each section (physical).")
+      .value("relative", ccr::AngleConvention::relative, "The paper's increments (eqs. 8-11).")
+      .finalize();
+  py::native_enum<ccr::CableModel>(m, "CableModel", "enum.Enum", "Cable length model (ccr::CableModel).")
+      .value("continuous", ccr::CableModel::continuous, "The hole traces an arc: s - r beta cos(theta - sigma).")
+      .value("discrete", ccr::CableModel::discrete, "Straight chords between disks.")
+      .finalize();
+  py::native_enum<ccr::Task>(m, "Task", "enum.Enum", "What the tip must follow (ccr::Task).")
+      .value("position", ccr::Task::position, "Tip position (3 rows), the paper's task.")
+      .value("direction", ccr::Task::direction, "Tip position and tool z axis direction (5-DoF).")
+      .value("pose", ccr::Task::pose, "Tip position and tool orientation (6-DoF).")
+      .finalize();
+  py::native_enum<ccr::DampingMode>(m, "DampingMode", "enum.Enum", "How lambda is chosen (ccr::DampingMode).")
+      .value("constant", ccr::DampingMode::constant, "lambda = damping.")
+      .value("adaptive", ccr::DampingMode::adaptive, "lambda grows below singular_threshold.")
+      .finalize();
+
+  py::class_<Robot> robot(m, "Robot", kRobotDoc);
+  robot.def(py::init([](py::object lengths, py::object chart, py::object angles, py::object cables,
+                        py::object cable_model, py::object disk_gaps, py::object disk_thickness, bool shared_holes,
+                        py::object base_rotation, py::object base_position, py::object tool_rotation,
+                        py::object tool_offset, py::object limits, py::object cable_travel, bool dynamic) {
+              ccr::RobotSpec<double> spec;
+              const Array l = to_array(lengths, "lengths");
+              if (l.ndim() != 1) fail("lengths: expected shape (n,), got " + shape_string(l));
+              require_finite(l, "lengths");
+              spec.lengths.assign(l.data(), l.data() + l.size());
+              spec.chart = chart_arg(chart);
+              spec.angles = angles_arg(angles);
+              spec.cables = cables_from_python(cables);
+              spec.cable_model = cable_model_arg(cable_model);
+              spec.disk_gaps = int_index(disk_gaps, "disk_gaps");
+              spec.disk_thickness = scalar_arg(disk_thickness, "disk_thickness");
+              spec.shared_holes = shared_holes;
+              if (!base_rotation.is_none()) spec.base_rotation = mat3_arg(base_rotation, "base_rotation");
+              if (!base_position.is_none()) spec.base_position = vec3_arg(base_position, "base_position");
+              if (!tool_rotation.is_none()) spec.tool_rotation = mat3_arg(tool_rotation, "tool_rotation");
+              if (!tool_offset.is_none()) spec.tool_offset = vec3_arg(tool_offset, "tool_offset");
+              spec.limits = limits_from_python(limits, static_cast<int>(spec.lengths.size()));
+              spec.cable_travel = cable_travel_arg(cable_travel);
+              return Robot(std::move(spec), dynamic);
+            }),
+            py::arg("lengths"), py::arg("chart") = "paper", py::arg("angles") = "absolute",
+            py::arg("cables") = py::none(), py::arg("cable_model") = "continuous", py::arg("disk_gaps") = 10,
+            py::arg("disk_thickness") = 0.0, py::arg("shared_holes") = false, py::arg("base_rotation") = py::none(),
+            py::arg("base_position") = py::none(), py::arg("tool_rotation") = py::none(),
+            py::arg("tool_offset") = py::none(), py::arg("limits") = py::none(),
+            py::arg("cable_travel") = std::numeric_limits<double>::infinity(), py::arg("dynamic") = false);
+
+  robot.def_property_readonly("n", &Robot::n, "Number of sections.")
+      .def_property_readonly("dof", &Robot::dof, "Length m of the joint vector q (2 or 3 per section).")
+      .def_property_readonly(
+          "dof_per_section", [](const Robot& r) { return ccr::dof_per_section(r.spec().chart); },
+          "Joint variables per section (3 for paper and exponential_extensible, else 2).")
+      .def_property_readonly("chart", [](const Robot& r) { return ccr::to_string(r.spec().chart); },
+                             "Chart name: 'paper', 'inextensible', 'exponential' or 'exponential_extensible'.")
+      .def_property_readonly("angles", [](const Robot& r) { return ccr::to_string(r.spec().angles); },
+                             "Angle convention: 'absolute' or 'relative'.")
+      .def_property_readonly(
+          "lengths", [](const Robot& r) { return section_vector_numpy(r.spec().lengths.data(), r.n()); },
+          "Nominal section lengths L0, shape (n,) [m].")
+      .def_property_readonly("cables", [](const Robot& r) { return cables_to_numpy(r.spec().cables); },
+                             "Cables as rows (section from 1, radius [m], angle [rad]), shape (k, 3).")
+      .def_property_readonly("cable_count", &Robot::cable_count, "Number of cables k.")
+      .def_property_readonly(
+          "cable_numbers", [](const Robot& r) { return cable_numbers_in_section(r.spec()); },
+          "Number of each cable within its section (from 1), as in the column names dL{i}_{k}_m.")
+      .def_property_readonly(
+          "cable_rest_lengths",
+          [](const Robot& r) {
+            return r.visit([](const auto& model) { return to_numpy(model.cable_rest_length); });
+          },
+          "L_rest of each cable (every section straight at L0), shape (k,) [m].")
+      .def_property_readonly("cable_model", [](const Robot& r) { return ccr::to_string(r.spec().cable_model); },
+                             "'continuous' or 'discrete'.")
+      .def_property_readonly("disk_gaps", [](const Robot& r) { return r.spec().disk_gaps; },
+                             "Gaps between disks per section (discrete model).")
+      .def_property_readonly("disk_thickness", [](const Robot& r) { return r.spec().disk_thickness; },
+                             "Disk thickness [m] (discrete model).")
+      .def_property_readonly("shared_holes", [](const Robot& r) { return r.spec().shared_holes; },
+                             "Whether cables may share holes (the idealised paper layout).")
+      .def_property_readonly("base_rotation", [](const Robot& r) { return to_numpy(r.spec().base_rotation); },
+                             "World from base rotation, shape (3, 3).")
+      .def_property_readonly("base_position", [](const Robot& r) { return to_numpy(r.spec().base_position); },
+                             "World position of the base, shape (3,) [m].")
+      .def_property_readonly("tool_rotation", [](const Robot& r) { return to_numpy(r.spec().tool_rotation); },
+                             "End disk (last section) from tool rotation, shape (3, 3).")
+      .def_property_readonly("tool_offset", [](const Robot& r) { return to_numpy(r.spec().tool_offset); },
+                             "Tool point in the last end-disk frame, shape (3,) [m].")
+      .def_property_readonly(
+          "limits",
+          [](const Robot& r) {
+            return r.visit([](const auto& model) {
+              py::dict d;
+              d["beta_max"] = to_numpy(model.beta_max);
+              d["kappa_max"] = to_numpy(model.kappa_max);
+              d["s_min"] = to_numpy(model.s_min);
+              d["s_max"] = to_numpy(model.s_max);
+              return d;
+            });
+          },
+          "Resolved per-section limits: dict of beta_max [rad], kappa_max [1/m], s_min [m], s_max [m], each (n,).")
+      .def_property_readonly("cable_travel", [](const Robot& r) { return r.spec().cable_travel; },
+                             "Largest |Delta L| of any cable [m].")
+      .def_property_readonly("is_dynamic", &Robot::is_dynamic,
+                             "True when the model runs on the ccr::Dynamic instantiation (n > 4, or dynamic=True).")
+      .def("__repr__", [](const Robot& r) {
+        const auto& s = r.spec();
+        std::string out = "Robot(lengths=" + repr_vector(s.lengths) + ", chart='" + ccr::to_string(s.chart) + "'";
+        if (ccr::has_theta(s.chart)) out += std::string(", angles='") + ccr::to_string(s.angles) + "'";
+        out += ", cables=" + std::to_string(s.cables.size());
+        if (!s.cables.empty()) out += std::string(" (") + ccr::to_string(s.cable_model) + ")";
+        out += std::string(", ") + (r.is_dynamic() ? "N=Dynamic" : "N=" + std::to_string(r.n())) + ")";
+        return out;
+      });
+
+  m.def(
+      "paper_robot", [](bool dynamic) { return Robot(ccr::paper_robot<double>(), dynamic); },
+      py::arg("dynamic") = false,
+      R"doc(The robot of the paper's section 3.3: L0 = 0.3, 0.5, 0.7 m, the paper cable layout at
+r = 10 mm (3 cables per section at 0, +2pi/3, -2pi/3, shared holes: idealised), the
+paper chart with relative angles (as the paper writes them).)doc");
+  m.def(
+      "paper_cables",
+      [](int sections, double radius) { return cables_to_numpy(ccr::paper_cables<double>(sections, radius)); },
+      py::arg("sections"), py::arg("radius"),
+      R"doc(The paper layout (eqs. 19-23): 3 cables per section at 0, +2pi/3, -2pi/3, all at radius [m].
+Returns rows (section, radius, angle), shape (3 n, 3). Cables of different sections share
+holes: pass shared_holes=True to Robot.)doc");
+  m.def(
+      "constant_disk_cables",
+      [](int sections, double radius) { return cables_to_numpy(ccr::constant_disk_cables<double>(sections, radius)); },
+      py::arg("sections"), py::arg("radius"),
+      R"doc(Constant disks (Fig. 3): all 3 n holes on one circle of radius [m], section j's three
+cables turned by (j - 1) 2 pi / (3 n). Rows (section, radius, angle), shape (3 n, 3).)doc");
+  m.def(
+      "varied_disk_cables",
+      [](py::object radii) {
+        const Array r = to_array(radii, "radii");
+        if (r.ndim() != 1) fail("radii: expected shape (n,), got " + shape_string(r));
+        require_finite(r, "radii");
+        return cables_to_numpy(ccr::varied_disk_cables<double>(std::vector<double>(r.data(), r.data() + r.size())));
+      },
+      py::arg("radii"),
+      R"doc(Varied disks (Fig. 4): section j's three cables at 0, +2pi/3, -2pi/3 on their own circle
+radii[j-1] [m]. Rows (section, radius, angle), shape (3 n, 3).)doc");
+}
+
+}  // namespace pyccr

@@ -1,0 +1,313 @@
+/// \file common.cpp
+/// Input conversion, enum parsing, the Robot constructor and the trajectory columns.
+
+#include "common.hpp"
+
+#include <sstream>
+
+#if CCR_PYTHON_HAS_SCENARIOS
+#include "ccr/io/trajectory.hpp"
+#endif
+
+namespace pyccr {
+
+namespace {
+
+template <int N>
+ModelVariant build(const ccr::RobotSpec<double>& spec) {
+  ccr::Model<double, N> model;
+  const ccr::BuildResult result = ccr::make_model(spec, model);
+  if (result.status != ccr::Status::ok) fail(result.message);
+  return ModelVariant(std::move(model));
+}
+
+std::string repr_of(py::handle obj) {
+  std::string s = py::repr(obj).cast<std::string>();
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+template <typename E>
+E enum_arg(py::handle obj, const char* what, std::initializer_list<std::pair<const char*, E>> table) {
+  if (py::isinstance<py::str>(obj)) {
+    const std::string name = obj.cast<std::string>();
+    for (const auto& entry : table)
+      if (name == entry.first) return entry.second;
+  } else {
+    try {
+      return obj.cast<E>();
+    } catch (const py::cast_error&) {
+    }
+  }
+  std::string names;
+  for (const auto& entry : table) names += std::string(names.empty() ? "" : ", ") + "'" + entry.first + "'";
+  fail(std::string(what) + ": expected one of " + names + ", got " + repr_of(obj));
+}
+
+}  // namespace
+
+Robot::Robot(ccr::RobotSpec<double> spec, bool dynamic) {
+  const int n = static_cast<int>(spec.lengths.size());
+  const bool fixed = !dynamic && n >= 1 && n <= kMaxFixedSections &&
+                     static_cast<int>(spec.cables.size()) <= ccr::kMaxCablesPerSection * n;
+  ModelVariant model = ccr::Model<double, ccr::Dynamic>{};
+  if (!fixed) {
+    model = build<ccr::Dynamic>(spec);
+  } else {
+    switch (n) {
+      case 1: model = build<1>(spec); break;
+      case 2: model = build<2>(spec); break;
+      case 3: model = build<3>(spec); break;
+      default: model = build<4>(spec); break;
+    }
+  }
+  data_ = std::make_shared<const RobotData>(RobotData{std::move(spec), std::move(model)});
+}
+
+std::string shape_string(const std::vector<py::ssize_t>& shape) {
+  std::ostringstream os;
+  os << "(";
+  for (std::size_t k = 0; k < shape.size(); ++k) os << (k ? ", " : "") << shape[k];
+  os << (shape.size() == 1 ? ",)" : ")");
+  return os.str();
+}
+
+std::string shape_string(const py::array& a) {
+  return shape_string(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()));
+}
+
+Array to_array(py::handle obj, const std::string& name) {
+  if (obj.is_none()) fail(name + ": expected an array of numbers, got None");
+  py::array a;
+  try {
+    a = py::module_::import("numpy").attr("asarray")(obj);
+  } catch (py::error_already_set& e) {
+    fail(name + ": cannot be read as an array of numbers (" + std::string(e.what()) + ")");
+  }
+  const char kind = a.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u')
+    fail(name + ": expected real numbers, got an array of dtype " + py::str(a.dtype()).cast<std::string>());
+  return Array::ensure(a);
+}
+
+Array to_array(py::handle obj, const std::string& name, const std::vector<py::ssize_t>& expected,
+               const std::string& expected_text) {
+  Array a = to_array(obj, name);
+  bool ok = a.ndim() == static_cast<py::ssize_t>(expected.size());
+  for (std::size_t k = 0; ok && k < expected.size(); ++k) ok = expected[k] < 0 || a.shape(k) == expected[k];
+  if (!ok) fail(name + ": expected shape " + expected_text + ", got " + shape_string(a));
+  return a;
+}
+
+void require_finite(const Array& a, const std::string& name) {
+  const double* p = a.data();
+  const py::ssize_t size = a.size();
+  for (py::ssize_t k = 0; k < size; ++k) {
+    if (std::isfinite(p[k])) continue;
+    std::string index;
+    if (a.ndim() == 1) {
+      index = "[" + std::to_string(k) + "]";
+    } else {
+      py::ssize_t rest = k;
+      std::vector<py::ssize_t> idx(static_cast<std::size_t>(a.ndim()));
+      for (py::ssize_t d = a.ndim() - 1; d >= 0; --d) {
+        idx[static_cast<std::size_t>(d)] = rest % a.shape(d);
+        rest /= a.shape(d);
+      }
+      for (py::ssize_t i : idx) index += "[" + std::to_string(i) + "]";
+    }
+    fail(name + index + " is " + (std::isnan(p[k]) ? "NaN" : "infinite") + "; every entry must be finite");
+  }
+}
+
+Array vector_arg(py::handle obj, const std::string& name, py::ssize_t size, const std::string& size_text) {
+  Array a = to_array(obj, name, {size}, "(" + size_text + ",)");
+  require_finite(a, name);
+  return a;
+}
+
+Array matrix_arg(py::handle obj, const std::string& name, py::ssize_t rows, py::ssize_t cols) {
+  Array a = to_array(obj, name, {rows, cols}, shape_string({rows, cols}));
+  require_finite(a, name);
+  return a;
+}
+
+ccr::Vec3<double> vec3_arg(py::handle obj, const std::string& name) {
+  const Array a = vector_arg(obj, name, 3, "3");
+  return ccr::Vec3<double>(a.data()[0], a.data()[1], a.data()[2]);
+}
+
+ccr::Mat3<double> mat3_arg(py::handle obj, const std::string& name) {
+  const Array a = matrix_arg(obj, name, 3, 3);
+  ccr::Mat3<double> m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) = a.data()[3 * r + c];
+  return m;
+}
+
+double scalar_arg(py::handle obj, const std::string& name) {
+  const Array a = to_array(obj, name);
+  if (a.size() != 1 || a.ndim() > 1) fail(name + ": expected a scalar, got shape " + shape_string(a));
+  const double x = a.data()[0];
+  if (!std::isfinite(x)) fail(name + " is " + std::string(std::isnan(x) ? "NaN" : "infinite") + "; it must be finite");
+  return x;
+}
+
+Array joints_arg(const Robot& robot, py::handle obj, const std::string& name) {
+  return vector_arg(obj, name, robot.dof(), "m=" + std::to_string(robot.dof()));
+}
+
+Array joints_batch_arg(const Robot& robot, py::handle obj, const std::string& name) {
+  Array a = to_array(obj, name, {-1, robot.dof()}, "(K, m=" + std::to_string(robot.dof()) + ")");
+  require_finite(a, name);
+  return a;
+}
+
+ccr::Chart chart_arg(py::handle obj) {
+  return enum_arg<ccr::Chart>(obj, "chart",
+                              {{"paper", ccr::Chart::paper},
+                               {"inextensible", ccr::Chart::inextensible},
+                               {"exponential", ccr::Chart::exponential},
+                               {"exponential_extensible", ccr::Chart::exponential_extensible}});
+}
+
+ccr::AngleConvention angles_arg(py::handle obj) {
+  return enum_arg<ccr::AngleConvention>(
+      obj, "angles", {{"absolute", ccr::AngleConvention::absolute}, {"relative", ccr::AngleConvention::relative}});
+}
+
+ccr::CableModel cable_model_arg(py::handle obj) {
+  return enum_arg<ccr::CableModel>(
+      obj, "cable_model", {{"continuous", ccr::CableModel::continuous}, {"discrete", ccr::CableModel::discrete}});
+}
+
+ccr::Task task_arg(py::handle obj) {
+  return enum_arg<ccr::Task>(
+      obj, "task", {{"position", ccr::Task::position}, {"direction", ccr::Task::direction}, {"pose", ccr::Task::pose}});
+}
+
+ccr::DampingMode damping_mode_arg(py::handle obj) {
+  return enum_arg<ccr::DampingMode>(
+      obj, "damping_mode", {{"constant", ccr::DampingMode::constant}, {"adaptive", ccr::DampingMode::adaptive}});
+}
+
+std::vector<int> cable_numbers_in_section(const ccr::RobotSpec<double>& spec) {
+  std::vector<int> count(spec.lengths.size() + 1, 0), number;
+  for (const ccr::CableSpec<double>& c : spec.cables) {
+    const std::size_t sec = static_cast<std::size_t>(c.section);
+    number.push_back(sec < count.size() ? ++count[sec] : 0);
+  }
+  return number;
+}
+
+namespace {
+
+#if !CCR_PYTHON_HAS_SCENARIOS
+// The fallback layout, the same rules as ccr::io::trajectory_columns / trajectory_row
+// (include/ccr/io/trajectory.hpp), for builds without ccr_io.
+
+std::vector<std::string> fallback_columns(const ccr::RobotSpec<double>& spec, ccr::Task task) {
+  std::vector<std::string> names = {"t_s", "xd_m", "yd_m", "zd_m", "vxd_mps", "vyd_mps", "vzd_mps",
+                                    "x_m", "y_m",  "z_m",  "ex_m", "ey_m",    "ez_m"};
+  for (std::size_t i = 1; i <= spec.lengths.size(); ++i) {
+    const std::string s = std::to_string(i);
+    names.insert(names.end(), {"kappa" + s + "_1pm", "beta" + s + "_rad", "theta" + s + "_rad", "s" + s + "_m"});
+  }
+  const std::vector<int> number = cable_numbers_in_section(spec);
+  for (std::size_t j = 0; j < spec.cables.size(); ++j) {
+    const std::string ik = std::to_string(spec.cables[j].section) + "_" + std::to_string(number[j]);
+    names.insert(names.end(), {"dL" + ik + "_m", "dLbend" + ik + "_m", "vL" + ik + "_mps", "aL" + ik + "_mps2"});
+  }
+  names.push_back("status");
+  if (task != ccr::Task::position) names.push_back("eo_rad");
+  return names;
+}
+
+void fallback_row(const ccr::RobotSpec<double>& spec, ccr::Task task, const ccr::StepRecord<double, ccr::Dynamic>& rec,
+                  std::vector<double>& out) {
+  out.clear();
+  out.push_back(rec.t);
+  for (const ccr::Vec3<double>* v : {&rec.xd, &rec.xd_dot, &rec.x, &rec.e})
+    for (int a = 0; a < 3; ++a) out.push_back((*v)[a]);
+  const int d = ccr::dof_per_section(spec.chart);
+  for (int i = 0; i < static_cast<int>(spec.lengths.size()); ++i) {
+    const double* q = rec.q.data() + i * d;
+    const double s = rec.s[i];
+    double kappa = 0.0, beta = 0.0, theta = 0.0;
+    switch (spec.chart) {
+      case ccr::Chart::paper: kappa = q[0], beta = q[1], theta = q[2]; break;
+      case ccr::Chart::inextensible: beta = q[0], theta = q[1], kappa = beta / s; break;
+      case ccr::Chart::exponential:
+      case ccr::Chart::exponential_extensible:
+        beta = std::hypot(q[0], q[1]);
+        theta = beta > 0.0 ? std::atan2(q[1], q[0]) : 0.0;
+        kappa = beta / s;
+        break;
+    }
+    out.insert(out.end(), {kappa, beta, theta, s});
+  }
+  for (Eigen::Index j = 0; j < rec.delta.size(); ++j)
+    out.insert(out.end(), {rec.delta[j], rec.delta_bend[j], rec.speed[j], rec.accel[j]});
+  out.push_back(static_cast<double>(static_cast<int>(rec.status)));
+  if (task != ccr::Task::position) out.push_back(rec.orientation_error);
+}
+#endif
+
+}  // namespace
+
+struct Trajectory::Impl {
+  ccr::RobotSpec<double> spec;
+  ccr::Task task = ccr::Task::position;
+#if CCR_PYTHON_HAS_SCENARIOS
+  ccr::io::Scenario scenario;  // robot and task: what trajectory_columns / trajectory_row read
+#endif
+};
+
+Trajectory::Trajectory(const ccr::RobotSpec<double>& spec, ccr::Task task, std::size_t rows)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->spec = spec;
+  impl_->task = task;
+#if CCR_PYTHON_HAS_SCENARIOS
+  impl_->scenario.robot = spec;
+  impl_->scenario.task = task;
+  columns_ = ccr::io::trajectory_columns(impl_->scenario);
+#else
+  columns_ = fallback_columns(spec, task);
+#endif
+  values_.reserve(rows * columns_.size());
+  row_.reserve(columns_.size());
+}
+
+Trajectory::~Trajectory() = default;
+
+void Trajectory::add_dynamic() {
+#if CCR_PYTHON_HAS_SCENARIOS
+  ccr::io::trajectory_row(impl_->scenario, record_, row_);
+#else
+  fallback_row(impl_->spec, impl_->task, record_, row_);
+#endif
+  values_.insert(values_.end(), row_.begin(), row_.end());
+}
+
+py::dict Trajectory::to_dict() const {
+  const std::size_t cols = columns_.size(), n = rows();
+  py::array_t<double> block({static_cast<py::ssize_t>(cols), static_cast<py::ssize_t>(n)});
+  double* b = block.mutable_data();
+  for (std::size_t r = 0; r < n; ++r)
+    for (std::size_t c = 0; c < cols; ++c) b[c * n + r] = values_[r * cols + c];
+  py::dict out;
+  for (std::size_t c = 0; c < cols; ++c) {
+    if (columns_[c] == "status") {
+      py::array_t<std::int8_t> status({static_cast<py::ssize_t>(n)});
+      for (std::size_t r = 0; r < n; ++r) status.mutable_data()[r] = static_cast<std::int8_t>(b[c * n + r]);
+      out[py::str(columns_[c])] = status;
+    } else {
+      // A contiguous 1-D view of row c of the block (the block stays alive through it).
+      out[py::str(columns_[c])] = py::array_t<double>({static_cast<py::ssize_t>(n)}, {py::ssize_t(sizeof(double))},
+                                                      b + c * n, block);
+    }
+  }
+  return out;
+}
+
+}  // namespace pyccr

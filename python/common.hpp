@@ -1,0 +1,302 @@
+#pragma once
+/// \file common.hpp
+/// Shared by the bind_*.cpp files of pyccr: the Robot wrapper (a variant of the
+/// fixed-size models for 1..4 sections and the Dynamic one, dispatched by one
+/// std::visit helper), input conversion with shape and value checks, output
+/// arrays, and the names of the trajectory columns.
+
+#include <pybind11/native_enum.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "ccr/ccr.hpp"
+#include "ccr/error.hpp"
+
+namespace pyccr {
+
+namespace py = pybind11;
+
+/// Largest section count with a fixed-size instantiation; more sections use ccr::Dynamic.
+inline constexpr int kMaxFixedSections = 4;
+
+/// Every model pyccr can hold: fixed N = 1..4, then Dynamic.
+using ModelVariant = std::variant<ccr::Model<double, 1>, ccr::Model<double, 2>, ccr::Model<double, 3>,
+                                  ccr::Model<double, 4>, ccr::Model<double, ccr::Dynamic>>;
+
+/// Raises pyccr.CcrError (ccr::Error is registered as it) with message.
+[[noreturn]] inline void fail(const std::string& message) {
+  throw ccr::Error(ccr::Status::invalid_input, message);
+}
+
+/// The immutable state of a Robot: the spec it was built from and the model.
+struct RobotData {
+  ccr::RobotSpec<double> spec;
+  ModelVariant model;
+};
+
+/// pyccr.Robot: a shared, immutable model. Solvers keep the data alive.
+class Robot {
+ public:
+  /// Validates spec (CcrError with make_model's message on failure). dynamic forces ccr::Dynamic.
+  Robot(ccr::RobotSpec<double> spec, bool dynamic);
+
+  /// Calls f(const ccr::Model<double, N>&) with the model's actual type: the one dispatch point.
+  template <typename F>
+  decltype(auto) visit(F&& f) const {
+    return std::visit(std::forward<F>(f), data_->model);
+  }
+
+  const ccr::RobotSpec<double>& spec() const { return data_->spec; }
+  const std::shared_ptr<const RobotData>& data() const { return data_; }
+  int n() const { return static_cast<int>(data_->spec.lengths.size()); }
+  int dof() const { return n() * ccr::dof_per_section(data_->spec.chart); }
+  int cable_count() const { return static_cast<int>(data_->spec.cables.size()); }
+  /// True when the model is the ccr::Dynamic instantiation.
+  bool is_dynamic() const { return data_->model.index() + 1 == std::variant_size_v<ModelVariant>; }
+
+ private:
+  std::shared_ptr<const RobotData> data_;
+};
+
+/// Number of sections of a model type (ccr::Dynamic for the dynamic one).
+template <typename M>
+inline constexpr int sections_of = std::decay_t<M>::kSections;
+
+// ---------------------------------------------------------------------------
+// Inputs
+
+/// A C-contiguous array of doubles (a copy only when the input is not one already).
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+/// "(3, 9)" for a shape.
+std::string shape_string(const std::vector<py::ssize_t>& shape);
+std::string shape_string(const py::array& a);
+
+/// Converts obj (array, list, scalar; any real dtype; any strides) to a C-contiguous
+/// double array, or raises CcrError naming the argument.
+Array to_array(py::handle obj, const std::string& name);
+
+/// As to_array, and checks the shape: -1 in expected matches any extent. The message
+/// spells the expected shape with the symbols in `symbols` (e.g. "(K, m=9)").
+Array to_array(py::handle obj, const std::string& name, const std::vector<py::ssize_t>& expected,
+               const std::string& expected_text);
+
+/// Raises CcrError if an entry of a is NaN or infinite, naming the argument and the entry.
+void require_finite(const Array& a, const std::string& name);
+
+/// A 1-D array of exactly `size` finite values.
+Array vector_arg(py::handle obj, const std::string& name, py::ssize_t size, const std::string& size_text);
+/// A (rows, cols) array of finite values.
+Array matrix_arg(py::handle obj, const std::string& name, py::ssize_t rows, py::ssize_t cols);
+/// A 3-vector.
+ccr::Vec3<double> vec3_arg(py::handle obj, const std::string& name);
+/// A 3 x 3 matrix.
+ccr::Mat3<double> mat3_arg(py::handle obj, const std::string& name);
+/// A finite real scalar.
+double scalar_arg(py::handle obj, const std::string& name);
+
+/// The joint vector q of a robot: shape (m,), finite.
+Array joints_arg(const Robot& robot, py::handle obj, const std::string& name = "q");
+/// A batch of joint vectors: shape (K, m), finite.
+Array joints_batch_arg(const Robot& robot, py::handle obj, const std::string& name = "Q");
+
+/// Explains why forward kinematics rejected a finite q (which section, which chart rule).
+template <typename M>
+std::string explain_invalid_configuration(const M& model, const double* q, const std::string& name) {
+  const int d = model.dof_per_section();
+  const std::string chart = ccr::to_string(model.chart);
+  for (int i = 0; i < model.n; ++i) {
+    const double* qi = q + i * d;
+    const std::string where = name + ": section " + std::to_string(i + 1);
+    if (model.chart == ccr::Chart::paper) {
+      if (qi[0] == 0.0)
+        return where + " has kappa = 0; the paper chart (kappa, beta, theta) does not contain straight "
+                       "sections (use a small kappa, or the inextensible or exponential chart)";
+      if (!(qi[1] / qi[0] > 0.0))
+        return where + " has arc length beta/kappa = " + std::to_string(qi[1] / qi[0]) +
+               " m; the paper chart needs beta/kappa > 0 (kappa and beta of the same sign, beta != 0)";
+    } else if (model.chart == ccr::Chart::exponential_extensible) {
+      if (!(qi[2] > 0.0))
+        return where + " has arc length s = " + std::to_string(qi[2]) + " m; it must be > 0";
+    }
+  }
+  return name + ": configuration outside the " + chart + " chart";
+}
+
+/// Forward kinematics at q (model.dof() doubles, already checked finite) into a new
+/// workspace; raises CcrError (explained) if q lies outside the chart.
+template <typename M>
+ccr::KinematicsData<double, sections_of<M>> checked_forward(const M& model, const double* q, const std::string& name) {
+  ccr::KinematicsData<double, sections_of<M>> data(model);
+  const Eigen::Map<const Eigen::VectorXd> qm(q, model.dof());
+  if (ccr::forward_kinematics(model, data, qm) == ccr::Status::invalid_input)
+    fail(explain_invalid_configuration(model, q, name));
+  return data;
+}
+
+/// Runs body(k) for k in [0, count) without the GIL; body returns false to stop. Returns
+/// the index where it stopped, or -1. No Python object may be touched inside body.
+template <typename Body>
+py::ssize_t batch_loop(py::ssize_t count, Body&& body) {
+  py::ssize_t stopped = -1;
+  py::gil_scoped_release release;
+  for (py::ssize_t k = 0; k < count; ++k)
+    if (!body(k)) {
+      stopped = k;
+      break;
+    }
+  return stopped;
+}
+
+// ---------------------------------------------------------------------------
+// Outputs
+
+/// A new C-contiguous double array of the given shape (uninitialised).
+inline py::array_t<double> new_array(const std::vector<py::ssize_t>& shape) { return py::array_t<double>(shape); }
+
+/// Copies an Eigen vector or matrix into a new array of the same shape (vectors 1-D).
+template <typename Derived>
+py::array_t<double> to_numpy(const Eigen::MatrixBase<Derived>& m) {
+  if constexpr (Derived::ColsAtCompileTime == 1) {
+    py::array_t<double> out({static_cast<py::ssize_t>(m.size())});
+    for (Eigen::Index i = 0; i < m.size(); ++i) out.mutable_data()[i] = m(i);
+    return out;
+  } else {
+    py::array_t<double> out({static_cast<py::ssize_t>(m.rows()), static_cast<py::ssize_t>(m.cols())});
+    double* p = out.mutable_data();
+    for (Eigen::Index r = 0; r < m.rows(); ++r)
+      for (Eigen::Index c = 0; c < m.cols(); ++c) *p++ = m(r, c);
+    return out;
+  }
+}
+
+/// Row-major map of a (rows, cols) block of doubles (writes go straight into NumPy memory).
+using RowMajorMap = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
+
+// ---------------------------------------------------------------------------
+// Paths
+
+/// pyccr.Path and its subclasses (PaperPath, CirclePath, ...): a built-in ccr path.
+struct PathObject {
+  ccr::AnyPath<double> path;
+};
+
+/// A Python callable f(t) -> (position (3,), velocity (3,)) as a ccr path. Takes the GIL
+/// per evaluation. On a Python error (or a malformed result) it records the exception and
+/// returns NaN, so the solver stops with invalid_input; rethrow() raises it afterwards.
+class CallablePath {
+ public:
+  explicit CallablePath(py::handle f) : f_(f) {}
+  ccr::PathPoint<double> operator()(double t) const;
+  /// Raises the recorded exception, if any.
+  void rethrow() const {
+    if (*error_) std::rethrow_exception(*error_);
+  }
+
+ private:
+  py::handle f_;
+  std::shared_ptr<std::exception_ptr> error_ = std::make_shared<std::exception_ptr>();
+};
+
+/// Calls f with the ccr path behind obj: an AnyPath for a pyccr.Path, a CallablePath for a
+/// Python callable (its exception, if any, is raised after f returns). Raises CcrError otherwise.
+template <typename F>
+decltype(auto) with_path(py::handle obj, F&& f) {
+  if (py::isinstance<PathObject>(obj)) return f(obj.cast<const PathObject&>().path);
+  if (!PyCallable_Check(obj.ptr()))
+    fail("path: expected a pyccr path (PaperPath, CirclePath, LinePath, WaypointPath, SampledPath) or a callable "
+         "f(t) -> (position (3,), velocity (3,)), got " + py::repr(obj).cast<std::string>());
+  const CallablePath callable(obj);
+  try {
+    auto result = f(callable);
+    callable.rethrow();
+    return result;
+  } catch (...) {
+    callable.rethrow();  // the callable's own error explains the failure best
+    throw;
+  }
+}
+
+/// A new Python path object (PaperPath, CirclePath, ...) holding path (bind_paths.cpp).
+py::object make_path_object(const ccr::AnyPath<double>& path);
+
+/// Solver options as a dict, keyed like the keywords of pyccr.Solver (bind_solver.cpp).
+py::dict options_dict(const ccr::SolverOptions<double>& options, ccr::Task task);
+
+// ---------------------------------------------------------------------------
+// Enums from strings
+
+/// Parses a chart name or a pyccr.Chart member.
+ccr::Chart chart_arg(py::handle obj);
+ccr::AngleConvention angles_arg(py::handle obj);
+ccr::CableModel cable_model_arg(py::handle obj);
+ccr::Task task_arg(py::handle obj);
+ccr::DampingMode damping_mode_arg(py::handle obj);
+
+// ---------------------------------------------------------------------------
+// Trajectories (DESIGN section 6): the CSV columns and the values of a record. With
+// ccr_io built in, both come from ccr::io (trajectory_columns, trajectory_row), so a
+// run's dict has exactly ccr_sim's columns; without it, from the fallback in common.cpp.
+
+/// Per-section numbering of cables: cable j (0-based) is cable number_in_section[j] (1-based) of its section.
+std::vector<int> cable_numbers_in_section(const ccr::RobotSpec<double>& spec);
+
+/// Collects the rows of a run in C++ (row-major, reserved up front) and hands them to
+/// Python as a dict of 1-D arrays, one per column, in CSV order.
+class Trajectory {
+ public:
+  /// The layout of runs of this robot and task; `rows` is the expected row count (reserved).
+  Trajectory(const ccr::RobotSpec<double>& spec, ccr::Task task, std::size_t rows);
+  ~Trajectory();
+  Trajectory(const Trajectory&) = delete;
+  Trajectory& operator=(const Trajectory&) = delete;
+
+  const std::vector<std::string>& columns() const { return columns_; }
+  /// Rows collected so far.
+  std::size_t rows() const { return columns_.empty() ? 0 : values_.size() / columns_.size(); }
+  /// Time [s] of the last row (t0 if none).
+  double last_time() const { return values_.empty() ? 0.0 : values_[values_.size() - columns_.size()]; }
+
+  /// Appends a record (any N). Touches no Python object: call it without the GIL.
+  template <typename R>
+  void add(const R& rec) {
+    record_.t = rec.t;
+    record_.xd = rec.xd;
+    record_.xd_dot = rec.xd_dot;
+    record_.x = rec.x;
+    record_.e = rec.e;
+    record_.orientation_error = rec.orientation_error;
+    record_.q = rec.q;
+    record_.qdot = rec.qdot;
+    record_.s = rec.s;
+    record_.delta = rec.delta;
+    record_.delta_bend = rec.delta_bend;
+    record_.speed = rec.speed;
+    record_.accel = rec.accel;
+    record_.status = rec.status;
+    add_dynamic();
+  }
+
+  /// The dict {column: array (rows,)}: float64 columns, status as int8 codes of Status.
+  py::dict to_dict() const;
+
+ private:
+  void add_dynamic();
+
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::vector<std::string> columns_;
+  std::vector<double> values_;  // row-major
+  std::vector<double> row_;
+  ccr::StepRecord<double, ccr::Dynamic> record_;
+};
+
+}  // namespace pyccr

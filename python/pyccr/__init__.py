@@ -1,0 +1,85 @@
+"""pyccr: kinematics, cable lengths and closed-loop inverse kinematics of cable-driven
+multi-section continuum robots (Python bindings of the C++ library ccr).
+
+Conventions: SI units (m, rad, s); sections and cables numbered from 1; joint vectors
+``q`` of shape ``(m,)`` in the robot's chart (3 or 2 variables per section) and angle
+convention; world-frame positions and rotations. Every error (bad model, wrong shape,
+NaN input, bad solver option, bad scenario) raises :class:`CcrError`, a ``ValueError``
+carrying the C++ message.
+
+>>> import pyccr
+>>> robot = pyccr.paper_robot()
+>>> robot.tip_position([2.0, 0.3, 0.1, 1.5, 0.5, 1.0, 1.0, 0.4, -0.5]).shape
+(3,)
+
+Plots of a ccr_sim run: ``python -m pyccr.plot RUN.csv --out DIR`` (needs matplotlib).
+"""
+
+from ._pyccr import (
+    HAS_SCENARIOS,
+    AngleConvention,
+    CableModel,
+    CcrError,
+    Chart,
+    CirclePath,
+    DampingMode,
+    ForwardResult,
+    IkResult,
+    LinePath,
+    PaperPath,
+    Path,
+    Robot,
+    SampledPath,
+    Solver,
+    Status,
+    Task,
+    WaypointPath,
+    __version__,
+    constant_disk_cables,
+    frames_as_rows,
+    load_scenario,
+    motor_angles,
+    paper_cables,
+    paper_robot,
+    paper_scenario,
+    paper_scenario_toml,
+    run_scenario,
+    run_scenario_to_files,
+    varied_disk_cables,
+)
+
+if HAS_SCENARIOS:
+    from ._pyccr import Scenario  # noqa: F401
+
+__all__ = [
+    "HAS_SCENARIOS",
+    "AngleConvention",
+    "CableModel",
+    "CcrError",
+    "Chart",
+    "CirclePath",
+    "DampingMode",
+    "ForwardResult",
+    "IkResult",
+    "LinePath",
+    "PaperPath",
+    "Path",
+    "Robot",
+    "SampledPath",
+    "Solver",
+    "Status",
+    "Task",
+    "WaypointPath",
+    "__version__",
+    "constant_disk_cables",
+    "frames_as_rows",
+    "load_scenario",
+    "motor_angles",
+    "paper_cables",
+    "paper_robot",
+    "paper_scenario",
+    "paper_scenario_toml",
+    "run_scenario",
+    "run_scenario_to_files",
+    "varied_disk_cables",
+] + (["Scenario"] if HAS_SCENARIOS else [])

@@ -1,0 +1,276 @@
+"""Type stub of the compiled module pyccr._pyccr (the bindings of ccr)."""
+
+import enum
+import os
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__version__: str
+HAS_SCENARIOS: bool
+
+F64 = NDArray[np.float64]
+PathLike = Union["Path", Callable[[float], Tuple[ArrayLike, ArrayLike]]]
+
+class CcrError(ValueError):
+    """Every error of pyccr: the C++ message names the field or argument and the rule."""
+
+class Status(enum.IntEnum):
+    ok = 0
+    limit_active = 1
+    near_singular = 2
+    unreachable = 3
+    invalid_input = 4
+
+class Chart(enum.Enum):
+    paper = 0
+    inextensible = 1
+    exponential = 2
+    exponential_extensible = 3
+
+class AngleConvention(enum.Enum):
+    absolute = 0
+    relative = 1
+
+class CableModel(enum.Enum):
+    continuous = 0
+    discrete = 1
+
+class Task(enum.Enum):
+    position = 0
+    direction = 1
+    pose = 2
+
+class DampingMode(enum.Enum):
+    constant = 0
+    adaptive = 1
+
+class ForwardResult:
+    @property
+    def tip_position(self) -> F64: ...  # (3,) [m], world
+    @property
+    def tip_rotation(self) -> F64: ...  # (3, 3)
+    @property
+    def section_rotations(self) -> F64: ...  # (n, 3, 3), torsion-free end-disk frames
+    @property
+    def section_positions(self) -> F64: ...  # (n, 3) [m]
+    @property
+    def arc_lengths(self) -> F64: ...  # (n,) [m]
+    @property
+    def status(self) -> Status: ...
+
+class Robot:
+    def __init__(
+        self,
+        lengths: ArrayLike,
+        chart: Union[str, Chart] = "paper",
+        angles: Union[str, AngleConvention] = "absolute",
+        cables: Optional[ArrayLike] = None,
+        cable_model: Union[str, CableModel] = "continuous",
+        disk_gaps: int = 10,
+        disk_thickness: float = 0.0,
+        shared_holes: bool = False,
+        base_rotation: Optional[ArrayLike] = None,
+        base_position: Optional[ArrayLike] = None,
+        tool_rotation: Optional[ArrayLike] = None,
+        tool_offset: Optional[ArrayLike] = None,
+        limits: Optional[Dict[str, ArrayLike]] = None,
+        cable_travel: float = ...,
+        dynamic: bool = False,
+    ) -> None: ...
+    @property
+    def n(self) -> int: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def dof_per_section(self) -> int: ...
+    @property
+    def chart(self) -> str: ...
+    @property
+    def angles(self) -> str: ...
+    @property
+    def lengths(self) -> F64: ...  # (n,) [m]
+    @property
+    def cables(self) -> F64: ...  # (k, 3): section, radius [m], angle [rad]
+    @property
+    def cable_count(self) -> int: ...
+    @property
+    def cable_numbers(self) -> List[int]: ...
+    @property
+    def cable_rest_lengths(self) -> F64: ...  # (k,) [m]
+    @property
+    def cable_model(self) -> str: ...
+    @property
+    def disk_gaps(self) -> int: ...
+    @property
+    def disk_thickness(self) -> float: ...
+    @property
+    def shared_holes(self) -> bool: ...
+    @property
+    def base_rotation(self) -> F64: ...
+    @property
+    def base_position(self) -> F64: ...
+    @property
+    def tool_rotation(self) -> F64: ...
+    @property
+    def tool_offset(self) -> F64: ...
+    @property
+    def limits(self) -> Dict[str, F64]: ...
+    @property
+    def cable_travel(self) -> float: ...
+    @property
+    def is_dynamic(self) -> bool: ...
+    # kinematics
+    def forward(self, q: ArrayLike) -> ForwardResult: ...
+    def tip_position(self, q: ArrayLike) -> F64: ...  # (3,)
+    def tip_jacobian(self, q: ArrayLike) -> F64: ...  # (3, m)
+    def tip_jacobians(self, q: ArrayLike) -> Tuple[F64, F64]: ...  # (J_x_q, J_w_q), (3, m) each
+    def tip_positions(self, Q: ArrayLike) -> F64: ...  # (K, m) -> (K, 3)
+    def tip_jacobian_batch(self, Q: ArrayLike) -> F64: ...  # (K, m) -> (K, 3, m)
+    def backbone(self, q: ArrayLike, per_section: int = 10) -> F64: ...  # (1 + n per_section, 4, 4)
+    def paper_frames(self, q: ArrayLike) -> F64: ...  # (n, 4, 4)
+    # cables
+    def cable_lengths(self, q: ArrayLike) -> Dict[str, Any]: ...  # length, delta, delta_bend (k,), status
+    def cable_jacobian(self, q: ArrayLike) -> F64: ...  # (k, m)
+    def cable_length_rates(self, q: ArrayLike, qdot: ArrayLike) -> F64: ...  # (k,) [m/s]
+    def cable_jacobian_transpose_times(self, q: ArrayLike, y: ArrayLike) -> F64: ...  # (m,)
+    def configuration_from_cables(self, delta: ArrayLike) -> Tuple[F64, F64, Status]: ...
+    def cable_lengths_batch(self, Q: ArrayLike) -> Dict[str, NDArray[Any]]: ...  # (K, k) each, status (K,)
+
+def paper_robot(dynamic: bool = False) -> Robot: ...
+def paper_cables(sections: int, radius: float) -> F64: ...
+def constant_disk_cables(sections: int, radius: float) -> F64: ...
+def varied_disk_cables(radii: ArrayLike) -> F64: ...
+def frames_as_rows(frames: ArrayLike) -> F64: ...  # (K, 4, 4) -> (K, 16)
+def motor_angles(delta: ArrayLike, spool_radius: float) -> F64: ...
+
+class Path:
+    def __call__(self, t: float) -> Tuple[F64, F64]: ...  # (position (3,) [m], velocity (3,) [m/s])
+    def sample(self, times: ArrayLike) -> Tuple[F64, F64]: ...  # (K, 3), (K, 3)
+
+class PaperPath(Path):
+    def __init__(self) -> None: ...
+
+class CirclePath(Path):
+    def __init__(
+        self,
+        center: ArrayLike = (0.0, 0.0, 0.0),
+        e1: ArrayLike = (1.0, 0.0, 0.0),
+        e2: ArrayLike = (0.0, 1.0, 0.0),
+        radius: float = 0.1,
+        omega: float = 1.0,
+        phase: float = 0.0,
+    ) -> None: ...
+    center: F64
+    e1: F64
+    e2: F64
+    radius: float
+    omega: float
+    phase: float
+
+class LinePath(Path):
+    def __init__(self, start: ArrayLike, end: ArrayLike, t0: float = 0.0, duration: float = 1.0) -> None: ...
+    start: F64
+    end: F64
+    t0: float
+    duration: float
+
+class WaypointPath(Path):
+    def __init__(self, times: ArrayLike, points: ArrayLike) -> None: ...
+    times: F64
+    points: F64
+
+class SampledPath(Path):
+    def __init__(self, times: ArrayLike, points: ArrayLike) -> None: ...
+    times: F64
+    points: F64
+
+class IkResult:
+    @property
+    def status(self) -> Status: ...
+    @property
+    def iterations(self) -> int: ...
+    @property
+    def error(self) -> float: ...
+
+class Solver:
+    def __init__(
+        self,
+        robot: Robot,
+        task: Union[str, Task] = "position",
+        *,
+        dt: float = 1e-3,
+        gain: ArrayLike = 10.0,
+        damping: float = 1e-3,
+        damping_mode: Union[str, DampingMode] = "constant",
+        damping_max: float = 0.05,
+        singular_threshold: float = 0.05,
+        rest_gain: float = 0.0,
+        q_rest: Optional[ArrayLike] = None,
+        limit_gain: float = 0.0,
+        limit_margin: float = 0.1,
+        enforce_limits: bool = True,
+        target_direction: ArrayLike = (0.0, 0.0, 1.0),
+        target_rotation: Optional[ArrayLike] = None,
+        unreachable_error: float = 1e-2,
+        unreachable_window: int = 200,
+        ik_tolerance: float = 1e-9,
+        ik_max_iterations: int = 200,
+        ik_max_step: float = 0.2,
+    ) -> None: ...
+    @property
+    def robot(self) -> Robot: ...
+    @property
+    def task(self) -> str: ...
+    @property
+    def dt(self) -> float: ...
+    @property
+    def options(self) -> Dict[str, Any]: ...
+    def rate(self, t: float, q: ArrayLike, path: PathLike) -> Tuple[F64, Status]: ...
+    def step(self, t: float, q: ArrayLike, path: PathLike) -> Tuple[F64, Status]: ...
+    def solve_to(self, target: ArrayLike, q0: ArrayLike) -> Tuple[F64, IkResult]: ...
+    def run(
+        self,
+        path: PathLike,
+        q0: ArrayLike,
+        t0: float,
+        t_end: float,
+        record_every: int = 1,
+        start_on_path: bool = True,
+    ) -> Dict[str, NDArray[Any]]: ...
+
+class Scenario:
+    """Only when HAS_SCENARIOS."""
+
+    name: str
+    description: str
+    source: str
+    overrides: List[str]
+    robot: Robot
+    cable_layout: str
+    task: str
+    solver_options: Dict[str, Any]
+    path_type: str
+    path_file: str
+    path: Path
+    t0: float
+    t_end: float
+    q0: F64
+    start_on_path: bool
+    output_file: str
+    decimation: int
+    steps: int
+    columns: List[str]
+    def to_json(self) -> str: ...
+
+def load_scenario(
+    source: Union[str, "os.PathLike[str]", Dict[str, Any]],
+    overrides: Sequence[str] = ...,
+    name: Optional[str] = None,
+    base_dir: str = "",
+) -> Scenario: ...
+def paper_scenario(overrides: Sequence[str] = ...) -> Scenario: ...
+def paper_scenario_toml() -> str: ...
+def run_scenario(scenario: Scenario) -> Tuple[Dict[str, NDArray[Any]], Dict[str, Any]]: ...
+def run_scenario_to_files(scenario: Scenario, csv_path: str, json_path: Optional[str] = None) -> Dict[str, Any]: ...

@@ -1,0 +1,373 @@
+"""Figures of a ccr run (the paper's Figs. 6-14) and a 3D view of the robot.
+
+Command line (no display needed, matplotlib's Agg backend)::
+
+    python -m pyccr.plot RUN.csv --out DIR [--sidecar RUN.json] [--instants 5]
+
+reads RUN.csv (the columns of DESIGN section 6, as written by ccr_sim or by
+:func:`save_run`) and its JSON sidecar (same stem; robot lengths, chart, angle
+convention, cable geometry), writes into DIR:
+
+=============================  ==================================================
+``fig06_desired_path.png``     desired tip path in 3D (and the path reached)
+``fig07_desired_velocity.png`` desired tip velocity
+``fig08_curvatures.png``       curvature of each section
+``fig09_bending_angles.png``   bending angle of each section
+``fig10_orientation_angles.png`` orientation angle of each section
+``fig11_path_error.png``       tracking error xd - x
+``fig12_cables_section1.png``  cable changes of section 1: the paper's Delta L_bend
+                               and the rest-referenced Delta L (Figs. 12-14; one
+                               figure per section, numbered on)
+``arc_lengths.png``            arc length of each section
+``robot_3d.png``               the robot at a few instants: backbone, disks and
+                               cable paths, drawn from q in the CSV with
+                               :meth:`pyccr.Robot.backbone`
+=============================  ==================================================
+
+and prints the files written. Library use: :func:`plot_run`, :func:`read_run`,
+:func:`robot_from_sidecar`, :func:`configurations`, :func:`draw_robot`, :func:`save_run`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import re
+import sys
+from pathlib import Path
+from typing import Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+import pyccr
+
+__all__ = [
+    "read_run",
+    "read_sidecar",
+    "robot_from_sidecar",
+    "configurations",
+    "draw_robot",
+    "plot_run",
+    "save_run",
+    "main",
+]
+
+_CABLE_COLUMN = re.compile(r"^dL(\d+)_(\d+)_m$")
+_SECTION_COLUMN = re.compile(r"^kappa(\d+)_1pm$")
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+# ---------------------------------------------------------------------------
+# Reading
+
+
+def read_run(csv_path) -> Dict[str, np.ndarray]:
+    """The CSV as a dict {column: array (rows,)}, columns in file order."""
+    data = np.genfromtxt(csv_path, delimiter=",", names=True, deletechars="", dtype=float)
+    data = np.atleast_1d(data)
+    return {name: np.asarray(data[name], dtype=float) for name in data.dtype.names}
+
+
+def read_sidecar(csv_path, sidecar_path=None) -> Optional[dict]:
+    """The JSON sidecar of a CSV (same stem, .json), or None if there is none."""
+    path = Path(sidecar_path) if sidecar_path else Path(csv_path).with_suffix(".json")
+    if not path.is_file():
+        return None
+    with open(path, encoding="utf-8") as f:
+        return json.load(f)
+
+
+def _matrix(value, default):
+    if value is None:
+        return default
+    return np.asarray(value, dtype=float).reshape(3, 3)
+
+
+def _vector(value, default):
+    if value is None:
+        return default
+    return np.asarray(value, dtype=float).reshape(3)
+
+
+def robot_from_sidecar(sidecar: dict) -> pyccr.Robot:
+    """The robot a sidecar describes (lengths, chart, angles, cables, disk model, base and tool)."""
+    scenario_robot = (sidecar.get("scenario") or {}).get("robot") or {}
+    lengths = sidecar.get("lengths_m", scenario_robot.get("lengths_m"))
+    if lengths is None:
+        raise pyccr.CcrError("sidecar: no robot lengths ('lengths_m')")
+    cables_list = sidecar.get("cables")
+    if isinstance(cables_list, dict):  # the scenario's form {"list": [...]}
+        cables_list = cables_list.get("list", [])
+    cables = [(c["section"], c["radius_m"], c["angle_rad"]) for c in (cables_list or [])]
+    disk = sidecar.get("disk_model") or {}
+    return pyccr.Robot(
+        lengths,
+        chart=sidecar.get("chart", scenario_robot.get("chart", "paper")),
+        angles=sidecar.get("angles", scenario_robot.get("angles", "absolute")),
+        cables=cables or None,
+        cable_model=disk.get("model", "continuous"),
+        disk_gaps=int(disk.get("disk_gaps", 10)),
+        disk_thickness=float(disk.get("disk_thickness_m", 0.0)),
+        shared_holes=bool(disk.get("shared_holes", False)),
+        base_rotation=_matrix(scenario_robot.get("base_rotation"), None),
+        base_position=_vector(scenario_robot.get("base_position_m"), None),
+        tool_rotation=_matrix(scenario_robot.get("tool_rotation"), None),
+        tool_offset=_vector(scenario_robot.get("tool_offset_m"), None),
+    )
+
+
+def configurations(run: Dict[str, np.ndarray], robot: pyccr.Robot) -> np.ndarray:
+    """Joint vectors q (rows, m) of a run, rebuilt from its kappa/beta/theta/s columns in
+    the robot's chart and angle convention (the inverse of the CSV's section columns)."""
+    rows = len(run["t_s"])
+    d = robot.dof_per_section
+    q = np.empty((rows, robot.n * d))
+    for i in range(1, robot.n + 1):
+        kappa, beta = run[f"kappa{i}_1pm"], run[f"beta{i}_rad"]
+        theta, s = run[f"theta{i}_rad"], run[f"s{i}_m"]
+        j = (i - 1) * d
+        if robot.chart == "paper":
+            q[:, j], q[:, j + 1], q[:, j + 2] = kappa, beta, theta
+        elif robot.chart == "inextensible":
+            q[:, j], q[:, j + 1] = beta, theta
+        else:
+            q[:, j], q[:, j + 1] = beta * np.cos(theta), beta * np.sin(theta)
+            if robot.chart == "exponential_extensible":
+                q[:, j + 2] = s
+    return q
+
+
+def _sections(run) -> List[int]:
+    return sorted(int(m.group(1)) for m in map(_SECTION_COLUMN.match, run) if m)
+
+
+def _cables_by_section(run) -> Dict[int, List[int]]:
+    out: Dict[int, List[int]] = {}
+    for name in run:
+        m = _CABLE_COLUMN.match(name)
+        if m:
+            out.setdefault(int(m.group(1)), []).append(int(m.group(2)))
+    return {i: sorted(ks) for i, ks in sorted(out.items())}
+
+
+# ---------------------------------------------------------------------------
+# Drawing
+
+
+def draw_robot(ax, robot: pyccr.Robot, q, *, per_section: int = 20, color="C0", alpha: float = 1.0,
+               label: Optional[str] = None) -> None:
+    """Draws the robot at q on a 3D axis: the backbone, its disks (robot.disk_gaps per
+    section, circles just outside the outermost hole) and the path of every cable (its
+    hole carried along the torsion-free frames; chords between disks in the discrete model)."""
+    frames = robot.backbone(q, per_section=per_section)
+    disks = robot.backbone(q, per_section=robot.disk_gaps)
+    p = frames[:, :3, 3]
+    ax.plot(p[:, 0], p[:, 1], p[:, 2], color=color, lw=2.5, alpha=alpha, label=label)
+    cables = robot.cables
+    hole_r = np.zeros(robot.n)
+    for sec, r, _ in cables:
+        hole_r[: int(sec)] = np.maximum(hole_r[: int(sec)], r)
+    disk_r = np.where(hole_r > 0, 1.4 * hole_r, 0.02 * float(np.max(robot.lengths)))
+    phi = np.linspace(0.0, 2.0 * math.pi, 33)
+    ring = np.stack([np.cos(phi), np.sin(phi), np.zeros_like(phi)])
+    for k in range(disks.shape[0]):
+        i = 0 if k == 0 else (k - 1) // robot.disk_gaps
+        circle = disks[k, :3, 3][:, None] + disks[k, :3, :3] @ (disk_r[i] * ring)
+        ax.plot(circle[0], circle[1], circle[2], color="0.45", lw=0.7, alpha=alpha)
+    along, steps = (disks, robot.disk_gaps) if robot.cable_model == "discrete" else (frames, per_section)
+    for sec, r, sigma in cables:
+        last = 1 + int(sec) * steps
+        hole = np.array([r * math.cos(sigma), r * math.sin(sigma), 0.0])
+        path = along[:last, :3, 3] + np.einsum("kab,b->ka", along[:last, :3, :3], hole)
+        ax.plot(path[:, 0], path[:, 1], path[:, 2], color=f"C{1 + (int(sec) - 1) % 9}", lw=0.8, alpha=alpha)
+
+
+def _equal_3d(ax, points: np.ndarray) -> None:
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    c, r = (lo + hi) / 2.0, max(float(np.max(hi - lo)) / 2.0, 1e-3)
+    ax.set_xlim(c[0] - r, c[0] + r)
+    ax.set_ylim(c[1] - r, c[1] + r)
+    ax.set_zlim(c[2] - r, c[2] + r)
+
+
+def _time_plot(plt, out: Path, name: str, t, series: Sequence[Tuple[np.ndarray, str]], ylabel: str, title: str):
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for y, label in series:
+        ax.plot(t, y, label=label)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    path = out / name
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def plot_run(csv_path, out_dir, sidecar_path=None, instants: int = 5) -> List[Path]:
+    """Writes the figures of a run (see the module doc) into out_dir; returns their paths."""
+    plt = _pyplot()
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    run = read_run(csv_path)
+    t = run["t_s"]
+    sections = _sections(run)
+    written: List[Path] = []
+
+    fig = plt.figure(figsize=(6, 5))
+    ax = fig.add_subplot(projection="3d")
+    ax.plot(run["xd_m"], run["yd_m"], run["zd_m"], label="desired")
+    ax.plot(run["x_m"], run["y_m"], run["z_m"], "--", label="reached")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+    ax.set_title("Desired endpoint path (Fig. 6)")
+    ax.legend()
+    fig.tight_layout()
+    written.append(out / "fig06_desired_path.png")
+    fig.savefig(written[-1], dpi=120)
+    plt.close(fig)
+
+    written.append(_time_plot(plt, out, "fig07_desired_velocity.png", t,
+                              [(run["vxd_mps"], "vx_d"), (run["vyd_mps"], "vy_d"), (run["vzd_mps"], "vz_d")],
+                              "velocity [m/s]", "Desired endpoint velocity (Fig. 7)"))
+    written.append(_time_plot(plt, out, "fig08_curvatures.png", t,
+                              [(run[f"kappa{i}_1pm"], f"kappa{i}") for i in sections],
+                              "curvature [1/m]", "Curvatures of the sections (Fig. 8)"))
+    written.append(_time_plot(plt, out, "fig09_bending_angles.png", t,
+                              [(run[f"beta{i}_rad"], f"beta{i}") for i in sections],
+                              "bending angle [rad]", "Bending angles (Fig. 9)"))
+    written.append(_time_plot(plt, out, "fig10_orientation_angles.png", t,
+                              [(run[f"theta{i}_rad"], f"theta{i}") for i in sections],
+                              "orientation angle [rad]", "Orientation angles (Fig. 10)"))
+    written.append(_time_plot(plt, out, "fig11_path_error.png", t,
+                              [(run["ex_m"], "ex"), (run["ey_m"], "ey"), (run["ez_m"], "ez")],
+                              "error [m]", "Path error of the endpoint, xd - x (Fig. 11)"))
+
+    for number, (i, ks) in enumerate(_cables_by_section(run).items(), start=12):
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4), sharex=True)
+        for k in ks:
+            a1.plot(t, 1e3 * run[f"dLbend{i}_{k}_m"], label=f"cable {k}")
+            a2.plot(t, 1e3 * run[f"dL{i}_{k}_m"], label=f"cable {k}")
+        a1.set_title(f"Section {i}: Delta L_bend, the paper's (Fig. {number})")
+        a2.set_title(f"Section {i}: Delta L, rest-referenced")
+        for a in (a1, a2):
+            a.set_xlabel("t [s]")
+            a.set_ylabel("length change [mm] (+ = shorter)")
+            a.grid(True, alpha=0.3)
+            a.legend()
+        fig.tight_layout()
+        written.append(out / f"fig{number:02d}_cables_section{i}.png")
+        fig.savefig(written[-1], dpi=120)
+        plt.close(fig)
+
+    written.append(_time_plot(plt, out, "arc_lengths.png", t, [(run[f"s{i}_m"], f"s{i}") for i in sections],
+                              "arc length [m]", "Arc lengths s = beta / kappa"))
+
+    sidecar = read_sidecar(csv_path, sidecar_path)
+    if sidecar is None:
+        print(f"pyccr.plot: no sidecar {Path(csv_path).with_suffix('.json')}: robot_3d.png skipped", file=sys.stderr)
+    else:
+        robot = robot_from_sidecar(sidecar)
+        q = configurations(run, robot)
+        fig = plt.figure(figsize=(7, 6))
+        ax = fig.add_subplot(projection="3d")
+        picks = np.unique(np.linspace(0, len(t) - 1, max(1, instants)).round().astype(int))
+        points = [np.stack([run["xd_m"], run["yd_m"], run["zd_m"]], axis=1)]
+        for c, k in enumerate(picks):
+            draw_robot(ax, robot, q[k], color=f"C{c % 10}", alpha=0.9, label=f"t = {t[k]:.2f} s")
+            points.append(robot.backbone(q[k], per_section=10)[:, :3, 3])
+        ax.plot(run["xd_m"], run["yd_m"], run["zd_m"], "k:", lw=1, label="desired path")
+        _equal_3d(ax, np.concatenate(points))
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.set_zlabel("z [m]")
+        ax.set_title("Robot: backbone, disks and cables")
+        ax.legend(fontsize=7, loc="upper left")
+        fig.tight_layout()
+        written.append(out / "robot_3d.png")
+        fig.savefig(written[-1], dpi=120)
+        plt.close(fig)
+    return written
+
+
+# ---------------------------------------------------------------------------
+# Writing a run made in Python
+
+
+def save_run(csv_path, run: Dict[str, np.ndarray], robot: pyccr.Robot) -> Tuple[Path, Path]:
+    """Writes a run dict (from Solver.run or run_scenario) as CSV (full precision) and a
+    JSON sidecar with the robot (the keys ccr_sim writes that plotting reads)."""
+    csv_path = Path(csv_path)
+    names = list(run)
+    table = np.column_stack([np.asarray(run[n], dtype=float) for n in names])
+    fmt = ["%d" if n == "status" else "%.17g" for n in names]
+    np.savetxt(csv_path, table, delimiter=",", header=",".join(names), comments="", fmt=fmt)
+    numbers = robot.cable_numbers
+    sidecar = {
+        "format": "ccr_sim trajectory sidecar",
+        "format_version": 1,
+        "library": {"name": "ccr", "version": pyccr.__version__},
+        "csv": csv_path.name,
+        "columns": names,
+        "chart": robot.chart,
+        "angles": robot.angles,
+        "sections": robot.n,
+        "lengths_m": robot.lengths.tolist(),
+        "cables": [
+            {"section": int(s), "index": int(k), "radius_m": float(r), "angle_rad": float(a)}
+            for (s, r, a), k in zip(robot.cables, numbers)
+        ],
+        "disk_model": {
+            "model": robot.cable_model,
+            "disk_gaps": robot.disk_gaps,
+            "disk_thickness_m": robot.disk_thickness,
+            "shared_holes": robot.shared_holes,
+        },
+        "scenario": {
+            "robot": {
+                "base_position_m": robot.base_position.tolist(),
+                "base_rotation": robot.base_rotation.tolist(),
+                "tool_offset_m": robot.tool_offset.tolist(),
+                "tool_rotation": robot.tool_rotation.tolist(),
+            }
+        },
+    }
+    json_path = csv_path.with_suffix(".json")
+    json_path.write_text(json.dumps(sidecar, indent=1) + "\n", encoding="utf-8")
+    return csv_path, json_path
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m pyccr.plot", description="Figures of a ccr run (Figs. 6-14).")
+    parser.add_argument("csv", type=Path, help="the run's CSV (ccr_sim output)")
+    parser.add_argument("--out", type=Path, default=Path("figures"), help="folder for the PNGs (default: figures)")
+    parser.add_argument("--sidecar", type=Path, default=None, help="JSON sidecar (default: the CSV's stem + .json)")
+    parser.add_argument("--instants", type=int, default=5, help="robot poses drawn in robot_3d.png (default 5)")
+    args = parser.parse_args(argv)
+    if not args.csv.is_file():
+        print(f"pyccr.plot: {args.csv}: no such file", file=sys.stderr)
+        return 1
+    try:
+        written = plot_run(args.csv, args.out, args.sidecar, args.instants)
+    except (pyccr.CcrError, KeyError, ValueError) as e:
+        print(f"pyccr.plot: {args.csv}: {e}", file=sys.stderr)
+        return 1
+    for path in written:
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
