@@ -1,0 +1,72 @@
+"""python -m pyccr.plot writes the paper's figures and the 3D robot view from a small run."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import pyccr
+from conftest import requires_scenarios
+
+pytest.importorskip("matplotlib")
+from pyccr import plot  # noqa: E402
+
+FIGURES = ["fig06_desired_path.png", "fig07_desired_velocity.png", "fig08_curvatures.png",
+           "fig09_bending_angles.png", "fig10_orientation_angles.png", "fig11_path_error.png",
+           "fig12_cables_section1.png", "fig13_cables_section2.png", "fig14_cables_section3.png",
+           "arc_lengths.png", "robot_3d.png"]
+
+
+def run_plot(csv, out):
+    env = dict(os.environ)
+    env.pop("DISPLAY", None)
+    env.pop("MPLBACKEND", None)
+    res = subprocess.run([sys.executable, "-m", "pyccr.plot", str(csv), "--out", str(out), "--instants", "3"],
+                         capture_output=True, text=True, env=env, timeout=600)
+    assert res.returncode == 0, res.stderr
+    return [Path(line) for line in res.stdout.split()]
+
+
+def check_pngs(written, out):
+    assert sorted(p.name for p in written) == sorted(FIGURES)
+    for name in FIGURES:
+        data = (out / name).read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000, name
+
+
+def test_plot_from_a_python_run(tmp_path, paper_robot, q_paper):
+    run = pyccr.Solver(paper_robot, dt=1e-2).run(pyccr.PaperPath(), q_paper, 0.0, 0.5)
+    csv, sidecar = plot.save_run(tmp_path / "run.csv", run, paper_robot)
+    back = plot.read_run(csv)
+    assert list(back) == list(run)
+    for key in run:
+        np.testing.assert_array_equal(back[key], run[key])
+    robot = plot.robot_from_sidecar(plot.read_sidecar(csv))
+    np.testing.assert_array_equal(robot.cables, paper_robot.cables)
+    assert (robot.chart, robot.angles) == (paper_robot.chart, paper_robot.angles)
+    q = plot.configurations(back, robot)
+    np.testing.assert_allclose(robot.tip_positions(q)[:, 0], run["x_m"], atol=1e-15)
+    out = tmp_path / "figures"
+    check_pngs(run_plot(csv, out), out)
+
+
+@requires_scenarios
+def test_plot_from_ccr_io_files(tmp_path):
+    sc = pyccr.paper_scenario(["solver.duration=0.5"])
+    pyccr.run_scenario_to_files(sc, str(tmp_path / "paper.csv"))
+    robot = plot.robot_from_sidecar(plot.read_sidecar(tmp_path / "paper.csv"))
+    np.testing.assert_array_equal(robot.lengths, sc.robot.lengths)
+    np.testing.assert_array_equal(robot.cables, sc.robot.cables)
+    out = tmp_path / "figures"
+    check_pngs(run_plot(tmp_path / "paper.csv", out), out)
+
+
+def test_plot_without_sidecar_skips_the_robot(tmp_path, paper_robot, q_paper):
+    run = pyccr.Solver(paper_robot, dt=1e-2).run(pyccr.PaperPath(), q_paper, 0.0, 0.2)
+    csv, sidecar = plot.save_run(tmp_path / "run.csv", run, paper_robot)
+    sidecar.unlink()
+    written = plot.plot_run(csv, tmp_path / "f")
+    assert "robot_3d.png" not in [p.name for p in written] and len(written) == len(FIGURES) - 1
