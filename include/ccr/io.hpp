@@ -1,0 +1,7 @@
+#pragma once
+/// \file io.hpp
+/// Scenario files, runs and their CSV / JSON output: the compiled library ccr_io
+/// (CMake target ccr::io). Not part of the real-time core; needs exceptions.
+
+#include "ccr/io/scenario.hpp"
+#include "ccr/io/trajectory.hpp"

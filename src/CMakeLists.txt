@@ -1,0 +1,32 @@
+# ccr_io (alias ccr::io): the compiled parts — scenario files (TOML, via toml++),
+# runs, CSV and JSON output. A static library with position-independent code, so
+# that it links into the Python module as well as into ccr_sim.
+
+# toml++ (Debian: libtomlplusplus-dev, installed by scripts/deps.sh). Without it the
+# header-only core still builds; ccr_io, ccr_sim and the scenario bindings are left out.
+find_package(tomlplusplus QUIET)
+if(NOT tomlplusplus_FOUND)
+  message(WARNING "ccr: toml++ not found (libtomlplusplus-dev): ccr_io and ccr_sim are not built")
+  return()
+endif()
+
+# scenarios/paper.toml compiled into the library (paper_scenario_toml()).
+set(CCR_PAPER_TOML "${PROJECT_SOURCE_DIR}/scenarios/paper.toml")
+set(CCR_PAPER_TOML_CPP "${CMAKE_CURRENT_BINARY_DIR}/generated/paper_scenario_toml.cpp")
+add_custom_command(
+  OUTPUT "${CCR_PAPER_TOML_CPP}"
+  COMMAND "${CMAKE_COMMAND}" "-DINPUT=${CCR_PAPER_TOML}" "-DOUTPUT=${CCR_PAPER_TOML_CPP}"
+          -DNAMESPACE=ccr::io -DFUNCTION=paper_scenario_toml
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/embed_file.cmake"
+  DEPENDS "${CCR_PAPER_TOML}" "${CMAKE_CURRENT_SOURCE_DIR}/embed_file.cmake"
+  COMMENT "Embedding scenarios/paper.toml"
+  VERBATIM)
+
+add_library(ccr_io STATIC
+  scenario.cpp
+  trajectory.cpp
+  "${CCR_PAPER_TOML_CPP}")
+add_library(ccr::io ALIAS ccr_io)
+set_target_properties(ccr_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(ccr_io PUBLIC ccr::ccr tomlplusplus::tomlplusplus)
+target_compile_features(ccr_io PUBLIC cxx_std_17)

@@ -1,0 +1,1292 @@
+// Scenario files: the one parser and validator (over toml++'s tree), overrides,
+// loading from a file or text, and the resolved scenario as JSON.
+
+#include "ccr/io/scenario.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+#include "json_writer.hpp"
+
+namespace ccr::io {
+
+namespace {
+
+namespace fs = std::filesystem;
+using detail::short_double;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+constexpr long kMaxSteps = 100000000;  // refuse runs longer than this many RK4 steps
+
+// ---------------------------------------------------------------------------
+// Small helpers
+
+std::string join(const std::vector<std::string>& keys, std::size_t count) {
+  std::string s;
+  for (std::size_t i = 0; i < count && i < keys.size(); ++i) {
+    if (i) s += '.';
+    s += keys[i];
+  }
+  return s;
+}
+
+std::string quoted_list(const std::vector<std::string>& items) {
+  std::string s;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i) s += (i + 1 == items.size()) ? " or " : ", ";
+    s += '"' + items[i] + '"';
+  }
+  return s;
+}
+
+/// "a string", "an integer", ... for type errors.
+std::string type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a float";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::table: return "a table";
+    case toml::node_type::date: return "a date";
+    case toml::node_type::time: return "a time";
+    case toml::node_type::date_time: return "a date-time";
+    default: return "nothing";
+  }
+}
+
+/// The node as TOML text, shortened for messages.
+std::string repr(const toml::node& n) {
+  if (n.is_table()) return "{...}";
+  std::ostringstream os;
+  n.visit([&os](const auto& x) { os << x; });
+  std::string s = os.str();
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+/// "a string "abc"" for type errors.
+std::string describe(const toml::node& n) {
+  if (n.is_table()) return "a table";
+  return type_name(n) + " " + repr(n);
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+Mat3<double> rpy_to_rotation(const Vec3<double>& rpy) {
+  using Eigen::AngleAxisd;
+  return (AngleAxisd(rpy[2], Vec3<double>::UnitZ()) * AngleAxisd(rpy[1], Vec3<double>::UnitY()) *
+          AngleAxisd(rpy[0], Vec3<double>::UnitX()))
+      .toRotationMatrix();
+}
+
+/// Joint variable names of a chart, per section (for messages and the JSON).
+std::vector<std::string> joint_names(Chart chart) {
+  switch (chart) {
+    case Chart::paper: return {"kappa", "beta", "theta"};
+    case Chart::inextensible: return {"beta", "theta"};
+    case Chart::exponential: return {"u", "v"};
+    case Chart::exponential_extensible: return {"u", "v", "s"};
+  }
+  return {};
+}
+
+std::vector<std::string> joint_units(Chart chart) {
+  switch (chart) {
+    case Chart::paper: return {"1/m", "rad", "rad"};
+    case Chart::inextensible: return {"rad", "rad"};
+    case Chart::exponential: return {"rad", "rad"};
+    case Chart::exponential_extensible: return {"rad", "rad", "m"};
+  }
+  return {};
+}
+
+// ---------------------------------------------------------------------------
+// The schema: allowed keys per table (unknown keys are errors).
+
+const std::vector<std::string> kTopKeys = {"name", "description", "robot", "cables", "limits", "path", "solver", "output"};
+const std::vector<std::string> kRobotKeys = {"lengths",        "chart",          "angles",
+                                             "base_position",  "base_rotation",  "base_rotation_rpy",
+                                             "base_rotation_rpy_deg",            "tool_offset",
+                                             "tool_rotation",  "tool_rotation_rpy", "tool_rotation_rpy_deg"};
+const std::vector<std::string> kCableCommonKeys = {"layout", "model", "disk_gaps", "disk_thickness"};
+const std::vector<std::string> kCableListKeys = {"section", "radius", "angle", "angle_deg"};
+const std::vector<std::string> kLimitKeys = {"beta_max",    "beta_max_deg",  "kappa_max",  "s_min",
+                                             "s_min_ratio", "s_max",         "s_max_ratio", "cable_travel"};
+const std::vector<std::string> kSolverKeys = {
+    "task",          "dt",
+    "t0",            "duration",
+    "t_end",         "gain",
+    "damping",       "damping_mode",
+    "damping_max",   "singular_threshold",
+    "rest_gain",     "q_rest",
+    "limit_gain",    "limit_margin",
+    "enforce_limits", "target_direction",
+    "target_rotation", "target_rotation_rpy",
+    "target_rotation_rpy_deg", "q0",
+    "start_on_path", "ik_tolerance",
+    "ik_max_iterations", "ik_max_step",
+    "unreachable_error", "unreachable_window"};
+const std::vector<std::string> kOutputKeys = {"file", "decimation"};
+
+const std::vector<std::string> kLayouts = {"paper", "constant_disks", "varied_disks", "explicit", "none"};
+const std::vector<std::string> kPathTypes = {"paper", "circle", "line", "waypoints", "samples"};
+
+/// Layout-specific keys of [cables].
+std::vector<std::string> layout_keys(const std::string& layout) {
+  if (layout == "paper" || layout == "constant_disks") return {"radius"};
+  if (layout == "varied_disks") return {"radii"};
+  if (layout == "explicit") return {"list"};
+  return {};
+}
+
+/// Type-specific keys of [path].
+std::vector<std::string> path_keys(const std::string& type) {
+  if (type == "circle") return {"center", "radius", "omega", "phase", "phase_deg", "e1", "e2"};
+  if (type == "line") return {"start", "end", "t0", "duration"};
+  if (type == "waypoints") return {"times", "points"};
+  if (type == "samples") return {"times", "points", "file"};
+  return {};
+}
+
+// ---------------------------------------------------------------------------
+// The parser
+
+class Parser {
+ public:
+  Parser(const toml::table& root, std::string source, std::string base_dir, const std::vector<Override>* overrides)
+      : root_(root), source_(std::move(source)), base_dir_(std::move(base_dir)) {
+    if (overrides)
+      for (const Override& o : *overrides) overrides_.push_back({join(o.keys, o.keys.size()), o.text});
+  }
+
+  Scenario parse();
+
+ private:
+  struct OverrideRef {
+    std::string key;
+    std::string text;
+  };
+
+  // ---- locations and failures
+  std::string where(const std::string& key, const toml::source_region& region) const {
+    std::string s = source_ + ": ";
+    if (region.begin.line > 0) return s + "line " + std::to_string(region.begin.line) + ": ";
+    for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it) {
+      const std::string& k = it->key;
+      if (k == key || (key.size() > k.size() && key.compare(0, k.size(), k) == 0 && key[k.size()] == '.') ||
+          (k.size() > key.size() && k.compare(0, key.size(), key) == 0 && k[key.size()] == '.'))
+        return s + "override '" + it->text + "': ";
+    }
+    return s;
+  }
+  std::string where(const std::string& key, const toml::node* node) const {
+    return where(key, node ? node->source() : toml::source_region{});
+  }
+  [[noreturn]] void fail(const std::string& key, const toml::node* node, const std::string& rule) const {
+    throw ScenarioError(where(key, node) + key + ": " + rule);
+  }
+  [[noreturn]] void fail_type(const std::string& key, const toml::node& node, const std::string& expected) const {
+    fail(key, &node, "must be " + expected + " (got " + describe(node) + ")");
+  }
+  /// A message of make_model / check_solver_options / check_path, located in the file.
+  [[noreturn]] void fail_library(const std::string& message) const;
+
+  // ---- tables and keys
+  const toml::table* table_at(const toml::table& parent, const std::string& prefix, const std::string& name) const {
+    const toml::node* n = parent.get(name);
+    if (!n) return nullptr;
+    const std::string key = prefix.empty() ? name : prefix + "." + name;
+    if (!n->is_table()) fail_type(key, *n, "a table");
+    return n->as_table();
+  }
+  const toml::node* node_at(const toml::table* t, const std::string& name) const { return t ? t->get(name) : nullptr; }
+  const toml::node* find(const std::string& dotted) const {
+    const toml::table* t = &root_;
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t dot = dotted.find('.', start);
+      const std::string part = dotted.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+      const toml::node* n = t->get(part);
+      if (!n || dot == std::string::npos) return n;
+      if (!n->is_table()) return nullptr;
+      t = n->as_table();
+      start = dot + 1;
+    }
+  }
+
+  /// Unknown keys of a table: the first (by line) is reported, with a suggestion;
+  /// `elsewhere` maps keys valid in another variant of the table to an explanation.
+  void check_keys(const toml::table& t, const std::string& prefix, const std::vector<std::string>& allowed,
+                  const std::vector<std::pair<std::string, std::string>>& elsewhere = {}) const {
+    const toml::key* worst = nullptr;
+    for (auto&& [k, v] : t) {
+      (void)v;
+      if (std::find(allowed.begin(), allowed.end(), k.str()) != allowed.end()) continue;
+      if (!worst || k.source().begin.line < worst->source().begin.line) worst = &k;
+    }
+    if (!worst) return;
+    const std::string name(worst->str());
+    const std::string key = prefix.empty() ? name : prefix + "." + name;
+    for (const auto& [other, why] : elsewhere)
+      if (other == name) throw ScenarioError(where(key, worst->source()) + key + ": " + why);
+    std::string msg = where(key, worst->source()) + "unknown key '" + key + "'";
+    std::string best;
+    std::size_t best_d = std::numeric_limits<std::size_t>::max();
+    for (const std::string& a : allowed) {
+      const std::size_t d = edit_distance(name, a);
+      if (d < best_d) {
+        best_d = d;
+        best = a;
+      }
+    }
+    if (!best.empty() && best_d <= std::max<std::size_t>(2, name.size() / 3))
+      msg += " (did you mean '" + (prefix.empty() ? best : prefix + "." + best) + "'?)";
+    else
+      msg += " (allowed here: " + [&] {
+        std::string s;
+        for (std::size_t i = 0; i < allowed.size(); ++i) s += (i ? ", " : "") + allowed[i];
+        return s;
+      }() + ")";
+    throw ScenarioError(msg);
+  }
+
+  // ---- typed values
+  double number(const std::string& key, const toml::node& n) const {
+    if (n.is_floating_point()) return n.as_floating_point()->get();
+    if (n.is_integer()) return static_cast<double>(n.as_integer()->get());
+    fail_type(key, n, "a number");
+  }
+  std::optional<double> opt_number(const toml::table* t, const std::string& prefix, const std::string& name) const {
+    const toml::node* n = node_at(t, name);
+    if (!n) return std::nullopt;
+    return number(prefix + "." + name, *n);
+  }
+  long long integer(const std::string& key, const toml::node& n) const {
+    if (n.is_integer()) return n.as_integer()->get();
+    fail_type(key, n, "an integer");
+  }
+  bool boolean(const std::string& key, const toml::node& n) const {
+    if (n.is_boolean()) return n.as_boolean()->get();
+    fail_type(key, n, "a boolean (true or false)");
+  }
+  std::string string(const std::string& key, const toml::node& n) const {
+    if (n.is_string()) return n.as_string()->get();
+    fail_type(key, n, "a string");
+  }
+  std::string choice(const std::string& key, const toml::node& n, const std::vector<std::string>& options) const {
+    const std::string s = string(key, n);
+    if (std::find(options.begin(), options.end(), s) == options.end())
+      fail(key, &n, "must be one of " + quoted_list(options) + " (got \"" + s + "\")");
+    return s;
+  }
+  const toml::array& array(const std::string& key, const toml::node& n) const {
+    if (!n.is_array()) fail_type(key, n, "an array");
+    return *n.as_array();
+  }
+  std::vector<double> numbers(const std::string& key, const toml::node& n) const {
+    const toml::array& a = array(key, n);
+    std::vector<double> out;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const toml::node& e = a[i];
+      if (!e.is_number()) fail(key, &n, "element " + std::to_string(i + 1) + " must be a number (got " + describe(e) + ")");
+      out.push_back(number(key, e));
+    }
+    return out;
+  }
+  Vec3<double> vec3(const std::string& key, const toml::node& n) const {
+    const std::vector<double> v = numbers(key, n);
+    if (v.size() != 3) fail(key, &n, "must be an array of 3 numbers (got " + std::to_string(v.size()) + ")");
+    return Vec3<double>(v[0], v[1], v[2]);
+  }
+  Mat3<double> mat3(const std::string& key, const toml::node& n) const {
+    const toml::array& a = array(key, n);
+    if (a.size() != 3) fail(key, &n, "must be a 3 x 3 matrix: an array of 3 rows of 3 numbers");
+    Mat3<double> m;
+    for (int r = 0; r < 3; ++r) {
+      if (!a[r].is_array()) fail(key, &n, "must be a 3 x 3 matrix: an array of 3 rows of 3 numbers");
+      const std::vector<double> row = numbers(key, a[r]);
+      if (row.size() != 3) fail(key, &n, "must be a 3 x 3 matrix: an array of 3 rows of 3 numbers");
+      for (int c = 0; c < 3; ++c) m(r, c) = row[c];
+    }
+    return m;
+  }
+  /// `name` [rad] or `name_deg` [deg], not both.
+  std::optional<double> opt_angle(const toml::table* t, const std::string& prefix, const std::string& name) const {
+    const toml::node* rad = node_at(t, name);
+    const toml::node* deg = node_at(t, name + "_deg");
+    if (rad && deg)
+      fail(prefix + "." + name + "_deg", deg, "give " + prefix + "." + name + " [rad] or " + prefix + "." + name +
+                                                 "_deg [deg], not both");
+    if (rad) return number(prefix + "." + name, *rad);
+    if (deg) return number(prefix + "." + name + "_deg", *deg) * kDeg;
+    return std::nullopt;
+  }
+  /// A rotation given as `<name>` (3 x 3, rows), `<name>_rpy` [rad] or `<name>_rpy_deg` [deg]: at most one.
+  std::optional<Mat3<double>> opt_rotation(const toml::table* t, const std::string& prefix, const std::string& name,
+                                           std::string* given = nullptr) const {
+    const std::vector<std::string> forms = {name, name + "_rpy", name + "_rpy_deg"};
+    const toml::node* found = nullptr;
+    std::string found_name;
+    for (const std::string& f : forms) {
+      const toml::node* n = node_at(t, f);
+      if (!n) continue;
+      if (found)
+        fail(prefix + "." + f, n, "give only one of " + prefix + "." + forms[0] + ", " + prefix + "." + forms[1] +
+                                      " and " + prefix + "." + forms[2]);
+      found = n;
+      found_name = f;
+    }
+    if (!found) return std::nullopt;
+    if (given) *given = prefix + "." + found_name;
+    const std::string key = prefix + "." + found_name;
+    if (found_name == name) return mat3(key, *found);
+    Vec3<double> rpy = vec3(key, *found);
+    if (!rpy.allFinite()) fail(key, found, "must be finite (got " + repr(*found) + ")");
+    if (ends_with(found_name, "_deg")) rpy *= kDeg;
+    return rpy_to_rotation(rpy);
+  }
+  /// A per-section list: a number (every section) or an array of n numbers.
+  std::vector<double> per_section(const std::string& key, const toml::node& n, int sections) const {
+    if (n.is_number()) return std::vector<double>(static_cast<std::size_t>(sections), number(key, n));
+    std::vector<double> v = numbers(key, n);
+    if (static_cast<int>(v.size()) != sections)
+      fail(key, &n, "must be a number or an array of " + std::to_string(sections) + " numbers, one per section (got " +
+                        std::to_string(v.size()) + ")");
+    return v;
+  }
+
+  // ---- sections of the file
+  void parse_robot(Scenario& sc);
+  void parse_cables(Scenario& sc);
+  void parse_limits(Scenario& sc);
+  void parse_solver_options(Scenario& sc, const Model<double, Dynamic>& model);
+  void parse_path(Scenario& sc);
+  void parse_times(Scenario& sc);
+  void parse_q0(Scenario& sc, const Model<double, Dynamic>& model);
+  void parse_output(Scenario& sc);
+  std::vector<Vec3<double>> points(const std::string& key, const toml::node& n) const;
+  void read_samples_csv(const std::string& key, const toml::node& n, SampledPath<double>& path, Scenario& sc) const;
+
+  const toml::table& root_;
+  std::string source_;
+  std::string base_dir_;
+  std::vector<OverrideRef> overrides_;
+
+  const toml::table* robot_ = nullptr;
+  const toml::table* cables_ = nullptr;
+  const toml::table* limits_ = nullptr;
+  const toml::table* path_ = nullptr;
+  const toml::table* solver_ = nullptr;
+  const toml::table* output_ = nullptr;
+  std::vector<std::size_t> cable_order_;  // explicit list: the list index of each model cable
+  std::string base_rotation_key_, tool_rotation_key_, target_rotation_key_;
+};
+
+void Parser::fail_library(const std::string& message) const {
+  // The library's messages start with the key they are about ("solver.dt: ...",
+  // "limits[2].beta_max: ...", "cables[3].radius = ...", "path (circle): ...").
+  std::size_t end = 0;
+  while (end < message.size() && (std::isalnum(static_cast<unsigned char>(message[end])) || message[end] == '_' ||
+                                  message[end] == '.' || message[end] == '[' || message[end] == ']'))
+    ++end;
+  const std::string lead = message.substr(0, end);
+  std::string key = lead;
+  int index = 0;  // 1-based element index, when the message names one
+  const std::size_t br = lead.find('[');
+  if (br != std::string::npos) {
+    const std::size_t close = lead.find(']', br);
+    index = std::atoi(lead.substr(br + 1, close - br - 1).c_str());
+    const std::string head = lead.substr(0, br);
+    const std::string tail = close + 1 < lead.size() ? lead.substr(close + 1) : "";  // ".beta_max"
+    if (head == "limits") {
+      key = "limits" + tail;
+      const std::string field = tail.empty() ? "" : tail.substr(1);
+      if (field == "s_min" || field == "s_max") {
+        if (find(key + "_ratio")) key += "_ratio";
+      } else if (field == "beta_max" && !find(key) && find(key + "_deg")) {
+        key += "_deg";
+      }
+    } else if (head == "cables") {
+      if (!cable_order_.empty() && index >= 1) {
+        key = "cables.list";
+      } else {
+        key = find("cables.radii") ? "cables.radii" : "cables.radius";
+        if (!find(key)) key = "cables.layout";
+        index = 0;
+      }
+    } else {
+      key = head;
+    }
+  } else if (lead == "robot.base_rotation" && !base_rotation_key_.empty()) {
+    key = base_rotation_key_;
+  } else if (lead == "robot.tool_rotation" && !tool_rotation_key_.empty()) {
+    key = tool_rotation_key_;
+  } else if (lead == "solver.target_rotation" && !target_rotation_key_.empty()) {
+    key = target_rotation_key_;
+  } else if (lead == "path" || lead == "cables" || lead == "limits") {
+    if (lead == "cables" && find("cables.layout")) key = "cables.layout";
+  }
+  const toml::node* node = find(key);
+  if (!node && key.rfind("path", 0) == 0) node = find("path.type");
+  if (!node && key.rfind("path", 0) == 0) node = path_;
+  std::string got;
+  if (node && message.find(" = ") == std::string::npos && message.find("(got") == std::string::npos) {
+    if (node->is_array() && index >= 1 && static_cast<std::size_t>(index) <= node->as_array()->size()) {
+      const toml::node& e = (*node->as_array())[static_cast<std::size_t>(index - 1)];
+      if (!e.is_table() && !e.is_array()) got = " (got " + repr(e) + ")";
+    } else if (!node->is_table() && !node->is_array()) {
+      got = " (got " + repr(*node) + ")";
+    }
+  }
+  std::string msg = message;
+  if (lead.rfind("cables[", 0) == 0) {
+    if (key == "cables.list") {
+      // Explicit list (still in the user's order when make_model ran): cables[k] is cables.list[k].
+      for (std::size_t at = msg.find("cables["); at != std::string::npos; at = msg.find("cables[", at + 12))
+        msg.replace(at, 7, "cables.list[");
+      if (node && node->is_array() && index >= 1 && static_cast<std::size_t>(index) <= node->as_array()->size())
+        node = &(*node->as_array())[static_cast<std::size_t>(index - 1)];
+    } else if (lead.find("].radius") != std::string::npos) {
+      // A preset layout: the radius the user gave.
+      msg = key + " (cable " + lead.substr(7, lead.find(']') - 7) + ")" + message.substr(lead.size());
+    }
+  }
+  throw ScenarioError(where(key, node) + msg + got);
+}
+
+// ---------------------------------------------------------------------------
+
+void Parser::parse_robot(Scenario& sc) {
+  robot_ = table_at(root_, "", "robot");
+  if (!robot_) throw ScenarioError(source_ + ": [robot]: required (at least robot.lengths, the section lengths [m])");
+  check_keys(*robot_, "robot", kRobotKeys);
+  RobotSpec<double>& r = sc.robot;
+  const toml::node* lengths = node_at(robot_, "lengths");
+  if (!lengths) fail("robot.lengths", robot_, "required: the nominal arc length L0 of each section [m], e.g. [0.3, 0.5, 0.7]");
+  r.lengths = numbers("robot.lengths", *lengths);
+  if (r.lengths.empty()) fail("robot.lengths", lengths, "at least one section is required");
+  if (const toml::node* n = node_at(robot_, "chart")) {
+    const std::string c = choice("robot.chart", *n, {"paper", "inextensible", "exponential", "exponential_extensible"});
+    r.chart = c == "paper" ? Chart::paper
+              : c == "inextensible" ? Chart::inextensible
+              : c == "exponential" ? Chart::exponential
+                                   : Chart::exponential_extensible;
+  }
+  if (const toml::node* n = node_at(robot_, "angles"))
+    r.angles = choice("robot.angles", *n, {"absolute", "relative"}) == "absolute" ? AngleConvention::absolute
+                                                                                 : AngleConvention::relative;
+  if (const toml::node* n = node_at(robot_, "base_position")) r.base_position = vec3("robot.base_position", *n);
+  if (const toml::node* n = node_at(robot_, "tool_offset")) r.tool_offset = vec3("robot.tool_offset", *n);
+  if (auto R = opt_rotation(robot_, "robot", "base_rotation", &base_rotation_key_)) r.base_rotation = *R;
+  if (auto R = opt_rotation(robot_, "robot", "tool_rotation", &tool_rotation_key_)) r.tool_rotation = *R;
+}
+
+void Parser::parse_cables(Scenario& sc) {
+  RobotSpec<double>& r = sc.robot;
+  const int n = static_cast<int>(r.lengths.size());
+  cables_ = table_at(root_, "", "cables");
+  std::string layout = "paper";
+  if (const toml::node* l = node_at(cables_, "layout")) layout = choice("cables.layout", *l, kLayouts);
+  sc.cable_layout = layout;
+  if (cables_) {
+    std::vector<std::string> allowed = kCableCommonKeys;
+    for (const std::string& k : layout_keys(layout)) allowed.push_back(k);
+    std::vector<std::pair<std::string, std::string>> elsewhere;
+    for (const std::string& other : kLayouts)
+      for (const std::string& k : layout_keys(other))
+        if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+          elsewhere.push_back({k, "not used by layout \"" + layout + "\" (it belongs to layout \"" + other + "\")"});
+    check_keys(*cables_, "cables", allowed, elsewhere);
+  }
+  if (const toml::node* m = node_at(cables_, "model"))
+    r.cable_model = choice("cables.model", *m, {"continuous", "discrete"}) == "continuous" ? CableModel::continuous
+                                                                                          : CableModel::discrete;
+  if (const toml::node* g = node_at(cables_, "disk_gaps")) {
+    const long long gaps = integer("cables.disk_gaps", *g);
+    if (gaps < 1 || gaps > 1000000) fail("cables.disk_gaps", g, "must be an integer in 1..1000000 (got " + repr(*g) + ")");
+    r.disk_gaps = static_cast<int>(gaps);
+  }
+  if (auto t = opt_number(cables_, "cables", "disk_thickness")) r.disk_thickness = *t;
+  if (r.cable_model == CableModel::continuous) {
+    // Recorded but unused by the continuous model; still checked as the discrete model would.
+    if (!std::isfinite(r.disk_thickness) || r.disk_thickness < 0)
+      fail("cables.disk_thickness", node_at(cables_, "disk_thickness"), "must be finite and >= 0 m");
+  }
+
+  r.shared_holes = layout == "paper";
+  r.cables.clear();
+  if (layout == "paper" || layout == "constant_disks") {
+    double radius = 0.01;
+    if (auto v = opt_number(cables_, "cables", "radius")) radius = *v;
+    r.cables = layout == "paper" ? paper_cables<double>(n, radius) : constant_disk_cables<double>(n, radius);
+  } else if (layout == "varied_disks") {
+    const toml::node* radii = node_at(cables_, "radii");
+    if (!radii) fail("cables.radii", cables_, "required by layout \"varied_disks\": one hole radius per section [m]");
+    const std::vector<double> v = numbers("cables.radii", *radii);
+    if (static_cast<int>(v.size()) != n)
+      fail("cables.radii", radii, "must give one radius per section (" + std::to_string(n) + "), got " +
+                                      std::to_string(v.size()));
+    r.cables = varied_disk_cables<double>(v);
+  } else if (layout == "explicit") {
+    const toml::node* list = node_at(cables_, "list");
+    if (!list) fail("cables.list", cables_, "required by layout \"explicit\": [{section = 1, radius = 0.01, angle_deg = 0}, ...]");
+    const toml::array& a = array("cables.list", *list);
+    if (a.empty()) fail("cables.list", list, "must hold at least one cable (or use layout = \"none\")");
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      const std::string key = "cables.list[" + std::to_string(k + 1) + "]";
+      if (!a[k].is_table()) fail_type(key, a[k], "a table {section = ..., radius = ..., angle = ...}");
+      const toml::table& e = *a[k].as_table();
+      check_keys(e, key, kCableListKeys);
+      CableSpec<double> c;
+      const toml::node* sec = e.get("section");
+      if (!sec) fail(key + ".section", &a[k], "required: the section the cable ends on, from 1");
+      const long long s = integer(key + ".section", *sec);
+      if (s < 1 || s > n) fail(key + ".section", sec, "must be in 1.." + std::to_string(n) + " (got " + repr(*sec) + ")");
+      c.section = static_cast<int>(s);
+      const toml::node* rad = e.get("radius");
+      if (!rad) fail(key + ".radius", &a[k], "required: the pitch radius of the hole [m]");
+      c.radius = number(key + ".radius", *rad);
+      const auto angle = opt_angle(&e, key, "angle");
+      if (!angle) fail(key + ".angle", &a[k], "required: the hole angle, angle [rad] or angle_deg [deg]");
+      c.angle = *angle;
+      r.cables.push_back(c);
+    }
+    cable_order_.resize(r.cables.size());
+    for (std::size_t k = 0; k < cable_order_.size(); ++k) cable_order_[k] = k;
+  }
+}
+
+void Parser::parse_limits(Scenario& sc) {
+  RobotSpec<double>& r = sc.robot;
+  const int n = static_cast<int>(r.lengths.size());
+  limits_ = table_at(root_, "", "limits");
+  r.limits.assign(static_cast<std::size_t>(n), SectionLimits<double>{});
+  if (!limits_) return;
+  check_keys(*limits_, "limits", kLimitKeys);
+  auto each = [&](const std::string& name, auto&& set) {
+    if (const toml::node* v = node_at(limits_, name)) {
+      const std::vector<double> values = per_section("limits." + name, *v, n);
+      for (int i = 0; i < n; ++i) set(r.limits[static_cast<std::size_t>(i)], values[static_cast<std::size_t>(i)], i);
+    }
+  };
+  auto exclusive = [&](const std::string& a, const std::string& b, const std::string& unit_a, const std::string& unit_b) {
+    if (node_at(limits_, a) && node_at(limits_, b))
+      fail("limits." + b, node_at(limits_, b),
+           "give limits." + a + " [" + unit_a + "] or limits." + b + " [" + unit_b + "], not both");
+  };
+  exclusive("beta_max", "beta_max_deg", "rad", "deg");
+  exclusive("s_min", "s_min_ratio", "m", "fraction of L0");
+  exclusive("s_max", "s_max_ratio", "m", "fraction of L0");
+  each("beta_max", [](SectionLimits<double>& l, double v, int) { l.beta_max = v; });
+  each("beta_max_deg", [](SectionLimits<double>& l, double v, int) { l.beta_max = v * kDeg; });
+  each("kappa_max", [](SectionLimits<double>& l, double v, int) { l.kappa_max = v; });
+  each("s_min", [](SectionLimits<double>& l, double v, int) { l.s_min = v; });
+  each("s_max", [](SectionLimits<double>& l, double v, int) { l.s_max = v; });
+  each("s_min_ratio", [&](SectionLimits<double>& l, double v, int i) { l.s_min = v * r.lengths[static_cast<std::size_t>(i)]; });
+  each("s_max_ratio", [&](SectionLimits<double>& l, double v, int i) { l.s_max = v * r.lengths[static_cast<std::size_t>(i)]; });
+  if (auto t = opt_number(limits_, "limits", "cable_travel")) r.cable_travel = *t;
+}
+
+std::vector<Vec3<double>> Parser::points(const std::string& key, const toml::node& n) const {
+  const toml::array& a = array(key, n);
+  std::vector<Vec3<double>> out;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (!a[k].is_array()) fail(key, &n, "element " + std::to_string(k + 1) + " must be a point [x, y, z] in m (got " +
+                                            describe(a[k]) + ")");
+    const std::vector<double> p = numbers(key, a[k]);
+    if (p.size() != 3)
+      fail(key, &n, "element " + std::to_string(k + 1) + " must be a point [x, y, z] in m (got " +
+                        std::to_string(p.size()) + " numbers)");
+    out.emplace_back(p[0], p[1], p[2]);
+  }
+  return out;
+}
+
+void Parser::read_samples_csv(const std::string& key, const toml::node& n, SampledPath<double>& path,
+                              Scenario& sc) const {
+  const std::string name = string(key, n);
+  if (name.empty()) fail(key, &n, "must name a CSV file with columns t, x, y, z");
+  fs::path file(name);
+  if (file.is_relative() && !base_dir_.empty()) file = fs::path(base_dir_) / file;
+  sc.path_file = file.string();
+  std::error_code ec;
+  if (fs::is_directory(file, ec)) fail(key, &n, "'" + file.string() + "' is a directory, not a CSV file");
+  std::ifstream in(file);
+  if (!in) fail(key, &n, "cannot open '" + file.string() + "': " + std::strerror(errno));
+  std::string line;
+  int line_no = 0;
+  bool header_allowed = true;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::size_t first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::vector<std::string> fields;
+    std::stringstream ss(line);
+    std::string f;
+    while (std::getline(ss, f, ',')) {
+      const std::size_t a = f.find_first_not_of(" \t"), b = f.find_last_not_of(" \t");
+      fields.push_back(a == std::string::npos ? "" : f.substr(a, b - a + 1));
+    }
+    if (!line.empty() && line.back() == ',') fields.push_back("");
+    const std::string loc = file.string() + ": line " + std::to_string(line_no) + ": ";
+    double v[4];
+    bool numeric = fields.size() == 4;
+    for (std::size_t c = 0; numeric && c < 4; ++c) {
+      const char* s = fields[c].c_str();
+      char* endp = nullptr;
+      errno = 0;
+      v[c] = std::strtod(s, &endp);
+      if (fields[c].empty() || *endp != '\0') numeric = false;
+    }
+    if (!numeric && header_allowed) {
+      // A header row: t, x, y, z (optionally with units: t_s, x_m, ...).
+      const char* expected[4] = {"t", "x", "y", "z"};
+      bool ok = fields.size() == 4;
+      for (std::size_t c = 0; ok && c < 4; ++c) {
+        std::string h = fields[c];
+        std::transform(h.begin(), h.end(), h.begin(), [](unsigned char ch) { return std::tolower(ch); });
+        ok = h == expected[c] || h.rfind(std::string(expected[c]) + "_", 0) == 0;
+      }
+      if (!ok)
+        throw ScenarioError(loc + "expected the header t,x,y,z or 4 comma-separated numbers t [s], x, y, z [m] (got '" +
+                            line + "')");
+      header_allowed = false;
+      continue;
+    }
+    header_allowed = false;
+    if (!numeric)
+      throw ScenarioError(loc + "expected 4 comma-separated numbers t [s], x, y, z [m] (got '" + line + "')");
+    for (double x : v)
+      if (!std::isfinite(x)) throw ScenarioError(loc + "values must be finite (got '" + line + "')");
+    path.times.push_back(v[0]);
+    path.points.emplace_back(v[1], v[2], v[3]);
+  }
+  if (path.times.size() < 2)
+    throw ScenarioError(file.string() + ": at least 2 samples (rows t, x, y, z) are required, found " +
+                        std::to_string(path.times.size()));
+  for (std::size_t k = 1; k < path.times.size(); ++k)
+    if (!(path.times[k] > path.times[k - 1]))
+      throw ScenarioError(file.string() + ": sample times must increase strictly (sample " + std::to_string(k + 1) +
+                          ": t = " + short_double(path.times[k]) + " s after " + short_double(path.times[k - 1]) + " s)");
+}
+
+void Parser::parse_path(Scenario& sc) {
+  path_ = table_at(root_, "", "path");
+  std::string type = "paper";
+  if (const toml::node* t = node_at(path_, "type")) type = choice("path.type", *t, kPathTypes);
+  sc.path_type = type;
+  if (path_) {
+    std::vector<std::string> allowed = {"type"};
+    for (const std::string& k : path_keys(type)) allowed.push_back(k);
+    std::vector<std::pair<std::string, std::string>> elsewhere;
+    for (const std::string& other : kPathTypes)
+      for (const std::string& k : path_keys(other))
+        if (std::find(allowed.begin(), allowed.end(), k) == allowed.end() &&
+            std::find_if(elsewhere.begin(), elsewhere.end(), [&](const auto& p) { return p.first == k; }) == elsewhere.end())
+          elsewhere.push_back({k, "not a parameter of path type \"" + type + "\" (it belongs to type \"" + other + "\")"});
+    check_keys(*path_, "path", allowed, elsewhere);
+  }
+  auto required = [&](const std::string& name, const std::string& what) -> const toml::node& {
+    const toml::node* n = node_at(path_, name);
+    if (!n) fail("path." + name, path_, "required by path type \"" + type + "\": " + what);
+    return *n;
+  };
+  if (type == "paper") {
+    sc.path = PaperPath<double>{};
+  } else if (type == "circle") {
+    CirclePath<double> c;
+    c.center = vec3("path.center", required("center", "the centre [x, y, z] in m"));
+    c.radius = number("path.radius", required("radius", "the radius in m"));
+    if (auto v = opt_number(path_, "path", "omega")) c.omega = *v;
+    if (auto v = opt_angle(path_, "path", "phase")) c.phase = *v;
+    if (const toml::node* n = node_at(path_, "e1")) c.e1 = vec3("path.e1", *n);
+    if (const toml::node* n = node_at(path_, "e2")) c.e2 = vec3("path.e2", *n);
+    sc.path = c;
+  } else if (type == "line") {
+    LinePath<double> l;
+    l.start = vec3("path.start", required("start", "the start point [x, y, z] in m"));
+    l.end = vec3("path.end", required("end", "the end point [x, y, z] in m"));
+    l.t0 = sc.t0;
+    if (auto v = opt_number(path_, "path", "t0")) l.t0 = *v;
+    l.duration = number("path.duration", required("duration", "the time to go from start to end in s"));
+    sc.path = l;
+  } else if (type == "waypoints") {
+    WaypointPath<double> w;
+    w.times = numbers("path.times", required("times", "the times t_k in s, strictly increasing"));
+    w.points = points("path.points", required("points", "the points [[x, y, z], ...] in m, one per time"));
+    sc.path = w;
+  } else {  // samples
+    SampledPath<double> s;
+    const toml::node* file = node_at(path_, "file");
+    const toml::node* times = node_at(path_, "times");
+    const toml::node* pts = node_at(path_, "points");
+    if (file && (times || pts))
+      fail("path.file", file, "give either path.file or path.times and path.points, not both");
+    if (file) {
+      read_samples_csv("path.file", *file, s, sc);
+    } else {
+      s.times = numbers("path.times", required("times", "the sample times in s (or path.file, a CSV with t, x, y, z)"));
+      s.points = points("path.points", required("points", "the sampled points [[x, y, z], ...] in m"));
+    }
+    sc.path = s;
+  }
+  const BuildResult checked = check_path(sc.path);
+  if (checked.status != Status::ok) fail_library(checked.message);
+}
+
+void Parser::parse_times(Scenario& sc) {
+  // t0 first (the line path defaults to it); duration / t_end after the path (their defaults depend on it).
+  if (const toml::node* n = node_at(solver_, "t0")) {
+    sc.t0 = number("solver.t0", *n);
+    if (!std::isfinite(sc.t0)) fail("solver.t0", n, "must be finite s (got " + repr(*n) + ")");
+  }
+}
+
+void Parser::parse_solver_options(Scenario& sc, const Model<double, Dynamic>& model) {
+  SolverOptions<double>& o = sc.solver;
+  if (const toml::node* n = node_at(solver_, "task")) {
+    const std::string t = choice("solver.task", *n, {"position", "direction", "pose"});
+    sc.task = t == "position" ? Task::position : t == "direction" ? Task::direction : Task::pose;
+  }
+  const int rows = task_rows(sc.task);
+  if (auto v = opt_number(solver_, "solver", "dt")) o.dt = *v;
+  if (const toml::node* g = node_at(solver_, "gain")) {
+    const std::string key = "solver.gain";
+    const std::string rule = "must be a number (Kp = k I), an array of " + std::to_string(rows) +
+                             " numbers (the diagonal) or a " + std::to_string(rows) + " x " + std::to_string(rows) +
+                             " matrix for task \"" + to_string(sc.task) + "\" [1/s]";
+    if (g->is_number()) {
+      o.gain = number(key, *g) * Eigen::Matrix<double, 6, 6>::Identity();
+    } else if (g->is_array()) {
+      const toml::array& a = *g->as_array();
+      if (static_cast<int>(a.size()) != rows) fail(key, g, rule + " (got " + std::to_string(a.size()) + " entries)");
+      if (a.size() > 0 && a[0].is_array()) {
+        for (int r = 0; r < rows; ++r) {
+          if (!a[r].is_array()) fail(key, g, rule);
+          const std::vector<double> row = numbers(key, a[r]);
+          if (static_cast<int>(row.size()) != rows) fail(key, g, rule);
+          for (int c = 0; c < rows; ++c) o.gain(r, c) = row[static_cast<std::size_t>(c)];
+        }
+      } else {
+        const std::vector<double> d = numbers(key, *g);
+        for (int r = 0; r < rows; ++r) {
+          o.gain.row(r).setZero();
+          o.gain.col(r).setZero();
+        }
+        for (int r = 0; r < rows; ++r) o.gain(r, r) = d[static_cast<std::size_t>(r)];
+      }
+    } else {
+      fail(key, g, rule + " (got " + describe(*g) + ")");
+    }
+  }
+  if (auto v = opt_number(solver_, "solver", "damping")) o.damping = *v;
+  if (const toml::node* n = node_at(solver_, "damping_mode"))
+    o.damping_mode = choice("solver.damping_mode", *n, {"constant", "adaptive"}) == "constant" ? DampingMode::constant
+                                                                                               : DampingMode::adaptive;
+  if (auto v = opt_number(solver_, "solver", "damping_max")) o.damping_max = *v;
+  if (auto v = opt_number(solver_, "solver", "singular_threshold")) o.singular_threshold = *v;
+  if (auto v = opt_number(solver_, "solver", "rest_gain")) o.rest_gain = *v;
+  if (const toml::node* n = node_at(solver_, "q_rest")) {
+    const std::vector<double> q = numbers("solver.q_rest", *n);
+    o.q_rest = Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size()));
+  }
+  if (auto v = opt_number(solver_, "solver", "limit_gain")) o.limit_gain = *v;
+  if (auto v = opt_number(solver_, "solver", "limit_margin")) o.limit_margin = *v;
+  if (const toml::node* n = node_at(solver_, "enforce_limits")) o.enforce_limits = boolean("solver.enforce_limits", *n);
+  if (const toml::node* n = node_at(solver_, "target_direction")) o.target_direction = vec3("solver.target_direction", *n);
+  if (auto R = opt_rotation(solver_, "solver", "target_rotation", &target_rotation_key_)) o.target_rotation = *R;
+  if (auto v = opt_number(solver_, "solver", "unreachable_error")) o.unreachable_error = *v;
+  if (const toml::node* n = node_at(solver_, "unreachable_window")) {
+    const long long w = integer("solver.unreachable_window", *n);
+    if (w < 1 || w > std::numeric_limits<int>::max()) fail("solver.unreachable_window", n, "must be an integer >= 1 (got " + repr(*n) + ")");
+    o.unreachable_window = static_cast<int>(w);
+  }
+  if (auto v = opt_number(solver_, "solver", "ik_tolerance")) o.ik_tolerance = *v;
+  if (const toml::node* n = node_at(solver_, "ik_max_iterations")) {
+    const long long w = integer("solver.ik_max_iterations", *n);
+    if (w < 1 || w > 100000000) fail("solver.ik_max_iterations", n, "must be an integer in 1..100000000 (got " + repr(*n) + ")");
+    o.ik_max_iterations = static_cast<int>(w);
+  }
+  if (auto v = opt_number(solver_, "solver", "ik_max_step")) o.ik_max_step = *v;
+  if (const toml::node* n = node_at(solver_, "start_on_path")) sc.start_on_path = boolean("solver.start_on_path", *n);
+
+  const BuildResult checked = check_solver_options(model, o, sc.task);
+  if (checked.status != Status::ok) fail_library(checked.message);
+}
+
+void Parser::parse_q0(Scenario& sc, const Model<double, Dynamic>& model) {
+  const int d = model.dof_per_section();
+  const std::vector<std::string> names = joint_names(model.chart);
+  const toml::node* n = node_at(solver_, "q0");
+  if (!n) {
+    // Default: every section bent by 0.1 rad at theta = 0, at its nominal length.
+    sc.q0.resize(model.dof());
+    for (int i = 0; i < model.n; ++i) {
+      const double L = model.lengths[i];
+      double* q = sc.q0.data() + i * d;
+      switch (model.chart) {
+        case Chart::paper: q[0] = 0.1 / L, q[1] = 0.1, q[2] = 0; break;
+        case Chart::inextensible: q[0] = 0.1, q[1] = 0; break;
+        case Chart::exponential: q[0] = 0.1, q[1] = 0; break;
+        case Chart::exponential_extensible: q[0] = 0.1, q[1] = 0, q[2] = L; break;
+      }
+    }
+    return;
+  }
+  const std::vector<double> q = numbers("solver.q0", *n);
+  std::string layout;
+  for (std::size_t c = 0; c < names.size(); ++c) layout += (c ? ", " : "") + names[c];
+  if (static_cast<int>(q.size()) != model.dof())
+    fail("solver.q0", n, "must have " + std::to_string(model.dof()) + " values (" + layout + " per section, chart \"" +
+                             to_string(model.chart) + "\"), got " + std::to_string(q.size()));
+  for (std::size_t k = 0; k < q.size(); ++k)
+    if (!std::isfinite(q[k])) fail("solver.q0", n, "value " + std::to_string(k + 1) + " must be finite (got " + short_double(q[k]) + ")");
+  sc.q0 = Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size()));
+  // Inside the chart, section by section (the paper chart: s = beta / kappa > 0).
+  double theta_abs = 0;
+  for (int i = 0; i < model.n; ++i) {
+    const double* qi = sc.q0.data() + i * d;
+    if (has_theta(model.chart)) theta_abs = model.angles == AngleConvention::relative ? theta_abs + qi[d - 1] : qi[d - 1];
+    SectionState<double> st;
+    if (set_section_from_chart(model.chart, qi, theta_abs, model.lengths[i], st) == Status::invalid_input) {
+      const std::string rule = model.chart == Chart::paper
+                                   ? "the arc length s = beta / kappa must be finite and > 0 (kappa != 0, with the sign of beta)"
+                                   : "the arc length s must be > 0";
+      fail("solver.q0", n, "section " + std::to_string(i + 1) + " is outside the \"" + to_string(model.chart) +
+                               "\" chart: " + rule);
+    }
+  }
+}
+
+void Parser::parse_output(Scenario& sc) {
+  output_ = table_at(root_, "", "output");
+  if (output_) check_keys(*output_, "output", kOutputKeys);
+  sc.output_file = sc.name + ".csv";
+  if (const toml::node* f = node_at(output_, "file")) {
+    sc.output_file = string("output.file", *f);
+    if (sc.output_file.empty()) fail("output.file", f, "must not be empty (a CSV path, or \"-\" for stdout)");
+  }
+  if (const toml::node* d = node_at(output_, "decimation")) {
+    const long long dec = integer("output.decimation", *d);
+    if (dec < 1 || dec > std::numeric_limits<int>::max())
+      fail("output.decimation", d, "must be an integer >= 1 (got " + repr(*d) + ")");
+    sc.decimation = static_cast<int>(dec);
+  }
+}
+
+Scenario Parser::parse() {
+  Scenario sc;
+  sc.source = source_;
+  check_keys(root_, "", kTopKeys);
+  {
+    const fs::path p(source_);
+    sc.name = p.stem().string();
+    if (sc.name.empty()) sc.name = "scenario";
+  }
+  if (const toml::node* n = root_.get("name")) {
+    sc.name = string("name", *n);
+    if (sc.name.empty()) fail("name", n, "must not be empty");
+  }
+  if (const toml::node* n = root_.get("description")) sc.description = string("description", *n);
+
+  parse_robot(sc);
+  parse_cables(sc);
+  parse_limits(sc);
+  // The model validates lengths, transforms, cables, disks and limits.
+  Model<double, Dynamic> model;
+  {
+    const BuildResult built = make_model(sc.robot, model);
+    if (built.status != Status::ok) fail_library(built.message);
+  }
+  // Cables numbered within their section in list order: sort the model's list by section.
+  if (!cable_order_.empty()) {
+    std::stable_sort(cable_order_.begin(), cable_order_.end(), [&](std::size_t a, std::size_t b) {
+      return sc.robot.cables[a].section < sc.robot.cables[b].section;
+    });
+    std::vector<CableSpec<double>> sorted;
+    for (std::size_t k : cable_order_) sorted.push_back(sc.robot.cables[k]);
+    sc.robot.cables = sorted;
+  }
+
+  solver_ = table_at(root_, "", "solver");
+  if (solver_) check_keys(*solver_, "solver", kSolverKeys);
+  parse_times(sc);
+  parse_solver_options(sc, model);
+  parse_path(sc);
+
+  // End time: duration or t_end; by default the path's natural span.
+  {
+    const toml::node* dur = node_at(solver_, "duration");
+    const toml::node* end = node_at(solver_, "t_end");
+    if (dur && end) fail("solver.t_end", end, "give solver.duration or solver.t_end, not both");
+    if (dur) {
+      const double d = number("solver.duration", *dur);
+      if (!std::isfinite(d) || !(d > 0)) fail("solver.duration", dur, "must be finite and > 0 s (got " + repr(*dur) + ")");
+      sc.t_end = sc.t0 + d;
+    } else if (end) {
+      sc.t_end = number("solver.t_end", *end);
+      if (!std::isfinite(sc.t_end) || !(sc.t_end > sc.t0))
+        fail("solver.t_end", end, "must be finite and > solver.t0 = " + short_double(sc.t0) + " s (got " + repr(*end) + ")");
+    } else {
+      double span = 0;
+      std::string why;
+      if (const auto* c = std::get_if<CirclePath<double>>(&sc.path)) {
+        span = c->omega != 0 ? 2 * kPi / std::abs(c->omega) : 0;
+        why = "the circle does not move (omega = 0)";
+      } else if (const auto* l = std::get_if<LinePath<double>>(&sc.path)) {
+        span = l->t0 + l->duration - sc.t0;
+        why = "the line ends before solver.t0";
+      } else if (const auto* w = std::get_if<WaypointPath<double>>(&sc.path)) {
+        span = w->times.back() - sc.t0;
+        why = "the last waypoint time is not after solver.t0";
+      } else if (const auto* s = std::get_if<SampledPath<double>>(&sc.path)) {
+        span = s->times.back() - sc.t0;
+        why = "the last sample time is not after solver.t0";
+      } else {
+        span = 2 * kPi;  // one period of eq. (24)
+      }
+      if (!(span > 0)) fail("solver.duration", solver_, "required: " + why);
+      sc.t_end = sc.t0 + span;
+    }
+    const double steps = std::ceil((sc.t_end - sc.t0) / sc.solver.dt - 1e-9);
+    if (!(steps <= static_cast<double>(kMaxSteps)))
+      fail(dur ? "solver.duration" : (end ? "solver.t_end" : "solver.dt"), dur ? dur : (end ? end : node_at(solver_, "dt")),
+           "the run would take " + short_double(steps) + " steps of dt = " + short_double(sc.solver.dt) +
+               " s; at most " + std::to_string(kMaxSteps) + " are allowed");
+  }
+  parse_q0(sc, model);
+  parse_output(sc);
+  return sc;
+}
+
+Scenario from_table(const toml::table& table, const std::string& source, const std::string& base_dir,
+                    const std::vector<Override>* overrides) {
+  return Parser(table, source, base_dir, overrides).parse();
+}
+
+std::vector<Override> parse_overrides(const std::vector<std::string>& texts) {
+  std::vector<Override> out;
+  out.reserve(texts.size());
+  for (const std::string& t : texts) out.push_back(parse_override(t));
+  return out;
+}
+
+Scenario parse_with_overrides(toml::table table, const std::string& source, const std::vector<Override>& overrides,
+                              const std::vector<std::string>& texts, const std::string& base_dir) {
+  for (const Override& o : overrides) apply_override(table, o);
+  Scenario sc = from_table(table, source, base_dir, &overrides);
+  sc.overrides = texts;
+  return sc;
+}
+
+toml::table parse_toml(std::string_view text, const std::string& source) {
+  try {
+    return toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw ScenarioError(source + ": line " + std::to_string(b.line) + ", column " + std::to_string(b.column) +
+                        ": TOML syntax error: " + std::string(e.description()));
+  }
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Public functions
+
+long Scenario::steps() const {
+  return static_cast<long>(std::ceil((t_end - t0) / solver.dt - 1e-9));
+}
+
+Scenario scenario_from_table(const toml::table& table, const std::string& source, const std::string& base_dir) {
+  return from_table(table, source, base_dir, nullptr);
+}
+
+Override parse_override(const std::string& text) {
+  Override o;
+  o.text = text;
+  const std::string where = "override '" + text + "': ";
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos) throw OverrideError(where + "expected key.path=value, e.g. solver.dt=5e-4");
+  auto trim = [](std::string s) {
+    const std::size_t a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+    return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+  };
+  const std::string key = trim(text.substr(0, eq));
+  const std::string value = trim(text.substr(eq + 1));
+  if (key.empty()) throw OverrideError(where + "the key path before '=' is empty (expected key.path=value)");
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = key.find('.', start);
+    const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (part.empty() || !std::all_of(part.begin(), part.end(), [](unsigned char c) {
+          return std::isalnum(c) || c == '_' || c == '-';
+        }))
+      throw OverrideError(where + "invalid key path '" + key +
+                          "' (dot-separated keys of letters, digits, '_' and '-', e.g. solver.dt)");
+    o.keys.push_back(part);
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  if (value.empty()) throw OverrideError(where + "the value after '=' is empty");
+  if (value.find_first_of("\r\n") != std::string::npos) throw OverrideError(where + "the value must be on one line");
+  try {
+    const std::string doc = "value = " + value;
+    toml::table t = toml::parse(std::string_view(doc), std::string_view("override"));
+    if (t.size() != 1 || !t.get("value")) throw OverrideError(where + "the value must be a single TOML value");
+    o.holder = std::move(t);
+  } catch (const toml::parse_error& e) {
+    const char c = value.front();
+    if (c == '[' || c == '{' || c == '"' || c == '\'')
+      throw OverrideError(where + "the value is not valid TOML: " + std::string(e.description()));
+    o.holder = toml::table{};
+    o.holder.insert("value", value);  // a bare word: a string
+  }
+  return o;
+}
+
+void apply_override(toml::table& table, const Override& ov) {
+  if (ov.keys.empty() || !ov.holder.get("value")) throw OverrideError("override '" + ov.text + "': empty");
+  toml::table* t = &table;
+  for (std::size_t i = 0; i + 1 < ov.keys.size(); ++i) {
+    toml::node* n = t->get(ov.keys[i]);
+    if (!n) {
+      t->insert(ov.keys[i], toml::table{});
+      n = t->get(ov.keys[i]);
+    }
+    if (!n->is_table())
+      throw OverrideError("override '" + ov.text + "': '" + join(ov.keys, i + 1) + "' is " + type_name(*n) +
+                          ", not a table");
+    t = n->as_table();
+  }
+  const std::string& last = ov.keys.back();
+  const std::string full = join(ov.keys, ov.keys.size());
+  // Keys the new one replaces: its alternative spellings.
+  std::vector<std::string> replaced;
+  auto stem_of = [](const std::string& k) {
+    for (const char* suffix : {"_rpy_deg", "_rpy", "_deg", "_ratio"})
+      if (ends_with(k, suffix)) return k.substr(0, k.size() - std::strlen(suffix));
+    return k;
+  };
+  const std::string stem = stem_of(last);
+  for (const char* suffix : {"", "_deg", "_ratio", "_rpy", "_rpy_deg"}) replaced.push_back(stem + suffix);
+  if (full == "solver.duration") replaced.push_back("t_end");
+  if (full == "solver.t_end") replaced.push_back("duration");
+  if (full == "path.file") replaced.insert(replaced.end(), {"times", "points"});
+  if (full == "path.times" || full == "path.points") replaced.push_back("file");
+  for (const std::string& k : replaced)
+    if (k != last) t->erase(k);
+  ov.holder.get("value")->visit([&](const auto& node) { t->insert_or_assign(last, node); });
+}
+
+Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
+  const std::vector<Override> parsed = parse_overrides(overrides);
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw ScenarioError(path + ": is a directory, not a scenario file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path + ": cannot open the scenario file: " + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ScenarioError(path + ": cannot read the scenario file");
+  const std::string base = fs::path(path).parent_path().string();
+  return parse_with_overrides(parse_toml(text.str(), path), path, parsed, overrides, base);
+}
+
+Scenario parse_scenario_text(std::string_view toml_text, const std::string& source,
+                             const std::vector<std::string>& overrides, const std::string& base_dir) {
+  const std::vector<Override> parsed = parse_overrides(overrides);
+  return parse_with_overrides(parse_toml(toml_text, source), source, parsed, overrides, base_dir);
+}
+
+Scenario paper_scenario(const std::vector<std::string>& overrides) {
+  return parse_scenario_text(paper_scenario_toml(), "paper.toml", overrides);
+}
+
+// ---------------------------------------------------------------------------
+// The resolved scenario as JSON
+
+namespace {
+
+void write_matrix(detail::JsonWriter& w, const Mat3<double>& m) {
+  w.begin_array();
+  for (int r = 0; r < 3; ++r) w.numbers(std::vector<double>{m(r, 0), m(r, 1), m(r, 2)});
+  w.end_array();
+}
+
+std::vector<double> to_vector(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+std::vector<double> to_vector(const Vec3<double>& v) { return {v[0], v[1], v[2]}; }
+
+void write_points(detail::JsonWriter& w, const std::vector<Vec3<double>>& pts) {
+  w.begin_array();
+  for (const Vec3<double>& p : pts) w.numbers(to_vector(p));
+  w.end_array();
+}
+
+}  // namespace
+
+std::string scenario_json(const Scenario& sc) {
+  Model<double, Dynamic> model = build_model<double, Dynamic>(sc.robot);
+  detail::JsonWriter w;
+  const RobotSpec<double>& r = sc.robot;
+  const int n = model.n;
+  w.begin_object();
+  w.key("name").value(sc.name);
+  w.key("description").value(sc.description);
+  w.key("source").value(sc.source);
+  w.key("overrides").begin_array();
+  for (const std::string& o : sc.overrides) w.value(o);
+  w.end_array();
+
+  w.key("robot").begin_object();
+  w.key("sections").value(n);
+  w.key("lengths_m").numbers(r.lengths);
+  w.key("chart").value(to_string(r.chart));
+  w.key("angles").value(to_string(r.angles));
+  w.key("dof_per_section").value(model.dof_per_section());
+  w.key("joint_variables").begin_array(true);
+  for (const std::string& s : joint_names(r.chart)) w.value(s);
+  w.end_array();
+  w.key("joint_units").begin_array(true);
+  for (const std::string& s : joint_units(r.chart)) w.value(s);
+  w.end_array();
+  w.key("base_position_m").numbers(to_vector(r.base_position));
+  w.key("base_rotation");
+  write_matrix(w, r.base_rotation);
+  w.key("tool_offset_m").numbers(to_vector(r.tool_offset));
+  w.key("tool_rotation");
+  write_matrix(w, r.tool_rotation);
+  w.end_object();
+
+  w.key("cables").begin_object();
+  w.key("layout").value(sc.cable_layout);
+  w.key("model").value(to_string(r.cable_model));
+  w.key("disk_gaps").value(r.disk_gaps);
+  w.key("disk_thickness_m").value(r.disk_thickness);
+  w.key("shared_holes").value(r.shared_holes);
+  w.key("count").value(static_cast<int>(r.cables.size()));
+  w.key("list").begin_array();
+  std::vector<int> per_section(static_cast<std::size_t>(n), 0);
+  for (std::size_t k = 0; k < r.cables.size(); ++k) {
+    const CableSpec<double>& c = r.cables[k];
+    const int index = ++per_section[static_cast<std::size_t>(c.section - 1)];
+    w.begin_object();
+    w.key("section").value(c.section);
+    w.key("index").value(index);
+    w.key("radius_m").value(c.radius);
+    w.key("angle_rad").value(c.angle);
+    w.key("angle_deg").value(c.angle / kDeg);
+    w.key("rest_length_m").value(model.cable_rest_length[static_cast<Eigen::Index>(k)]);
+    w.end_object();
+  }
+  w.end_array();
+  w.end_object();
+
+  w.key("limits").begin_object();
+  w.key("beta_max_rad").numbers(std::vector<double>(model.beta_max.data(), model.beta_max.data() + n));
+  w.key("kappa_max_1pm").numbers(std::vector<double>(model.kappa_max.data(), model.kappa_max.data() + n));
+  w.key("s_min_m").numbers(std::vector<double>(model.s_min.data(), model.s_min.data() + n));
+  w.key("s_max_m").numbers(std::vector<double>(model.s_max.data(), model.s_max.data() + n));
+  w.key("cable_travel_m").value(model.cable_travel);
+  w.key("hole_radius_max_m").numbers(std::vector<double>(model.hole_radius_max.data(), model.hole_radius_max.data() + n));
+  w.end_object();
+
+  w.key("path").begin_object();
+  w.key("type").value(sc.path_type);
+  std::visit(
+      [&](const auto& p) {
+        using P = std::decay_t<decltype(p)>;
+        if constexpr (std::is_same_v<P, PaperPath<double>>) {
+          w.key("equation").value("x = 0.6 + 0.2 sin t, y = 0.1 + 0.5 cos t, z = 0.4 - 0.1 cos t [m] (eq. 24)");
+        } else if constexpr (std::is_same_v<P, CirclePath<double>>) {
+          w.key("center_m").numbers(to_vector(p.center));
+          w.key("radius_m").value(p.radius);
+          w.key("omega_radps").value(p.omega);
+          w.key("phase_rad").value(p.phase);
+          w.key("e1").numbers(to_vector(p.e1));
+          w.key("e2").numbers(to_vector(p.e2));
+        } else if constexpr (std::is_same_v<P, LinePath<double>>) {
+          w.key("start_m").numbers(to_vector(p.start));
+          w.key("end_m").numbers(to_vector(p.end));
+          w.key("t0_s").value(p.t0);
+          w.key("duration_s").value(p.duration);
+        } else {
+          if (!sc.path_file.empty()) w.key("file").value(sc.path_file);
+          w.key("times_s").numbers(p.times);
+          w.key("points_m");
+          write_points(w, p.points);
+        }
+      },
+      sc.path);
+  w.end_object();
+
+  const SolverOptions<double>& o = sc.solver;
+  const int rows = task_rows(sc.task);
+  w.key("solver").begin_object();
+  w.key("task").value(to_string(sc.task));
+  w.key("dt_s").value(o.dt);
+  w.key("t0_s").value(sc.t0);
+  w.key("t_end_s").value(sc.t_end);
+  w.key("duration_s").value(sc.t_end - sc.t0);
+  w.key("steps").value(sc.steps());
+  w.key("gain_1ps").begin_array();
+  for (int i = 0; i < rows; ++i) {
+    std::vector<double> row;
+    for (int j = 0; j < rows; ++j) row.push_back(o.gain(i, j));
+    w.numbers(row);
+  }
+  w.end_array();
+  w.key("damping").value(o.damping);
+  w.key("damping_mode").value(o.damping_mode == DampingMode::constant ? "constant" : "adaptive");
+  w.key("damping_max").value(o.damping_max);
+  w.key("singular_threshold").value(o.singular_threshold);
+  w.key("rest_gain_1ps").value(o.rest_gain);
+  w.key("q_rest").numbers(to_vector(o.q_rest));
+  w.key("limit_gain").value(o.limit_gain);
+  w.key("limit_margin").value(o.limit_margin);
+  w.key("enforce_limits").value(o.enforce_limits);
+  w.key("target_direction").numbers(to_vector(o.target_direction));
+  w.key("target_rotation");
+  write_matrix(w, o.target_rotation);
+  w.key("unreachable_error_m").value(o.unreachable_error);
+  w.key("unreachable_window").value(o.unreachable_window);
+  w.key("ik_tolerance").value(o.ik_tolerance);
+  w.key("ik_max_iterations").value(o.ik_max_iterations);
+  w.key("ik_max_step").value(o.ik_max_step);
+  w.key("q0").numbers(to_vector(sc.q0));
+  w.key("start_on_path").value(sc.start_on_path);
+  w.end_object();
+
+  w.key("output").begin_object();
+  w.key("file").value(sc.output_file);
+  w.key("decimation").value(sc.decimation);
+  w.end_object();
+  w.end_object();
+  return w.str();
+}
+
+}  // namespace ccr::io

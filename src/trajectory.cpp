@@ -1,0 +1,571 @@
+// Running a scenario, its trajectory columns and rows, the run summary, the JSON
+// sidecar and the atomic CSV + JSON output.
+
+#include "ccr/io/trajectory.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+
+#include "ccr/version.hpp"
+#include "json_writer.hpp"
+
+namespace ccr::io {
+
+namespace {
+
+namespace fs = std::filesystem;
+using detail::short_double;
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+/// 1-based index of each cable within its section, in model order.
+std::vector<int> cable_indices(const RobotSpec<double>& robot) {
+  std::vector<int> count(robot.lengths.size(), 0), out;
+  for (const CableSpec<double>& c : robot.cables) out.push_back(++count[static_cast<std::size_t>(c.section - 1)]);
+  return out;
+}
+
+/// kappa [1/m], beta [rad], theta [rad] of section i from a record, in the run's chart and convention.
+void section_values(const RobotSpec<double>& robot, const Record& rec, int i, double& kappa, double& beta,
+                    double& theta) {
+  const int d = dof_per_section(robot.chart);
+  const double* q = rec.q.data() + i * d;
+  const double s = rec.s[i];
+  switch (robot.chart) {
+    case Chart::paper:
+      kappa = q[0], beta = q[1], theta = q[2];
+      return;
+    case Chart::inextensible:
+      beta = q[0], theta = q[1], kappa = beta / s;
+      return;
+    case Chart::exponential:
+    case Chart::exponential_extensible:
+      beta = std::hypot(q[0], q[1]);
+      theta = beta > 0 ? std::atan2(q[1], q[0]) : 0.0;
+      kappa = beta / s;
+      return;
+  }
+}
+
+bool has_orientation_column(const Scenario& sc) { return sc.task != Task::position; }
+
+/// The unit of a column from its name's suffix.
+std::string column_unit(const std::string& name) {
+  if (name == "status") return "";
+  const std::string suffix = name.substr(name.rfind('_') + 1);
+  if (suffix == "mps") return "m/s";
+  if (suffix == "mps2") return "m/s^2";
+  if (suffix == "1pm") return "1/m";
+  return suffix;  // s, m, rad
+}
+
+// ---------------------------------------------------------------------------
+// Output files
+
+/// A target written through a temporary file in its folder, renamed over it on commit.
+class StagedFile {
+ public:
+  /// Creates the temporary file (or, for "-", an anonymous one for stdout). Throws OutputError.
+  explicit StagedFile(std::string target) : target_(std::move(target)) {
+    if (target_ == "-") {
+      file_ = std::tmpfile();
+      if (!file_) throw OutputError("cannot stage the CSV for stdout: " + std::string(std::strerror(errno)));
+    } else {
+      const fs::path p(target_);
+      std::error_code ec;
+      if (p.has_filename() == false || fs::is_directory(p, ec))
+        throw OutputError("cannot write '" + target_ + "': it is a directory (give a file name)");
+      const fs::path folder = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+      if (!fs::exists(folder, ec))
+        throw OutputError("cannot write '" + target_ + "': the folder '" + folder.string() + "' does not exist");
+      if (!fs::is_directory(folder, ec))
+        throw OutputError("cannot write '" + target_ + "': '" + folder.string() + "' is not a folder");
+      temp_ = target_ + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+      file_ = std::fopen(temp_.c_str(), "wb");
+      if (!file_)
+        throw OutputError("cannot write '" + target_ + "': cannot create '" + temp_ + "' in its folder: " +
+                          std::strerror(errno));
+    }
+    buffer_.reset(new char[1 << 20]);
+    std::setvbuf(file_, buffer_.get(), _IOFBF, 1 << 20);
+  }
+  StagedFile(const StagedFile&) = delete;
+  StagedFile& operator=(const StagedFile&) = delete;
+  ~StagedFile() { discard(); }
+
+  std::FILE* get() const { return file_; }
+  const std::string& target() const { return target_; }
+
+  /// Flushes and closes the temporary file; throws OutputError (and discards) on a write error.
+  void close() {
+    if (!file_ || closed_) return;
+    const bool bad = std::ferror(file_) != 0;
+    const int err = errno;
+    if (target_ == "-") {
+      if (bad || std::fflush(file_) != 0) fail_write(err);
+      closed_ = true;
+      return;
+    }
+    const int rc = std::fclose(file_);
+    file_ = nullptr;
+    closed_ = true;
+    if (bad || rc != 0) fail_write(bad ? err : errno);
+  }
+
+  /// Renames the temporary file over the target (or copies it to stdout). Throws OutputError.
+  void commit() {
+    close();
+    if (target_ == "-") {
+      std::rewind(file_);
+      char buf[1 << 16];
+      std::size_t n;
+      while ((n = std::fread(buf, 1, sizeof buf, file_)) > 0)
+        if (std::fwrite(buf, 1, n, stdout) != n) fail_stdout();
+      if (std::ferror(file_)) fail_stdout();
+      if (std::fflush(stdout) != 0) fail_stdout();
+      std::fclose(file_);
+      file_ = nullptr;
+      committed_ = true;
+      return;
+    }
+    if (std::rename(temp_.c_str(), target_.c_str()) != 0) {
+      const int err = errno;
+      discard();
+      throw OutputError("cannot write '" + target_ + "': renaming '" + temp_ + "' over it failed: " +
+                        std::strerror(err));
+    }
+    committed_ = true;
+  }
+
+  /// Removes the temporary file (no-op after commit).
+  void discard() {
+    if (committed_) return;
+    if (file_) {
+      std::fclose(file_);
+      file_ = nullptr;
+    }
+    if (!temp_.empty()) std::remove(temp_.c_str());
+    committed_ = true;  // nothing left to do
+  }
+
+ private:
+  [[noreturn]] void fail_write(int err) {
+    discard();
+    throw OutputError("cannot write '" + target_ + "': " + std::strerror(err));
+  }
+  [[noreturn]] void fail_stdout() {
+    const int err = errno;
+    discard();
+    throw OutputError("cannot write the CSV to stdout: " + std::string(std::strerror(err)));
+  }
+
+  std::string target_, temp_;
+  std::FILE* file_ = nullptr;
+  std::unique_ptr<char[]> buffer_;
+  bool closed_ = false;
+  bool committed_ = false;
+};
+
+/// Writes rows of doubles at full precision (%.17g, locale-free), comma-separated.
+class CsvWriter {
+ public:
+  explicit CsvWriter(std::FILE* f) : f_(f) { line_.reserve(4096); }
+  void header(const std::string& h) {
+    std::fputs(h.c_str(), f_);
+    std::fputc('\n', f_);
+  }
+  void row(const std::vector<double>& values) {
+    line_.clear();
+    char buf[40];
+    for (std::size_t k = 0; k < values.size(); ++k) {
+      if (k) line_ += ',';
+      const auto r = std::to_chars(buf, buf + sizeof buf, values[k], std::chars_format::general, 17);
+      line_.append(buf, r.ptr);
+    }
+    line_ += '\n';
+    std::fwrite(line_.data(), 1, line_.size(), f_);
+  }
+
+ private:
+  std::FILE* f_;
+  std::string line_;
+};
+
+// ---------------------------------------------------------------------------
+// The run
+
+struct Accumulator {
+  const Scenario& sc;
+  const Model<double, Dynamic>& model;
+  RunSummary& sum;
+  std::vector<double> kappa_lim;
+
+  Accumulator(const Scenario& s, const Model<double, Dynamic>& m, RunSummary& out) : sc(s), model(m), sum(out) {
+    const std::size_t n = static_cast<std::size_t>(m.n), c = static_cast<std::size_t>(m.cable_count);
+    sum.delta_max.assign(c, 0);
+    sum.delta_bend_max.assign(c, 0);
+    sum.speed_max.assign(c, 0);
+    sum.accel_max.assign(c, 0);
+    sum.speed_max_t.assign(c, s.t0);
+    sum.accel_max_t.assign(c, s.t0);
+    sum.speed_max_after_1s.assign(c, 0);
+    sum.accel_max_after_1s.assign(c, 0);
+    sum.cable_travel_hits.assign(c, 0);
+    sum.kappa_max.assign(n, 0);
+    sum.beta_max.assign(n, 0);
+    sum.s_min.assign(n, std::numeric_limits<double>::infinity());
+    sum.s_max.assign(n, -std::numeric_limits<double>::infinity());
+    sum.limit_hits.assign(n, LimitHits{});
+    for (int i = 0; i < m.n; ++i)
+      kappa_lim.push_back(m.hole_radius_max[i] > 0 ? std::min(m.kappa_max[i], (1 - 1e-6) / m.hole_radius_max[i])
+                                                   : m.kappa_max[i]);
+  }
+
+  void add(const Record& rec) {
+    constexpr double tol = 1e-9;
+    const double e = rec.e.norm();
+    const bool settled = rec.t >= sc.t0 + 1.0 - 1e-12;
+    sum.tracking_error_max = std::max(sum.tracking_error_max, e);
+    if (settled) sum.tracking_error_max_after_1s = std::max(sum.tracking_error_max_after_1s, e);
+    sum.tracking_error_final = e;
+    sum.orientation_error_max = std::max(sum.orientation_error_max, rec.orientation_error);
+    for (int k = 0; k < model.cable_count; ++k) {
+      const std::size_t j = static_cast<std::size_t>(k);
+      sum.delta_max[j] = std::max(sum.delta_max[j], std::abs(rec.delta[k]));
+      sum.delta_bend_max[j] = std::max(sum.delta_bend_max[j], std::abs(rec.delta_bend[k]));
+      const double v = std::abs(rec.speed[k]), a = std::abs(rec.accel[k]);
+      if (v > sum.speed_max[j]) sum.speed_max[j] = v, sum.speed_max_t[j] = rec.t;
+      if (a > sum.accel_max[j]) sum.accel_max[j] = a, sum.accel_max_t[j] = rec.t;
+      if (settled) {
+        sum.speed_max_after_1s[j] = std::max(sum.speed_max_after_1s[j], v);
+        sum.accel_max_after_1s[j] = std::max(sum.accel_max_after_1s[j], a);
+      }
+      if (std::isfinite(model.cable_travel) && std::abs(rec.delta[k]) >= model.cable_travel * (1 - tol))
+        ++sum.cable_travel_hits[j];
+    }
+    for (int i = 0; i < model.n; ++i) {
+      const std::size_t j = static_cast<std::size_t>(i);
+      double kappa = 0, beta = 0, theta = 0;
+      section_values(sc.robot, rec, i, kappa, beta, theta);
+      const double s = rec.s[i];
+      sum.kappa_max[j] = std::max(sum.kappa_max[j], std::abs(kappa));
+      sum.beta_max[j] = std::max(sum.beta_max[j], std::abs(beta));
+      sum.s_min[j] = std::min(sum.s_min[j], s);
+      sum.s_max[j] = std::max(sum.s_max[j], s);
+      LimitHits& h = sum.limit_hits[j];
+      if (is_extensible(model.chart)) {
+        if (s <= model.s_min[i] * (1 + tol)) ++h.s_min;
+        if (std::isfinite(model.s_max[i]) && s >= model.s_max[i] * (1 - tol)) ++h.s_max;
+      }
+      if (std::isfinite(model.beta_max[i]) && std::abs(beta) >= model.beta_max[i] * (1 - tol)) ++h.beta_max;
+      if (std::isfinite(kappa_lim[j]) && std::abs(kappa) >= kappa_lim[j] * (1 - tol)) ++h.kappa_max;
+    }
+    ++sum.status_counts[static_cast<std::size_t>(rec.status)];
+  }
+};
+
+std::string vec_text(const Vec3<double>& v) {
+  return "(" + short_double(v[0]) + ", " + short_double(v[1]) + ", " + short_double(v[2]) + ") m";
+}
+
+template <Task T>
+void run_task(const Scenario& sc, const Model<double, Dynamic>& model, RunSummary& sum,
+              const std::function<void(const Record&)>& sink) {
+  ClikSolver<double, Dynamic, T> solver(model, sc.solver);
+  if (solver.setup().status != Status::ok)
+    throw RunError(solver.setup().status, sc.source + ": " + solver.setup().message);
+  JointVector<double, Dynamic> q = sc.q0;
+  Status worst_status = Status::ok;
+  if (sc.start_on_path) {
+    const Vec3<double> start = evaluate_path(sc.path, sc.t0).position;
+    const IkResult<double> ik = solver.solve_to(start, q);
+    sum.start_status = ik.status;
+    sum.start_iterations = ik.iterations;
+    sum.start_error = ik.error;
+    if (ik.status == Status::unreachable || ik.status == Status::invalid_input)
+      throw RunError(ik.status,
+                     sc.source + ": the start is unreachable: the one-shot IK from solver.q0 to the path's start " +
+                         vec_text(start) + " at t0 = " + short_double(sc.t0) + " s stopped at an error of " +
+                         short_double(ik.error) + " m after " + std::to_string(ik.iterations) +
+                         " iterations (tolerance solver.ik_tolerance = " + short_double(sc.solver.ik_tolerance) +
+                         " m); move the path, change solver.q0 or the limits, or set solver.start_on_path = false");
+    worst_status = worst(worst_status, ik.status);
+  }
+  Accumulator acc(sc, model, sum);
+  long calls = 0;
+  bool pending = false;
+  Record last;
+  double last_t = sc.t0;
+  auto wrapper = [&](const Record& rec) {
+    acc.add(rec);
+    last_t = rec.t;
+    if (calls % sc.decimation == 0) {
+      sink(rec);
+      ++sum.rows;
+      pending = false;
+    } else {
+      last = rec;
+      pending = true;
+    }
+    ++calls;
+  };
+  const Status status = solver.run(sc.path, q, sc.t0, sc.t_end, wrapper, 1, false);
+  sum.steps = calls > 0 ? calls - 1 : 0;
+  if (status == Status::invalid_input) {
+    std::string why = "a configuration left the \"" + std::string(to_string(model.chart)) + "\" chart or became non-finite";
+    if (model.chart == Chart::paper)
+      why += " (e.g. an arc length s = beta / kappa reached zero or a section became straight; limits.s_min_ratio keeps "
+             "arc lengths away from zero)";
+    throw RunError(status, sc.source + ": the run failed: the solver reported invalid_input in the step after t = " +
+                               short_double(last_t) + " s: " + why);
+  }
+  if (pending) {
+    sink(last);
+    ++sum.rows;
+  }
+  sum.worst_status = worst(worst_status, status);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+
+std::vector<std::string> trajectory_columns(const Scenario& sc) {
+  std::vector<std::string> c = {"t_s",     "xd_m",    "yd_m",    "zd_m", "vxd_mps", "vyd_mps", "vzd_mps",
+                                "x_m",     "y_m",     "z_m",     "ex_m", "ey_m",    "ez_m"};
+  const int n = static_cast<int>(sc.robot.lengths.size());
+  for (int i = 1; i <= n; ++i) {
+    const std::string s = std::to_string(i);
+    c.insert(c.end(), {"kappa" + s + "_1pm", "beta" + s + "_rad", "theta" + s + "_rad", "s" + s + "_m"});
+  }
+  const std::vector<int> index = cable_indices(sc.robot);
+  for (std::size_t k = 0; k < sc.robot.cables.size(); ++k) {
+    const std::string ik = std::to_string(sc.robot.cables[k].section) + "_" + std::to_string(index[k]);
+    c.insert(c.end(), {"dL" + ik + "_m", "dLbend" + ik + "_m", "vL" + ik + "_mps", "aL" + ik + "_mps2"});
+  }
+  c.push_back("status");
+  if (has_orientation_column(sc)) c.push_back("eo_rad");
+  return c;
+}
+
+void trajectory_row(const Scenario& sc, const Record& rec, std::vector<double>& out) {
+  const int n = static_cast<int>(sc.robot.lengths.size());
+  const int cables = static_cast<int>(sc.robot.cables.size());
+  out.resize(static_cast<std::size_t>(13 + 4 * n + 4 * cables + 1 + (has_orientation_column(sc) ? 1 : 0)));
+  double* o = out.data();
+  *o++ = rec.t;
+  for (int a = 0; a < 3; ++a) *o++ = rec.xd[a];
+  for (int a = 0; a < 3; ++a) *o++ = rec.xd_dot[a];
+  for (int a = 0; a < 3; ++a) *o++ = rec.x[a];
+  for (int a = 0; a < 3; ++a) *o++ = rec.e[a];
+  for (int i = 0; i < n; ++i) {
+    double kappa = 0, beta = 0, theta = 0;
+    section_values(sc.robot, rec, i, kappa, beta, theta);
+    *o++ = kappa;
+    *o++ = beta;
+    *o++ = theta;
+    *o++ = rec.s[i];
+  }
+  for (int k = 0; k < cables; ++k) {
+    *o++ = rec.delta[k];
+    *o++ = rec.delta_bend[k];
+    *o++ = rec.speed[k];
+    *o++ = rec.accel[k];
+  }
+  *o++ = static_cast<double>(static_cast<int>(rec.status));
+  if (has_orientation_column(sc)) *o++ = rec.orientation_error;
+}
+
+std::vector<double> trajectory_row(const Scenario& sc, const Record& rec) {
+  std::vector<double> out;
+  trajectory_row(sc, rec, out);
+  return out;
+}
+
+RunSummary run_scenario(const Scenario& sc, const std::function<void(const Record&)>& sink) {
+  RunSummary sum;
+  Model<double, Dynamic> model;
+  const BuildResult built = make_model(sc.robot, model);
+  if (built.status != Status::ok) throw RunError(built.status, sc.source + ": " + built.message);
+  if (sc.q0.size() != model.dof())
+    throw RunError(Status::invalid_input, sc.source + ": solver.q0 has " + std::to_string(sc.q0.size()) +
+                                              " values, the model has " + std::to_string(model.dof()));
+  if (!(sc.decimation >= 1)) throw RunError(Status::invalid_input, sc.source + ": output.decimation must be >= 1");
+  const std::function<void(const Record&)> none = [](const Record&) {};
+  const std::function<void(const Record&)>& out = sink ? sink : none;
+  const auto start = std::chrono::steady_clock::now();
+  switch (sc.task) {
+    case Task::position: run_task<Task::position>(sc, model, sum, out); break;
+    case Task::direction: run_task<Task::direction>(sc, model, sum, out); break;
+    case Task::pose: run_task<Task::pose>(sc, model, sum, out); break;
+  }
+  sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return sum;
+}
+
+std::string sidecar_path(const std::string& csv_path) {
+  if (csv_path.size() > 4 && csv_path.compare(csv_path.size() - 4, 4, ".csv") == 0)
+    return csv_path.substr(0, csv_path.size() - 4) + ".json";
+  return csv_path + ".json";
+}
+
+std::string csv_header(const Scenario& sc) {
+  std::string h;
+  for (const std::string& c : trajectory_columns(sc)) h += (h.empty() ? "" : ",") + c;
+  return h;
+}
+
+std::string sidecar_json(const Scenario& sc, const RunSummary& sum) {
+  detail::JsonWriter w;
+  const RobotSpec<double>& r = sc.robot;
+  const std::vector<std::string> columns = trajectory_columns(sc);
+  const std::vector<int> index = cable_indices(r);
+  w.begin_object();
+  w.key("format").value("ccr_sim trajectory sidecar");
+  w.key("format_version").value(1);
+  w.key("library").begin_object();
+  w.key("name").value("ccr");
+  w.key("version").value(CCR_VERSION_STRING);
+  w.end_object();
+  w.key("csv").value(sc.output_file == "-" ? std::string("-") : fs::path(sc.output_file).filename().string());
+  w.key("columns").begin_array(true);
+  for (const std::string& c : columns) w.value(c);
+  w.end_array();
+  w.key("column_units").begin_array(true);
+  for (const std::string& c : columns) w.value(column_unit(c));
+  w.end_array();
+  w.key("status_codes").begin_object();
+  for (int s = 0; s <= static_cast<int>(Status::invalid_input); ++s)
+    w.key(std::to_string(s)).value(to_string(static_cast<Status>(s)));
+  w.end_object();
+
+  w.key("chart").value(to_string(r.chart));
+  w.key("angles").value(to_string(r.angles));
+  w.key("angle_note")
+      .value(!has_theta(r.chart)
+                 ? "theta columns: atan2(v, u) of the exponential coordinates, absolute (torsion-free), 0 at straight"
+                 : (r.angles == AngleConvention::relative
+                        ? "theta columns are the paper's relative angles: the absolute (torsion-free) angle of section i "
+                          "is theta_1 + ... + theta_i"
+                        : "theta columns are absolute (torsion-free) orientation angles"));
+  w.key("sections").value(static_cast<int>(r.lengths.size()));
+  w.key("lengths_m").numbers(r.lengths);
+  w.key("cables").begin_array();
+  for (std::size_t k = 0; k < r.cables.size(); ++k) {
+    const CableSpec<double>& c = r.cables[k];
+    w.begin_object();
+    w.key("section").value(c.section);
+    w.key("index").value(index[k]);
+    w.key("radius_m").value(c.radius);
+    w.key("angle_rad").value(c.angle);
+    w.key("angle_deg").value(c.angle / kDeg);
+    w.end_object();
+  }
+  w.end_array();
+  w.key("disk_model").begin_object();
+  w.key("model").value(to_string(r.cable_model));
+  w.key("disk_gaps").value(r.disk_gaps);
+  w.key("disk_thickness_m").value(r.disk_thickness);
+  w.key("layout").value(sc.cable_layout);
+  w.key("shared_holes").value(r.shared_holes);
+  w.end_object();
+
+  w.key("scenario").raw(scenario_json(sc));
+
+  w.key("summary").begin_object();
+  w.key("tracking_error_max_m").value(sum.tracking_error_max);
+  w.key("tracking_error_max_after_1s_m").value(sum.tracking_error_max_after_1s);
+  w.key("tracking_error_final_m").value(sum.tracking_error_final);
+  w.key("orientation_error_max_rad").value(sum.orientation_error_max);
+  w.key("steps").value(sum.steps);
+  w.key("rows").value(sum.rows);
+  w.key("wall_time_s").value(sum.wall_time_s);
+  w.key("worst_status").value(to_string(sum.worst_status));
+  w.key("start_ik").begin_object();
+  w.key("used").value(sc.start_on_path);
+  w.key("status").value(to_string(sum.start_status));
+  w.key("iterations").value(sum.start_iterations);
+  w.key("error_m").value(sum.start_error);
+  w.end_object();
+  w.key("status_counts").begin_object();
+  for (int s = 0; s <= static_cast<int>(Status::invalid_input); ++s)
+    w.key(to_string(static_cast<Status>(s))).value(sum.status_counts[static_cast<std::size_t>(s)]);
+  w.end_object();
+  w.key("sections").begin_array();
+  for (std::size_t i = 0; i < sum.kappa_max.size(); ++i) {
+    w.begin_object();
+    w.key("section").value(static_cast<int>(i + 1));
+    w.key("kappa_abs_max_1pm").value(sum.kappa_max[i]);
+    w.key("beta_abs_max_rad").value(sum.beta_max[i]);
+    w.key("s_min_m").value(sum.s_min[i]);
+    w.key("s_max_m").value(sum.s_max[i]);
+    w.key("steps_at_limit").begin_object();
+    w.key("s_min").value(sum.limit_hits[i].s_min);
+    w.key("s_max").value(sum.limit_hits[i].s_max);
+    w.key("beta_max").value(sum.limit_hits[i].beta_max);
+    w.key("kappa_max").value(sum.limit_hits[i].kappa_max);
+    w.end_object();
+    w.end_object();
+  }
+  w.end_array();
+  w.key("cables").begin_array();
+  for (std::size_t k = 0; k < sum.delta_max.size(); ++k) {
+    w.begin_object();
+    w.key("section").value(r.cables[k].section);
+    w.key("index").value(index[k]);
+    w.key("dL_abs_max_m").value(sum.delta_max[k]);
+    w.key("dLbend_abs_max_m").value(sum.delta_bend_max[k]);
+    w.key("vL_abs_max_mps").value(sum.speed_max[k]);
+    w.key("aL_abs_max_mps2").value(sum.accel_max[k]);
+    w.key("vL_abs_max_t_s").value(sum.speed_max_t[k]);
+    w.key("aL_abs_max_t_s").value(sum.accel_max_t[k]);
+    w.key("vL_abs_max_after_1s_mps").value(sum.speed_max_after_1s[k]);
+    w.key("aL_abs_max_after_1s_mps2").value(sum.accel_max_after_1s[k]);
+    w.key("steps_at_cable_travel").value(sum.cable_travel_hits[k]);
+    w.end_object();
+  }
+  w.end_array();
+  w.end_object();
+  w.end_object();
+  return w.str() + "\n";
+}
+
+RunSummary run_to_files(const Scenario& sc, const std::string& csv_path, const std::string& json_path) {
+  if (csv_path.empty()) throw OutputError("no CSV path given");
+  // Create both temporary files first: an unwritable target fails before any work.
+  StagedFile csv(csv_path);
+  std::unique_ptr<StagedFile> json;
+  if (!json_path.empty()) {
+    if (json_path == csv_path) throw OutputError("the sidecar path '" + json_path + "' is the CSV path");
+    json = std::make_unique<StagedFile>(json_path);
+  }
+  CsvWriter writer(csv.get());
+  writer.header(csv_header(sc));
+  std::vector<double> row;
+  const RunSummary sum = run_scenario(sc, [&](const Record& rec) {
+    trajectory_row(sc, rec, row);
+    writer.row(row);
+  });
+  csv.close();
+  if (json) {
+    Scenario named = sc;
+    named.output_file = csv_path;
+    const std::string text = sidecar_json(named, sum);
+    std::fwrite(text.data(), 1, text.size(), json->get());
+    json->close();
+  }
+  csv.commit();
+  if (json) json->commit();
+  return sum;
+}
+
+}  // namespace ccr::io

@@ -1,0 +1,260 @@
+#!/usr/bin/env python3
+"""Command-line test of ccr_sim (registered with CTest by apps/CMakeLists.txt).
+
+    python3 tests/cli/test_ccr_sim.py <path to ccr_sim> <source dir>
+
+Runs ccr_sim in fresh temporary folders: the default run (columns, finite values,
+sidecar, tracking floor, positive arc lengths), --set overrides, -o, stdout output,
+--help / --version / --check, every example scenario on a short span, and each class
+of bad input (exit code, one message with the expected substring, and no file created
+or changed: targets hashed before and after). Standard library only.
+"""
+
+import csv
+import hashlib
+import io
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+SIM = os.path.abspath(sys.argv[1])
+SRC = os.path.abspath(sys.argv[2])
+SCENARIOS = os.path.join(SRC, "scenarios")
+
+FAILURES = []
+CHECKS = 0
+
+
+def check(condition, what):
+    global CHECKS
+    CHECKS += 1
+    if not condition:
+        FAILURES.append(what)
+        print("FAIL:", what)
+
+
+def run(args, cwd):
+    p = subprocess.run([SIM] + args, cwd=cwd, capture_output=True, text=True, timeout=600)
+    return p.returncode, p.stdout, p.stderr
+
+
+def tree(folder):
+    """Every file below folder with its SHA-256."""
+    out = {}
+    for root, _, files in os.walk(folder):
+        for f in files:
+            path = os.path.join(root, f)
+            with open(path, "rb") as fh:
+                out[os.path.relpath(path, folder)] = hashlib.sha256(fh.read()).hexdigest()
+    return out
+
+
+def expected_columns(sections, cables_per_section):
+    cols = ["t_s", "xd_m", "yd_m", "zd_m", "vxd_mps", "vyd_mps", "vzd_mps", "x_m", "y_m", "z_m",
+            "ex_m", "ey_m", "ez_m"]
+    for i in range(1, sections + 1):
+        cols += [f"kappa{i}_1pm", f"beta{i}_rad", f"theta{i}_rad", f"s{i}_m"]
+    for i in range(1, sections + 1):
+        for k in range(1, cables_per_section + 1):
+            cols += [f"dL{i}_{k}_m", f"dLbend{i}_{k}_m", f"vL{i}_{k}_mps", f"aL{i}_{k}_mps2"]
+    return cols + ["status"]
+
+
+def read_csv(path_or_text, is_text=False):
+    fh = io.StringIO(path_or_text) if is_text else open(path_or_text, newline="")
+    with fh:
+        rows = list(csv.reader(fh))
+    return rows[0], [[float(v) for v in r] for r in rows[1:]]
+
+
+def test_default_run():
+    with tempfile.TemporaryDirectory() as d:
+        rc, out, err = run([], d)
+        check(rc == 0, f"default run exits 0 (got {rc}: {err})")
+        check(sorted(os.listdir(d)) == ["paper.csv", "paper.json"], f"default run writes paper.csv and paper.json only: {os.listdir(d)}")
+        check("tracking error" in err and "wall time" in err, "default run prints a summary on stderr")
+        check(out == "", "default run prints nothing on stdout")
+        header, rows = read_csv(os.path.join(d, "paper.csv"))
+        cols = expected_columns(3, 3)
+        check(header == cols, "paper.csv has exactly the documented columns in order")
+        check(len(rows) == 630, f"paper.csv has 630 rows (every 10 ms and the last step), got {len(rows)}")
+        check(all(len(r) == len(cols) for r in rows), "every row has every column")
+        check(all(math.isfinite(v) for r in rows for v in r), "every value is finite")
+        ix = {c: k for k, c in enumerate(header)}
+        for i in (1, 2, 3):
+            check(all(r[ix[f"s{i}_m"]] > 0 for r in rows), f"arc length s{i} stays positive")
+        settled = [math.sqrt(r[ix["ex_m"]] ** 2 + r[ix["ey_m"]] ** 2 + r[ix["ez_m"]] ** 2)
+                   for r in rows if r[ix["t_s"]] >= 1.0]
+        check(max(settled) < 1e-5, f"tracking error after the first second below 1e-5 m (max {max(settled):.3g})")
+        check(all(r[ix["status"]] in (0, 1, 2, 3) for r in rows), "status codes are 0..3")
+        check(rows[0][ix["t_s"]] == 0.0, "first row at t0")
+        with open(os.path.join(d, "paper.json")) as fh:
+            side = json.load(fh)
+        for key in ("format", "format_version", "library", "csv", "columns", "column_units", "status_codes", "chart",
+                    "angles", "angle_note", "sections", "lengths_m", "cables", "disk_model", "scenario", "summary"):
+            check(key in side, f"sidecar has key {key}")
+        check(side["columns"] == header, "sidecar columns equal the CSV header")
+        check(side["csv"] == "paper.csv", "sidecar names its CSV")
+        check(side["chart"] == "paper" and side["angles"] == "relative", "sidecar chart and angles")
+        check(side["library"]["name"] == "ccr" and side["library"]["version"].count(".") == 2, "sidecar library version")
+        check(len(side["cables"]) == 9 and all({"section", "index", "radius_m", "angle_rad"} <= set(c) for c in side["cables"]),
+              "sidecar cable geometry")
+        check(side["disk_model"]["model"] == "continuous", "sidecar disk model")
+        sc = side["scenario"]
+        for key in ("robot", "cables", "limits", "path", "solver", "output"):
+            check(key in sc, f"sidecar scenario has {key}")
+        check(sc["solver"]["dt_s"] == 1e-3 and sc["solver"]["q0"][0] == 1.0, "sidecar scenario is resolved")
+        check(sc["limits"]["s_min_m"] == [0.2 * 0.3, 0.2 * 0.5, 0.2 * 0.7] or
+              all(abs(a - b) < 1e-15 for a, b in zip(sc["limits"]["s_min_m"], [0.06, 0.1, 0.14])), "sidecar limits")
+        summ = side["summary"]
+        check(summ["steps"] == 6284 and summ["rows"] == 630, "sidecar summary steps and rows")
+        check(summ["tracking_error_max_after_1s_m"] < 1e-5, "sidecar tracking floor")
+        # json.tool accepts it too (strict parser, no NaN / Infinity).
+        p = subprocess.run([sys.executable, "-m", "json.tool", os.path.join(d, "paper.json")], capture_output=True)
+        check(p.returncode == 0, "python3 -m json.tool accepts the sidecar")
+        # Re-running replaces the files (no leftovers).
+        rc, _, _ = run(["--quiet"], d)
+        check(rc == 0 and sorted(os.listdir(d)) == ["paper.csv", "paper.json"], "re-run replaces, leaves no temporary files")
+
+
+def test_overrides_and_outputs():
+    with tempfile.TemporaryDirectory() as d:
+        rc, _, err = run(["--set", "solver.dt=2e-3", "-o", "half.csv", "-q"], d)
+        check(rc == 0, f"--set solver.dt=2e-3 runs ({err})")
+        _, rows = read_csv(os.path.join(d, "half.csv"))
+        # 3142 steps: every 10th from step 0 (315) and the last.
+        check(len(rows) == 316, f"--set solver.dt=2e-3 halves the rows (630 -> 316), got {len(rows)}")
+        check(os.path.exists(os.path.join(d, "half.json")), "-o half.csv writes half.json")
+        rc, _, _ = run(["--set", "output.decimation=1", "--set", "solver.duration=0.5", "-o", "dec.csv", "-q"], d)
+        _, rows = read_csv(os.path.join(d, "dec.csv"))
+        check(rc == 0 and len(rows) == 501, f"--set output.decimation=1 writes every step (501 rows), got {len(rows)}")
+        rc, _, _ = run(["--set=output.decimation=50", "--set", "solver.duration=0.5", "-o", "dec50.csv", "-q"], d)
+        _, rows = read_csv(os.path.join(d, "dec50.csv"))
+        check(rc == 0 and len(rows) == 11, f"--set=output.decimation=50: 11 rows, got {len(rows)}")
+        os.mkdir(os.path.join(d, "sub"))
+        rc, _, _ = run(["--set", "solver.duration=0.1", "-o", "sub/x.csv", "-q"], d)
+        check(rc == 0 and sorted(os.listdir(os.path.join(d, "sub"))) == ["x.csv", "x.json"], "-o sub/x.csv writes sub/x.json")
+        rc, _, _ = run(["--set", "solver.duration=0.1", "--set", "output.file=sub/y.csv", "-q"], d)
+        check(rc == 0 and os.path.exists(os.path.join(d, "sub", "y.json")), "--set output.file=... is the default CSV path")
+        before = tree(d)
+        rc, out, err = run(["--set", "solver.duration=0.1", "-o", "-"], d)
+        check(rc == 0, "-o - runs")
+        header, rows = read_csv(out, is_text=True)
+        check(header == expected_columns(3, 3) and len(rows) == 11, "-o - writes the CSV to stdout")
+        check("wrote the CSV to stdout" in err, "-o - still prints the summary on stderr")
+        check(tree(d) == before, "-o - writes no file")
+        rc, _, err = run(["--set", "robot.angles=absolute", "--check"], d)
+        check(rc == 0 and "ok" in err and tree(d) == before, "--check validates and writes nothing")
+        rc, out, _ = run(["--print-paper"], d)
+        with open(os.path.join(SCENARIOS, "paper.toml")) as fh:
+            check(rc == 0 and out == fh.read(), "--print-paper prints scenarios/paper.toml")
+
+
+def test_help_version():
+    with tempfile.TemporaryDirectory() as d:
+        rc, out, _ = run(["--help"], d)
+        check(rc == 0 and "--scenario" in out and "--set" in out and "Exit codes" in out, "--help documents options and exit codes")
+        for code in ("0  ok", "1  bad command line", "2  bad scenario", "3  run failed", "4  output cannot be written"):
+            check(code in out, f"--help lists exit code '{code}'")
+        rc, out, _ = run(["--version"], d)
+        check(rc == 0 and out.startswith("ccr_sim "), "--version")
+        check(os.listdir(d) == [], "--help and --version write no file")
+
+
+def test_examples():
+    names = sorted(f for f in os.listdir(SCENARIOS) if f.endswith(".toml"))
+    check(len(names) >= 5, f"at least 5 scenarios ({names})")
+    for name in names:
+        with tempfile.TemporaryDirectory() as d:
+            rc, _, err = run(["--scenario", os.path.join(SCENARIOS, name), "--set", "solver.duration=0.05",
+                              "-o", "out.csv", "-q"], d)
+            check(rc == 0, f"{name} runs on a short span ({err.strip()})")
+            if rc == 0:
+                header, rows = read_csv(os.path.join(d, "out.csv"))
+                check(all(math.isfinite(v) for r in rows for v in r), f"{name}: finite values")
+                with open(os.path.join(d, "out.json")) as fh:
+                    check(json.load(fh)["columns"] == header, f"{name}: sidecar columns")
+
+
+def test_bad_inputs():
+    """Each class of bad input: exit code, one message with its substring, nothing created or changed."""
+    def write(d, name, text):
+        with open(os.path.join(d, name), "w") as fh:
+            fh.write(text)
+
+    minimal = ("[robot]\nlengths = [0.3, 0.5, 0.7]\nangles = \"relative\"\n[limits]\ns_min_ratio = 0.2\n"
+               "[solver]\nduration = 0.05\nq0 = [1.0, 0.3, 0.0, 1.0, 0.5, 0.5, 1.0, 0.7, 0.5]\n")
+    cases = [
+        # (name, files to create, args, exit code, substring)
+        ("missing file", {}, ["--scenario", "nope.toml"], 2, "nope.toml: cannot open the scenario file"),
+        ("TOML syntax error", {"s.toml": "[robot]\nlengths = [0.3, 0.5\nchart = 1\n"}, ["--scenario", "s.toml"], 2,
+         "s.toml: line 3, column"),
+        ("unknown key", {"s.toml": "[robot]\nlenghts = [0.3]\n"}, ["--scenario", "s.toml"], 2,
+         "s.toml: line 2: unknown key 'robot.lenghts' (did you mean 'robot.lengths'?)"),
+        ("wrong type", {"s.toml": minimal.replace("duration = 0.05", "duration = \"long\"")}, ["--scenario", "s.toml"], 2,
+         "solver.duration: must be a number (got a string"),
+        ("negative length", {"s.toml": minimal.replace("0.5, 0.7]", "-0.5, 0.7]")}, ["--scenario", "s.toml"], 2,
+         "s.toml: line 2: robot.lengths[2]"),
+        ("NaN", {"s.toml": minimal.replace("0.5, 0.7]", "nan, 0.7]")}, ["--scenario", "s.toml"], 2,
+         "robot.lengths[2] = nan"),
+        ("NaN via --set", {}, ["--set", "solver.damping=nan"], 2, "override 'solver.damping=nan': solver.damping: must be finite"),
+        ("bad value via --set", {}, ["--set", "solver.dt=abc"], 2, "solver.dt: must be a number (got a string"),
+        ("unknown key via --set", {}, ["--set", "robot.lenghts=[0.3]"], 2, "unknown key 'robot.lenghts'"),
+        ("unreachable start", {"s.toml": "[robot]\nlengths = [0.2, 0.2]\nchart = \"inextensible\"\n[path]\n"
+                               "type = \"circle\"\ncenter = [0.0, 0.0, 5.0]\nradius = 0.1\n"},
+         ["--scenario", "s.toml"], 3, "the start is unreachable"),
+        ("invalid_input during the run", {}, ["--set", "solver.enforce_limits=false", "--set", "solver.limit_gain=0"], 3,
+         "the solver reported invalid_input"),
+        ("output folder missing", {}, ["-o", "nodir/out.csv"], 4, "the folder 'nodir' does not exist"),
+        ("output path is a directory", {"adir/keep": "x"}, ["-o", "adir"], 4, "is a directory"),
+        ("sidecar path is a directory", {"out.json/keep": "x"}, ["-o", "out.csv"], 4,
+         "cannot write 'out.json': it is a directory"),
+        ("--set without =", {}, ["--set", "solver.dt"], 1, "expected key.path=value"),
+        ("--set with an empty key", {}, ["--set", "=1"], 1, "the key path before '=' is empty"),
+        ("--set with a bad key path", {}, ["--set", "solver..dt=1"], 1, "invalid key path"),
+        ("--set with invalid TOML", {}, ["--set", "solver.gain=[1,"], 1, "the value is not valid TOML"),
+        ("unknown option", {}, ["--bogus"], 1, "--bogus"),
+        ("missing option value", {}, ["--scenario"], 1, "--scenario"),
+    ]
+    if os.geteuid() != 0:
+        cases.append(("read-only folder", {"ro/keep": "x"}, ["-o", "ro/out.csv"], 4, "cannot create"))
+    else:
+        print("note: running as root, which can write read-only folders: the read-only case is covered by "
+              "'output folder missing' and 'output path is a directory'")
+    for name, files, args, code, substring in cases:
+        with tempfile.TemporaryDirectory() as d:
+            for f, text in files.items():
+                os.makedirs(os.path.dirname(os.path.join(d, f)), exist_ok=True)
+                write(d, f, text)
+            # Pre-existing outputs that must survive byte-for-byte.
+            write(d, "paper.csv", "old paper csv\n")
+            write(d, "paper.json", "{\"old\": true}\n")
+            if not os.path.isdir(os.path.join(d, "out.json")):
+                write(d, "out.csv", "old out csv\n")
+            if name == "read-only folder":
+                os.chmod(os.path.join(d, "ro"), 0o555)
+            before = tree(d)
+            rc, out, err = run(args, d)
+            if name == "read-only folder":
+                os.chmod(os.path.join(d, "ro"), 0o755)
+            lines = [l for l in err.splitlines() if l.strip()]
+            check(rc == code, f"{name}: exit code {code} (got {rc}: {err.strip()})")
+            check(len(lines) == 1 and lines[0].startswith("ccr_sim: error: "), f"{name}: one error line ({err.strip()})")
+            check(substring in err, f"{name}: message has '{substring}' ({err.strip()})")
+            check(tree(d) == before, f"{name}: no file created or changed")
+            check(out == "", f"{name}: nothing on stdout")
+
+
+def main():
+    for test in (test_default_run, test_overrides_and_outputs, test_help_version, test_examples, test_bad_inputs):
+        print("==", test.__name__)
+        test()
+    print(f"{CHECKS - len(FAILURES)}/{CHECKS} checks passed")
+    return 1 if FAILURES else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,559 @@
+// ccr_io: scenario parsing and validation, overrides, runs, trajectory columns,
+// the JSON sidecar and the atomic CSV + JSON output.
+
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "ccr/io.hpp"
+#include "ccr/version.hpp"
+
+namespace fs = std::filesystem;
+using ccr::io::Scenario;
+
+namespace {
+
+std::string source_dir() {
+  if (const char* env = std::getenv("CCR_SOURCE_DIR")) return env;
+  return CCR_TEST_SOURCE_DIR;
+}
+std::string scenario_path(const std::string& name) { return source_dir() + "/scenarios/" + name; }
+
+/// A fresh temporary folder, removed at the end of the test.
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    static int counter = 0;
+    path = fs::temp_directory_path() / ("ccr_io_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  std::string file(const std::string& name) const { return (path / name).string(); }
+};
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+void write_file(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+/// The message of the ccr::Error the call throws ("" if it throws none).
+template <typename F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const ccr::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// A minimal valid scenario, to be extended by the tests.
+const char* const kMinimal = R"(
+[robot]
+lengths = [0.3, 0.5, 0.7]
+chart = "paper"
+angles = "relative"
+
+[limits]
+s_min_ratio = 0.2
+s_max_ratio = 3.0
+
+[solver]
+duration = 0.05
+q0 = [1.0, 0.3, 0.0, 1.0, 0.5, 0.5, 1.0, 0.7, 0.5]
+)";
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string f;
+  while (std::getline(ss, f, ',')) out.push_back(f);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("paper scenario: compiled in, resolved as documented", "[io][scenario]") {
+  const Scenario sc = ccr::io::paper_scenario();
+  CHECK(sc.name == "paper");
+  CHECK(sc.robot.lengths == std::vector<double>{0.3, 0.5, 0.7});
+  CHECK(sc.robot.chart == ccr::Chart::paper);
+  CHECK(sc.robot.angles == ccr::AngleConvention::relative);
+  CHECK(sc.robot.cables.size() == 9);
+  CHECK(sc.robot.shared_holes);
+  CHECK(sc.cable_layout == "paper");
+  CHECK(sc.path_type == "paper");
+  CHECK(sc.solver.dt == 1e-3);
+  CHECK(sc.t0 == 0.0);
+  CHECK(sc.t_end == Approx(2 * M_PI).margin(1e-15));
+  CHECK(sc.solver.gain(0, 0) == 10.0);
+  CHECK(sc.solver.gain(1, 1) == 10.0);
+  CHECK(sc.solver.damping == 1e-3);
+  CHECK(sc.solver.limit_gain == 1.0);
+  CHECK(sc.solver.limit_margin == 0.1);
+  CHECK(sc.start_on_path);
+  CHECK(sc.output_file == "paper.csv");
+  CHECK(sc.decimation == 10);
+  REQUIRE(sc.q0.size() == 9);
+  CHECK(sc.q0[4] == 0.5);
+  for (std::size_t i = 0; i < 3; ++i) {
+    CHECK(sc.robot.limits[i].s_min == Approx(0.2 * sc.robot.lengths[i]));
+    CHECK(sc.robot.limits[i].s_max == Approx(3.0 * sc.robot.lengths[i]));
+  }
+  // The embedded text is the file's.
+  CHECK(std::string(ccr::io::paper_scenario_toml()) == read_file(scenario_path("paper.toml")));
+}
+
+TEST_CASE("trajectory columns: DESIGN section 6 names and order", "[io][columns]") {
+  const Scenario sc = ccr::io::paper_scenario();
+  const std::vector<std::string> c = ccr::io::trajectory_columns(sc);
+  REQUIRE(c.size() == 13 + 4 * 3 + 4 * 9 + 1);
+  const std::vector<std::string> head = {"t_s", "xd_m", "yd_m", "zd_m", "vxd_mps", "vyd_mps", "vzd_mps",
+                                         "x_m", "y_m",  "z_m",  "ex_m", "ey_m",    "ez_m"};
+  CHECK(std::vector<std::string>(c.begin(), c.begin() + 13) == head);
+  CHECK(c[13] == "kappa1_1pm");
+  CHECK(c[14] == "beta1_rad");
+  CHECK(c[15] == "theta1_rad");
+  CHECK(c[16] == "s1_m");
+  CHECK(c[21] == "kappa3_1pm");
+  CHECK(c[25] == "dL1_1_m");
+  CHECK(c[26] == "dLbend1_1_m");
+  CHECK(c[27] == "vL1_1_mps");
+  CHECK(c[28] == "aL1_1_mps2");
+  CHECK(c[29] == "dL1_2_m");
+  CHECK(c[37] == "dL2_1_m");
+  CHECK(c[57] == "dL3_3_m");
+  CHECK(c.back() == "status");
+  CHECK(ccr::io::csv_header(sc).rfind("t_s,xd_m,yd_m,zd_m,", 0) == 0);
+
+  // The direction and pose tasks add the orientation error after status.
+  const Scenario d = ccr::io::load_scenario_file(scenario_path("direction_task.toml"));
+  const std::vector<std::string> cd = ccr::io::trajectory_columns(d);
+  CHECK(cd[cd.size() - 2] == "status");
+  CHECK(cd.back() == "eo_rad");
+}
+
+TEST_CASE("the paper run: tracking floor, positive arc lengths, finite rows", "[io][run]") {
+  const Scenario sc = ccr::io::paper_scenario();
+  const std::vector<std::string> columns = ccr::io::trajectory_columns(sc);
+  std::vector<std::vector<double>> rows;
+  const ccr::io::RunSummary sum = ccr::io::run_scenario(sc, [&](const ccr::io::Record& r) {
+    rows.push_back(ccr::io::trajectory_row(sc, r));
+  });
+  CHECK(sum.steps == sc.steps());
+  CHECK(sum.steps == 6284);
+  // Every 10th step from step 0, and the last one.
+  CHECK(static_cast<long>(rows.size()) == sum.rows);
+  CHECK(rows.size() == 6284 / 10 + 1 + 1);
+  CHECK(rows.front()[0] == 0.0);
+  CHECK(rows.back()[0] == Approx(6.284));
+  // The documented floor: after the first second the tracking error stays below 1e-5 m.
+  CHECK(sum.tracking_error_max_after_1s < 1e-5);
+  CHECK(sum.start_error < 1e-9);
+  for (const std::vector<double>& row : rows) {
+    REQUIRE(row.size() == columns.size());
+    for (double v : row) REQUIRE(std::isfinite(v));
+    const double status = row.back();
+    CHECK((status >= 0 && status <= 3));
+    for (int i = 0; i < 3; ++i) {
+      CHECK(row[static_cast<std::size_t>(16 + 4 * i)] > 0);          // s_i
+      CHECK(row[static_cast<std::size_t>(16 + 4 * i)] >= 0.2 * sc.robot.lengths[i] * (1 - 1e-9));
+    }
+    // kappa = beta / s in the paper chart.
+    CHECK(row[13] * row[16] == Approx(row[14]).epsilon(1e-12));
+  }
+  // Summary bookkeeping.
+  long counted = 0;
+  for (long n : sum.status_counts) counted += n;
+  CHECK(counted == sum.steps + 1);
+  REQUIRE(sum.delta_bend_max.size() == 9);
+  for (std::size_t i = 0; i < 3; ++i) {
+    CHECK(sum.s_min[i] > 0);
+    CHECK(sum.s_min[i] <= sum.s_max[i]);
+    CHECK(sum.kappa_max[i] > 0);
+  }
+}
+
+TEST_CASE("status codes are the enum's integer values", "[io][columns]") {
+  const Scenario sc = ccr::io::parse_scenario_text(kMinimal, "min.toml");
+  ccr::io::Record rec;
+  rec.q = sc.q0;
+  rec.s = Eigen::Vector3d(0.3, 0.5, 0.7);
+  rec.delta.setZero(9);
+  rec.delta_bend.setZero(9);
+  rec.speed.setZero(9);
+  rec.accel.setZero(9);
+  for (int code = 0; code <= 4; ++code) {
+    rec.status = static_cast<ccr::Status>(code);
+    CHECK(ccr::io::trajectory_row(sc, rec).back() == code);
+  }
+}
+
+TEST_CASE("parse_scenario_text, load_scenario_file and scenario_from_table agree", "[io][scenario]") {
+  for (const char* name : {"paper.toml", "inextensible_line.toml", "exponential_circle.toml",
+                           "discrete_waypoints.toml", "samples_csv.toml", "direction_task.toml"}) {
+    INFO(name);
+    const std::string path = scenario_path(name);
+    const std::string text = read_file(path);
+    const std::string base = fs::path(path).parent_path().string();
+    const Scenario a = ccr::io::load_scenario_file(path);
+    const Scenario b = ccr::io::parse_scenario_text(text, path, {}, base);
+    const toml::table table = toml::parse(text, path);
+    const Scenario c = ccr::io::scenario_from_table(table, path, base);
+    CHECK(ccr::io::scenario_json(a) == ccr::io::scenario_json(b));
+    CHECK(ccr::io::scenario_json(a) == ccr::io::scenario_json(c));
+  }
+  // A tree built in code (as the Python bindings do from a dict) gives the same scenario.
+  toml::table t;
+  t.insert("robot", toml::table{{"lengths", toml::array{0.3, 0.5, 0.7}}, {"chart", "paper"}, {"angles", "relative"}});
+  t.insert("limits", toml::table{{"s_min_ratio", 0.2}, {"s_max_ratio", 3.0}});
+  t.insert("solver", toml::table{{"duration", 0.05}, {"q0", toml::array{1.0, 0.3, 0.0, 1.0, 0.5, 0.5, 1.0, 0.7, 0.5}}});
+  CHECK(ccr::io::scenario_json(ccr::io::scenario_from_table(t, "min.toml")) ==
+        ccr::io::scenario_json(ccr::io::parse_scenario_text(kMinimal, "min.toml")));
+}
+
+TEST_CASE("every example scenario parses and runs a short span", "[io][examples]") {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(source_dir() + "/scenarios")) {
+    if (entry.path().extension() != ".toml") continue;
+    ++count;
+    INFO(entry.path().string());
+    const Scenario sc = ccr::io::load_scenario_file(entry.path().string(), {"solver.duration=0.05"});
+    CHECK(sc.t_end - sc.t0 == Approx(0.05));
+    long rows = 0;
+    const ccr::io::RunSummary sum = ccr::io::run_scenario(sc, [&](const ccr::io::Record& r) {
+      ++rows;
+      for (double v : ccr::io::trajectory_row(sc, r)) REQUIRE(std::isfinite(v));
+    });
+    CHECK(rows == sum.rows);
+    CHECK(sum.steps == 50);
+    CHECK(sum.tracking_error_max < 1e-3);
+    // The sidecar of every example is valid JSON.
+    TempDir dir;
+    write_file(dir.file("side.json"), ccr::io::sidecar_json(sc, sum));
+    const std::string cmd = "python3 -m json.tool '" + dir.file("side.json") + "' > /dev/null";
+    CHECK(std::system(cmd.c_str()) == 0);
+  }
+  CHECK(count >= 5);
+}
+
+TEST_CASE("overrides", "[io][overrides]") {
+  SECTION("solver.dt=2e-3 halves the steps") {
+    const Scenario a = ccr::io::paper_scenario();
+    const Scenario b = ccr::io::paper_scenario({"solver.dt=2e-3"});
+    CHECK(b.solver.dt == 2e-3);
+    CHECK(a.steps() == 6284);
+    CHECK(b.steps() == 3142);
+    CHECK(b.overrides == std::vector<std::string>{"solver.dt=2e-3"});
+  }
+  SECTION("strings: quoted or bare") {
+    CHECK(ccr::io::paper_scenario({"robot.angles=\"absolute\""}).robot.angles == ccr::AngleConvention::absolute);
+    CHECK(ccr::io::paper_scenario({"robot.angles=absolute"}).robot.angles == ccr::AngleConvention::absolute);
+    CHECK(ccr::io::paper_scenario({"output.file=out/x.csv"}).output_file == "out/x.csv");
+  }
+  SECTION("arrays, booleans, integers; later overrides win") {
+    const Scenario s = ccr::io::paper_scenario(
+        {"robot.lengths=[0.3, 0.5, 0.8]", "solver.enforce_limits=false", "output.decimation=3", "output.decimation=4"});
+    CHECK(s.robot.lengths[2] == 0.8);
+    CHECK_FALSE(s.solver.enforce_limits);
+    CHECK(s.decimation == 4);
+    // The limit ratios follow the lengths.
+    CHECK(s.robot.limits[2].s_min == Approx(0.16));
+  }
+  SECTION("an override replaces its alternative spellings") {
+    const std::string text = std::string(kMinimal) + "\n[output]\nfile = \"m.csv\"\n";
+    // duration <-> t_end
+    const Scenario a = ccr::io::parse_scenario_text(text, "m.toml", {"solver.t_end=0.2"});
+    CHECK(a.t_end == 0.2);
+    // s_min_ratio -> s_min
+    const Scenario b = ccr::io::parse_scenario_text(text, "m.toml", {"limits.s_min=0.05"});
+    CHECK(b.robot.limits[0].s_min == 0.05);
+    CHECK(b.robot.limits[2].s_min == 0.05);
+    // beta_max -> beta_max_deg
+    const Scenario c = ccr::io::parse_scenario_text(text, "m.toml", {"limits.beta_max=1.0", "limits.beta_max_deg=90"});
+    CHECK(c.robot.limits[1].beta_max == Approx(M_PI / 2));
+  }
+  SECTION("new tables are created") {
+    const Scenario s = ccr::io::parse_scenario_text(kMinimal, "m.toml", {"output.decimation=7", "cables.radius=0.02"});
+    CHECK(s.decimation == 7);
+    CHECK(s.robot.cables[0].radius == 0.02);
+  }
+  SECTION("decimation changes the rows, not the steps") {
+    const Scenario s = ccr::io::paper_scenario({"solver.duration=0.1", "output.decimation=5"});
+    long rows = 0;
+    const ccr::io::RunSummary sum = ccr::io::run_scenario(s, [&](const ccr::io::Record&) { ++rows; });
+    CHECK(sum.steps == 100);
+    CHECK(rows == 21);
+    const Scenario t = ccr::io::paper_scenario({"solver.duration=0.1", "output.decimation=30"});
+    rows = 0;
+    ccr::io::run_scenario(t, [&](const ccr::io::Record&) { ++rows; });
+    CHECK(rows == 5);  // steps 0, 30, 60, 90 and the last (100)
+  }
+  SECTION("malformed overrides") {
+    using ccr::io::OverrideError;
+    CHECK_THROWS_AS(ccr::io::parse_override("solver.dt"), OverrideError);
+    CHECK_THROWS_AS(ccr::io::parse_override("=3"), OverrideError);
+    CHECK_THROWS_AS(ccr::io::parse_override("solver..dt=3"), OverrideError);
+    CHECK_THROWS_AS(ccr::io::parse_override("solver.dt="), OverrideError);
+    CHECK_THROWS_AS(ccr::io::parse_override("solver.dt=[1,"), OverrideError);
+    CHECK(error_of([] { ccr::io::parse_override("solver.dt"); }).find("expected key.path=value") != std::string::npos);
+    CHECK(error_of([] { ccr::io::paper_scenario({"solver.dt=[1,"}); }).find("not valid TOML") != std::string::npos);
+    // A key on the way that is not a table.
+    CHECK(error_of([] { ccr::io::paper_scenario({"solver.dt.x=1"}); }).find("'solver.dt' is a float, not a table") !=
+          std::string::npos);
+  }
+}
+
+TEST_CASE("bad scenarios: one message naming the source, line, key and rule", "[io][errors]") {
+  TempDir dir;
+  auto load_text = [&](const std::string& text) {
+    const std::string path = dir.file("bad.toml");
+    write_file(path, text);
+    return error_of([&] { ccr::io::load_scenario_file(path); });
+  };
+  auto has = [](const std::string& message, const std::string& part) {
+    INFO(message);
+    CHECK(message.find(part) != std::string::npos);
+  };
+
+  SECTION("missing file") {
+    const std::string m = error_of([&] { ccr::io::load_scenario_file(dir.file("missing.toml")); });
+    has(m, "missing.toml: cannot open the scenario file: No such file or directory");
+    has(error_of([&] { ccr::io::load_scenario_file(dir.path.string()); }), "is a directory");
+  }
+  SECTION("TOML syntax: line and column") {
+    const std::string m = load_text("[robot]\nlengths = [0.3, 0.5\nchart = \"paper\"\n");
+    has(m, "bad.toml: line 3, column");
+    has(m, "TOML syntax error");
+  }
+  SECTION("unknown keys, with a suggestion") {
+    has(load_text("[robot]\nlenghts = [0.3]\n"), "bad.toml: line 2: unknown key 'robot.lenghts' (did you mean 'robot.lengths'?)");
+    has(load_text(std::string(kMinimal) + "[extra]\nx = 1\n"), "unknown key 'extra'");
+    has(load_text(std::string(kMinimal) + "[path]\ntype = \"paper\"\nradius = 1\n"),
+        "path.radius: not a parameter of path type \"paper\" (it belongs to type \"circle\")");
+    has(load_text(std::string(kMinimal) + "[cables]\nlayout = \"paper\"\nradii = [0.01, 0.01, 0.01]\n"),
+        "cables.radii: not used by layout \"paper\"");
+  }
+  SECTION("wrong types") {
+    has(load_text("[robot]\nlengths = \"0.3\"\n"), "line 2: robot.lengths: must be an array (got a string");
+    has(load_text("[robot]\nlengths = [0.3, \"x\"]\n"), "robot.lengths: element 2 must be a number");
+    has(load_text(std::string(kMinimal) + "[output]\ndecimation = 2.5\n"),
+        "output.decimation: must be an integer (got a float 2.5)");
+    has(load_text(std::string(kMinimal) + "[output]\nfile = 3\n"), "output.file: must be a string");
+    has(load_text("robot = 3\n"), "line 1: robot: must be a table");
+    has(load_text(std::string(kMinimal) + "[path]\ntype = \"spiral\"\n"),
+        "path.type: must be one of \"paper\", \"circle\", \"line\", \"waypoints\" or \"samples\" (got \"spiral\")");
+  }
+  SECTION("invalid values") {
+    has(load_text("[robot]\nlengths = [0.3, -0.5]\n"), "bad.toml: line 2: robot.lengths[2]");
+    has(load_text("[robot]\nlengths = [0.3, -0.5]\n"), "must be finite and > 0 m");
+    has(load_text("[robot]\nlengths = [0.3, nan]\n"), "robot.lengths[2] = nan");
+    has(load_text(std::string(kMinimal) + "dt = -1\n"), "line 14: solver.dt: must be finite and > 0 s (got -1)");
+    has(load_text(std::string(kMinimal) + "dt = nan\n"), "solver.dt: must be finite and > 0 s (got nan)");
+    has(load_text(std::string(kMinimal) + "[cables]\nradius = -0.01\n"), "cables.radius (cable 1)");
+    has(load_text(std::string(kMinimal) + "[output]\ndecimation = 0\n"), "output.decimation: must be an integer >= 1");
+    has(load_text(std::string(kMinimal) + "gain = [1.0, 2.0]\n"), "solver.gain: must be a number");
+    has(load_text("[robot]\nlengths = [0.3]\n[limits]\nbeta_max = [1.0, 2.0]\n"),
+        "limits.beta_max: must be a number or an array of 1 numbers");
+    has(load_text("[robot]\nlengths = [0.3]\n[limits]\nbeta_max = -1\n"), "limits[1].beta_max: must be > 0 rad (got -1)");
+    has(load_text("[robot]\nlengths = [0.3]\n[solver]\nq0 = [1, 2]\n"), "solver.q0: must have 3 values");
+    has(load_text("[robot]\nlengths = [0.3]\n[solver]\nq0 = [0, 0.3, 0]\n"), "section 1 is outside the \"paper\" chart");
+    has(load_text("[robot]\nlengths = [0.3]\nchart = \"exponential\"\nangles = \"relative\"\n"),
+        "robot.angles: the exponential charts are defined in absolute angles");
+    has(load_text("[robot]\nlengths = [0.3]\n[path]\ntype = \"circle\"\ncenter = [0, 0, 0.2]\nradius = 0.0\n"),
+        "path (circle): radius must be > 0 m");
+    has(load_text("[robot]\nlengths = [0.3]\n[solver]\nduration = 1\nt_end = 2\n"),
+        "give solver.duration or solver.t_end, not both");
+    has(load_text("[robot]\nlengths = [0.3]\n[solver]\ndt = 1e-12\n"), "at most 100000000 are allowed");
+    has(load_text("[robot]\nlengths = [0.3, 0.3]\n[cables]\nlayout = \"varied_disks\"\nradii = [0.01, 0.01]\n"),
+        "share a hole");
+    has(load_text("[robot]\nlengths = [0.3]\n[cables]\nlayout = \"explicit\"\nlist = [{section = 2, radius = 0.01, angle = 0}]\n"),
+        "cables.list[1].section: must be in 1..1 (got 2)");
+    has(load_text("[robot]\nlengths = [0.3]\n[cables]\nlayout = \"explicit\"\nlist = [{section = 1, radius = 0.01}]\n"),
+        "cables.list[1].angle: required");
+  }
+  SECTION("messages name the override that set the value") {
+    const std::string m = error_of([] { ccr::io::paper_scenario({"solver.dt=-1"}); });
+    has(m, "paper.toml: override 'solver.dt=-1': solver.dt: must be finite and > 0 s (got -1)");
+    has(error_of([] { ccr::io::paper_scenario({"robot.lenghts=3"}); }), "unknown key 'robot.lenghts'");
+  }
+}
+
+TEST_CASE("samples from a CSV file", "[io][paths]") {
+  TempDir dir;
+  const std::string toml = std::string(kMinimal) + "[path]\ntype = \"samples\"\nfile = \"s.csv\"\n";
+  write_file(dir.file("s.toml"), toml);
+  SECTION("relative to the scenario file, header optional") {
+    write_file(dir.file("s.csv"), "# comment\nt_s,x_m,y_m,z_m\n0,0.6,0.6,0.3\n1,0.7,0.5,0.35\n2,0.6,0.4,0.4\n");
+    const Scenario sc = ccr::io::load_scenario_file(dir.file("s.toml"));
+    const auto& p = std::get<ccr::SampledPath<double>>(sc.path);
+    CHECK(p.times.size() == 3);
+    CHECK(p.points[1].x() == 0.7);
+    CHECK(sc.path_file == dir.file("s.csv"));
+    write_file(dir.file("s.csv"), "0,0.6,0.6,0.3\n1,0.7,0.5,0.35\n");
+    CHECK(std::get<ccr::SampledPath<double>>(ccr::io::load_scenario_file(dir.file("s.toml")).path).times.size() == 2);
+  }
+  SECTION("errors name the CSV file and line") {
+    write_file(dir.file("s.csv"), "t,x,y,z\n0,0.6,0.6,0.3\n1,0.7,abc,0.35\n");
+    CHECK(error_of([&] { ccr::io::load_scenario_file(dir.file("s.toml")); }).find("s.csv: line 3: expected 4 comma-separated numbers") !=
+          std::string::npos);
+    write_file(dir.file("s.csv"), "t,x,y,z\n0,0.6,0.6,0.3\n0,0.7,0.5,0.35\n");
+    CHECK(error_of([&] { ccr::io::load_scenario_file(dir.file("s.toml")); }).find("must increase strictly") !=
+          std::string::npos);
+    fs::remove(dir.file("s.csv"));
+    CHECK(error_of([&] { ccr::io::load_scenario_file(dir.file("s.toml")); }).find("path.file: cannot open") !=
+          std::string::npos);
+  }
+}
+
+TEST_CASE("explicit cables: numbered within their section, list order kept", "[io][cables]") {
+  const std::string text = R"(
+[robot]
+lengths = [0.3, 0.3]
+chart = "inextensible"
+[cables]
+layout = "explicit"
+list = [
+  { section = 2, radius = 0.01, angle_deg = 45 },
+  { section = 1, radius = 0.01, angle = 0.0 },
+  { section = 2, radius = 0.01, angle_deg = 225 },
+  { section = 1, radius = 0.012, angle_deg = 180 },
+]
+[path]
+type = "line"
+start = [0.05, 0.0, 0.58]
+end = [0.0, 0.05, 0.58]
+duration = 0.05
+)";
+  const Scenario sc = ccr::io::parse_scenario_text(text, "e.toml");
+  REQUIRE(sc.robot.cables.size() == 4);
+  CHECK(sc.robot.cables[0].section == 1);
+  CHECK(sc.robot.cables[0].radius == 0.01);
+  CHECK(sc.robot.cables[1].radius == 0.012);
+  CHECK(sc.robot.cables[2].angle == Approx(M_PI / 4));
+  const std::vector<std::string> c = ccr::io::trajectory_columns(sc);
+  CHECK(c[13 + 8] == "dL1_1_m");
+  CHECK(c[13 + 8 + 4] == "dL1_2_m");
+  CHECK(c[13 + 8 + 8] == "dL2_1_m");
+  CHECK(sc.t_end == Approx(0.05));  // default: the end of the line
+  // A shared hole names the list entries.
+  const std::string bad = error_of([] {
+    ccr::io::parse_scenario_text(
+        "[robot]\nlengths = [0.3]\n[cables]\nlayout = \"explicit\"\n"
+        "list = [{section = 1, radius = 0.01, angle = 0}, {section = 1, radius = 0.01, angle_deg = 0}]\n",
+        "e.toml");
+  });
+  CHECK(bad.find("cables.list[1] and cables.list[2] share a hole") != std::string::npos);
+}
+
+TEST_CASE("unreachable start and failed runs throw RunError", "[io][run]") {
+  const std::string far = R"(
+[robot]
+lengths = [0.2, 0.2]
+chart = "inextensible"
+[path]
+type = "circle"
+center = [0.0, 0.0, 5.0]
+radius = 0.1
+)";
+  const Scenario sc = ccr::io::parse_scenario_text(far, "far.toml");
+  try {
+    ccr::io::run_scenario(sc, nullptr);
+    FAIL("no RunError");
+  } catch (const ccr::io::RunError& e) {
+    CHECK(std::string(e.what()).find("far.toml: the start is unreachable") != std::string::npos);
+    CHECK(e.status() == ccr::Status::unreachable);
+  }
+}
+
+TEST_CASE("run_to_files: atomic CSV and sidecar", "[io][output]") {
+  TempDir dir;
+  const Scenario sc = ccr::io::paper_scenario({"solver.duration=0.2", "output.decimation=1"});
+  const std::string csv = dir.file("run.csv"), json = ccr::io::sidecar_path(csv);
+  CHECK(json == dir.file("run.json"));
+  CHECK(ccr::io::sidecar_path("a/b") == "a/b.json");
+
+  SECTION("writes both, then replaces them") {
+    const ccr::io::RunSummary sum = ccr::io::run_to_files(sc, csv, json);
+    const std::string text = read_file(csv);
+    std::istringstream lines(text);
+    std::string header, line;
+    std::getline(lines, header);
+    CHECK(header == ccr::io::csv_header(sc));
+    long n = 0;
+    while (std::getline(lines, line)) {
+      CHECK(split_csv_line(line).size() == ccr::io::trajectory_columns(sc).size());
+      ++n;
+    }
+    CHECK(n == sum.rows);
+    CHECK(n == 201);
+    // Full precision: the first row's yd = 0.1 + 0.5 cos 0 = 0.6 prints as 17 digits.
+    std::istringstream again(text);
+    std::getline(again, line);
+    std::getline(again, line);
+    CHECK(split_csv_line(line)[2] == "0.59999999999999998");
+    const std::string cmd = "python3 -m json.tool '" + json + "' > /dev/null";
+    CHECK(std::system(cmd.c_str()) == 0);
+    const std::string side = read_file(json);
+    for (const char* key : {"\"format\"", "\"library\"", "\"version\"", "\"columns\"", "\"chart\"", "\"angles\"",
+                            "\"cables\"", "\"disk_model\"", "\"scenario\"", "\"summary\"", "\"status_codes\""})
+      CHECK(side.find(key) != std::string::npos);
+    CHECK(side.find(CCR_VERSION_STRING) != std::string::npos);
+    // No temporary files left.
+    int files = 0;
+    for (const auto& e : fs::directory_iterator(dir.path)) {
+      (void)e;
+      ++files;
+    }
+    CHECK(files == 2);
+  }
+  SECTION("a failed run leaves existing targets byte-for-byte unchanged") {
+    write_file(csv, "old csv\n");
+    write_file(json, "old json\n");
+    const Scenario bad = ccr::io::parse_scenario_text(
+        "[robot]\nlengths = [0.2, 0.2]\nchart = \"inextensible\"\n"
+        "[path]\ntype = \"circle\"\ncenter = [0.0, 0.0, 5.0]\nradius = 0.1\n",
+        "far.toml");
+    CHECK_THROWS_AS(ccr::io::run_to_files(bad, csv, json), ccr::io::RunError);
+    CHECK(read_file(csv) == "old csv\n");
+    CHECK(read_file(json) == "old json\n");
+    int files = 0;
+    for (const auto& e : fs::directory_iterator(dir.path)) {
+      (void)e;
+      ++files;
+    }
+    CHECK(files == 2);
+  }
+  SECTION("unwritable targets fail before the run") {
+    CHECK_THROWS_AS(ccr::io::run_to_files(sc, dir.file("missing/run.csv"), dir.file("missing/run.json")),
+                    ccr::io::OutputError);
+    CHECK(error_of([&] { ccr::io::run_to_files(sc, dir.file("missing/run.csv"), ""); }).find("does not exist") !=
+          std::string::npos);
+    fs::create_directories(dir.file("adir"));
+    CHECK(error_of([&] { ccr::io::run_to_files(sc, dir.file("adir"), ""); }).find("is a directory") != std::string::npos);
+    // The sidecar in the way as a directory: nothing is written, the CSV target stays unchanged.
+    write_file(csv, "old csv\n");
+    fs::create_directories(json);
+    CHECK_THROWS_AS(ccr::io::run_to_files(sc, csv, json), ccr::io::OutputError);
+    CHECK(read_file(csv) == "old csv\n");
+  }
+}
