@@ -10,7 +10,7 @@
 CCR_APT_PACKAGES=(
   build-essential cmake ninja-build git python3-dev python3-venv
   libeigen3-dev catch2 libtomlplusplus-dev libcli11-dev libsleef-dev
-  valgrind clang libclang-rt-14-dev
+  valgrind clang clang-14 libclang-rt-14-dev
 )
 CCR_PIP_PACKAGES=(
   numpy matplotlib pytest hypothesis scikit-build-core pybind11 cmeel-eigen

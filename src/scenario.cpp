@@ -67,9 +67,19 @@ std::string type_name(const toml::node& n) {
 /// The node as TOML text, shortened for messages.
 std::string repr(const toml::node& n) {
   if (n.is_table()) return "{...}";
-  std::ostringstream os;
-  n.visit([&os](const auto& x) { os << x; });
-  std::string s = os.str();
+  std::string s;
+  if (const toml::array* a = n.as_array()) {
+    // Arrays element by element: toml++ 3.3's formatter sizes an array's elements with
+    // static_cast<size_t>(log10(|x|)), undefined behaviour for inf, nan, 0 < |x| <= 0.1 and
+    // INT64_MIN (found by tests/fuzz; regressions in tests/fuzz/regressions).
+    s = "[";
+    for (std::size_t i = 0; i < a->size() && s.size() <= 60; ++i) s += (i ? ", " : "") + repr((*a)[i]);
+    s += "]";
+  } else {
+    std::ostringstream os;
+    n.visit([&os](const auto& x) { os << x; });
+    s = os.str();
+  }
   if (s.size() > 60) s = s.substr(0, 57) + "...";
   return s;
 }

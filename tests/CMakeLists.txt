@@ -138,3 +138,10 @@ add_test(NAME readme_snippets
     "${PROJECT_SOURCE_DIR}/README.md" "${CMAKE_CURRENT_BINARY_DIR}/readme/snippets"
     --config "${CCR_SNIPPET_CONFIG}")
 set_tests_properties(readme_snippets PROPERTIES TIMEOUT 900)
+
+# ---------------------------------------------------------------------------
+# The scenario fuzzer (libFuzzer, clang only): tests/fuzz, OFF by default.
+option(CCR_BUILD_FUZZ "Build the libFuzzer scenario fuzzer (clang only)" OFF)
+if(CCR_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -4,12 +4,19 @@ here, independent of the C++ code) for the pyccr tests."""
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import settings
 
 import pyccr
+
+# Hypothesis (tests/python/test_properties.py): one fixed profile, the same examples on
+# every run (derandomize) and a bounded count, so the suite stays well under 60 s.
+settings.register_profile("ccr", derandomize=True, max_examples=60, deadline=None, print_blob=True)
+settings.load_profile(os.environ.get("CCR_HYPOTHESIS_PROFILE", "ccr"))
 
 ROOT = Path(__file__).resolve().parents[2]
 
