@@ -370,6 +370,8 @@ class ClikSolver {
       const IkResult<S> ik = solve_to(evaluate_path(path, t0).position, q);
       if (ik.status == Status::unreachable || ik.status == Status::invalid_input) return ik.status;
       worst_status = worst(worst_status, ik.status);
+    } else if (options_.enforce_limits && project_to_limits(*model_, q)) {
+      worst_status = worst(worst_status, Status::limit_active);  // start inside the hard limits, as solve_to does
     }
     const long steps = static_cast<long>(std::ceil((t_end - t0) / options_.dt - S(1e-9)));
     for (long k = 0;; ++k) {
@@ -536,11 +538,13 @@ class ClikSolver {
                : model_->kappa_max[i];
   }
 
-  /// sigma_min of J from A = J J^T (before damping).
+  /// sigma_min of J from A = J J^T (before damping). The direction task's 6 rows have rank 5
+  /// by construction (z . z_dot = 0, eigenvector (0, z)): its smallest eigenvalue is that
+  /// structural zero, so the task's own sigma_min is the second smallest.
   static S smallest_singular_value(const TaskMatrix& A) {
     Eigen::SelfAdjointEigenSolver<TaskMatrix> eig;
     eig.computeDirect(A, Eigen::EigenvaluesOnly);  // closed form for 3 x 3, iterative otherwise
-    return std::sqrt(std::max(eig.eigenvalues()[0], S(0)));
+    return std::sqrt(std::max(eig.eigenvalues()[T == Task::direction ? 1 : 0], S(0)));
   }
 
   /// q0dot_ = -k_rest (q - q_rest) - k_lim grad H(q), H the limit-avoidance cost.
