@@ -7,6 +7,8 @@
 /// (u, v) = beta (cos theta, sin theta) [rad], theta the absolute,
 /// torsion-free orientation angle. A chart maps its joint variables to xi.
 
+#include <type_traits>
+
 namespace ccr {
 
 /// The joint variables of each section.
@@ -34,6 +36,19 @@ constexpr bool has_theta(Chart chart) { return chart == Chart::paper || chart ==
 /// True when the arc length is a joint variable.
 constexpr bool is_extensible(Chart chart) {
   return chart == Chart::paper || chart == Chart::exponential_extensible;
+}
+
+/// Calls f(std::integral_constant<Chart, C>{}) for C the run-time chart, so that f can run
+/// code compiled for that chart (sizes and loop bounds known); fallback for a value outside the enum.
+template <typename R, typename F>
+R dispatch_chart(Chart chart, R fallback, F&& f) {
+  switch (chart) {
+    case Chart::paper: return f(std::integral_constant<Chart, Chart::paper>{});
+    case Chart::inextensible: return f(std::integral_constant<Chart, Chart::inextensible>{});
+    case Chart::exponential: return f(std::integral_constant<Chart, Chart::exponential>{});
+    case Chart::exponential_extensible: return f(std::integral_constant<Chart, Chart::exponential_extensible>{});
+  }
+  return fallback;
 }
 
 /// Name as used in scenario files and Python ("paper", "inextensible", ...).

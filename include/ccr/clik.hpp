@@ -276,30 +276,9 @@ class ClikSolver {
   Status rate(const Path& path, S t, const Joints& q, Joints& qdot) {
     if (setup_.status != Status::ok || q.size() != model_->dof() || qdot.size() != model_->dof())
       return Status::invalid_input;
-    desired_ = evaluate_path(path, t);
-    if (!desired_.position.allFinite() || !desired_.velocity.allFinite()) return Status::invalid_input;
-    Status status = forward_kinematics(*model_, kin_, q);
-    if (status == Status::invalid_input) return status;
-    task_jacobian_and_error();
-    TaskVector v = gain_ * error_;
-    v.template head<3>() += desired_.velocity;
-    // A = J J^T + lambda^2 I, factored once; used for J* v and the null-space term.
-    TaskMatrix A = gram();
-    lambda_ = options_.damping;
-    if (options_.damping_mode == DampingMode::adaptive) {
-      const S sigma_min = smallest_singular_value(A);
-      const S ratio = sigma_min / options_.singular_threshold;
-      if (ratio < S(1)) {
-        lambda_ = std::sqrt(lambda_ * lambda_ + (S(1) - ratio * ratio) * options_.damping_max * options_.damping_max);
-        status = worst(status, Status::near_singular);
-      }
-    }
-    secondary_objective(q);
-    bool limited = false;
-    if (!clamped_damped_solve(A, lambda_, v, qdot, limited)) return Status::invalid_input;
-    if (limited) status = worst(status, Status::limit_active);
-    if (!qdot.allFinite()) return Status::invalid_input;
-    return worst(status, stall_status());
+    const PathPoint<S> desired = evaluate_path(path, t);
+    return dispatch_chart(model_->chart, Status::invalid_input,
+                          [&](auto chart) { return rate_in<decltype(chart)::value>(desired, q, qdot); });
   }
 
   /// One RK4 step of size options().dt from (t, q); q is advanced in place. With
@@ -307,11 +286,15 @@ class ClikSolver {
   /// On invalid_input q is left unchanged.
   template <typename Path>
   Status step(const Path& path, S t, Joints& q) {
-    const Status s1 = rate(path, t, q, k1_);
-    if (s1 == Status::invalid_input) return s1;
-    return advance(path, t, q, s1);
+    if (setup_.status != Status::ok || q.size() != model_->dof()) return Status::invalid_input;
+    const PathPoint<S> desired = evaluate_path(path, t);
+    return dispatch_chart(model_->chart, Status::invalid_input, [&](auto chart) {
+      constexpr Chart C = decltype(chart)::value;
+      const Status s1 = rate_in<C>(desired, q, k1_);
+      if (s1 == Status::invalid_input) return s1;
+      return advance_in<C>(path, t, q, s1);
+    });
   }
-
   /// One-shot IK: iterates the damped step dq = J* e (no path velocity) toward a fixed
   /// target position (and the options' orientation target for the orientation tasks)
   /// until |e| < ik_tolerance. Returns unreachable when the error stops decreasing
@@ -400,12 +383,72 @@ class ClikSolver {
   }
 
  private:
-  /// Fills J_ (task Jacobian) and error_ (task error) at the kinematics in kin_.
+  /// Joint count for chart C known at compile time (fixed N), else Dynamic.
+  static constexpr int joints_in(Chart C) { return N == Dynamic ? Dynamic : dof_per_section(C) * N; }
+  /// x (model.dof() entries) as a vector of compile-time size M (M = Dynamic: run-time size).
+  template <int M>
+  static Eigen::Map<Eigen::Matrix<S, M, 1>> fixed(Joints& x) {
+    return Eigen::Map<Eigen::Matrix<S, M, 1>>(x.data(), x.size());
+  }
+  template <int M>
+  static Eigen::Map<const Eigen::Matrix<S, M, 1>> fixed(const Joints& x) {
+    return Eigen::Map<const Eigen::Matrix<S, M, 1>>(x.data(), x.size());
+  }
+  /// J_ with M columns known at compile time (M = Dynamic: run-time count).
+  template <int M>
+  Eigen::Map<Eigen::Matrix<S, kRows, M>> task_jacobian() {
+    return Eigen::Map<Eigen::Matrix<S, kRows, M>>(J_.data(), kRows, J_.cols());
+  }
+  template <int M>
+  Eigen::Map<const Eigen::Matrix<S, kRows, M>> task_jacobian() const {
+    return Eigen::Map<const Eigen::Matrix<S, kRows, M>>(J_.data(), kRows, J_.cols());
+  }
+
+  /// rate() for chart C, at the desired point of the path (sizes checked by the caller).
+  template <Chart C>
+  Status rate_in(const PathPoint<S>& desired, const Joints& q, Joints& qdot) {
+    constexpr int M = joints_in(C);
+    desired_ = desired;
+    if (!detail::all_finite(desired_.position) || !detail::all_finite(desired_.velocity)) return Status::invalid_input;
+    Status status = detail::forward_kinematics_in<C>(*model_, kin_, q);
+    kin_.status = status;
+    if (status == Status::invalid_input) return status;
+    task_jacobian_and_error<C>();
+    TaskVector v = gain_ * error_;
+    v.template head<3>() += desired_.velocity;
+    // A = J J^T + lambda^2 I, factored once; used for J* v and the null-space term.
+    TaskMatrix A = gram<M>();
+    lambda_ = options_.damping;
+    if (options_.damping_mode == DampingMode::adaptive) {
+      const S sigma_min = smallest_singular_value(A);
+      const S ratio = sigma_min / options_.singular_threshold;
+      if (ratio < S(1)) {
+        lambda_ = std::sqrt(lambda_ * lambda_ + (S(1) - ratio * ratio) * options_.damping_max * options_.damping_max);
+        status = worst(status, Status::near_singular);
+      }
+    }
+    secondary_objective(q);
+    bool limited = false;
+    if (!clamped_damped_solve<M>(A, lambda_, v, qdot, limited)) return Status::invalid_input;
+    if (limited) status = worst(status, Status::limit_active);
+    if (!detail::all_finite(fixed<M>(qdot))) return Status::invalid_input;
+    return worst(status, stall_status());
+  }
+
+  /// Fills J_ (task Jacobian) and error_ (task error) at the kinematics in kin_ (valid).
+  void task_jacobian_and_error() {
+    dispatch_chart(model_->chart, 0, [this](auto chart) {
+      task_jacobian_and_error<decltype(chart)::value>();
+      return 0;
+    });
+  }
+  template <Chart C>
   void task_jacobian_and_error() {
     if constexpr (T == Task::position) {
-      tip_position_jacobian(*model_, kin_, J_);
+      auto J = task_jacobian<joints_in(C)>();
+      detail::tip_jacobians_in<C>(*model_, kin_, J, static_cast<decltype(J)*>(nullptr));
     } else {
-      tip_jacobians(*model_, kin_, J_x_, J_w_);
+      detail::tip_jacobians_in<C>(*model_, kin_, J_x_, &J_w_);
       J_.template topRows<3>() = J_x_;
     }
     error_.template head<3>() = desired_.position - kin_.op_tip;
@@ -425,19 +468,20 @@ class ClikSolver {
 
   /// One IK iteration's step dq = J* e (error_), limits clamped; J_ and error_ current.
   bool ik_step(S lambda, Joints& dq) {
-    TaskMatrix A = gram();
+    TaskMatrix A = gram<Dynamic>();
     bool limited = false;
-    return clamped_damped_solve(A, lambda, error_, dq, limited) && dq.allFinite();
+    return clamped_damped_solve<Dynamic>(A, lambda, error_, dq, limited) && dq.allFinite();
   }
 
   /// qdot = J* v + (I - J* J) q0dot_ with A = J J^T (undamped on entry) + lambda^2 I,
   /// factored once. Limits at their bound that qdot pushes beyond are clamped: solved
   /// again with J P and P q0dot, P the block-diagonal per-section projector off their
   /// gradients (sets limited). Modifies J_ and q0dot_ then. False if A is not SPD.
+  template <int M>
   bool clamped_damped_solve(TaskMatrix A, S lambda, const TaskVector& v, Joints& qdot, bool& limited) {
     A.diagonal().array() += lambda * lambda;
     if (!llt_.compute(A)) return false;
-    damped_solve(v, qdot);
+    damped_solve<M>(v, qdot);
     if (!options_.enforce_limits || !find_blocking_limits(qdot)) return true;
     for (int r = 0; r < kRows; ++r) {
       stage_scratch_ = J_.row(r).transpose();
@@ -445,32 +489,40 @@ class ClikSolver {
       J_.row(r) = stage_scratch_.transpose();
     }
     if (!q0dot_is_zero_) apply_limit_projector(q0dot_);
-    A = gram();
+    A = gram<M>();
     A.diagonal().array() += lambda * lambda;
     if (!llt_.compute(A)) return false;
-    damped_solve(v, qdot);
+    damped_solve<M>(v, qdot);
     apply_limit_projector(qdot);  // removes round-off along the clamped directions
     limited = true;
     return true;
   }
 
   /// qdot = J* v + (I - J* J) q0dot with the factored A = J J^T + lambda^2 I.
+  template <int M>
   void damped_solve(const TaskVector& v, Joints& qdot) {
+    const auto J = task_jacobian<M>();
+    auto x = fixed<M>(qdot);
     if (q0dot_is_zero_) {
-      qdot.noalias() = J_.transpose() * llt_.solve(v);
+      x.noalias() = J.transpose() * llt_.solve(v);
       return;
     }
+    const auto q0 = fixed<M>(static_cast<const Joints&>(q0dot_));
     TaskVector Jq0;
-    Jq0.noalias() = J_ * q0dot_;
+    Jq0.noalias() = J * q0;
     const TaskVector y = llt_.solve(v - Jq0);
-    qdot = q0dot_;
-    qdot.noalias() += J_.transpose() * y;
+    x = q0;
+    x.noalias() += J.transpose() * y;
   }
 
-  /// J J^T as a sum of column outer products (the columns are contiguous).
+  /// The lower triangle of J J^T (all the factorisations read), by column outer products.
+  template <int M>
   TaskMatrix gram() const {
+    const auto J = task_jacobian<M>();
     TaskMatrix A = TaskMatrix::Zero();
-    for (int k = 0; k < J_.cols(); ++k) A.noalias() += J_.col(k) * J_.col(k).transpose();
+    for (int k = 0; k < J.cols(); ++k)
+      for (int r = 0; r < kRows; ++r)
+        for (int c = 0; c <= r; ++c) A(r, c) += J(r, k) * J(c, k);
     return A;
   }
 
@@ -602,31 +654,38 @@ class ClikSolver {
   /// The rest of an RK4 step once k1_ = rate(t, q) is known.
   template <typename Path>
   Status advance(const Path& path, S t, Joints& q, Status status) {
+    return dispatch_chart(model_->chart, Status::invalid_input,
+                          [&](auto chart) { return advance_in<decltype(chart)::value>(path, t, q, status); });
+  }
+
+  /// advance() for chart C: the stages combined in place on vectors of compile-time size
+  /// (fixed N), the path evaluated once for the two middle stages.
+  template <Chart C, typename Path>
+  Status advance_in(const Path& path, S t, Joints& q, Status status) {
+    constexpr int M = joints_in(C);
     const S h = options_.dt;
-    start_ = q;
+    auto x = fixed<M>(q);
+    auto x0 = fixed<M>(start_);
+    auto stage = fixed<M>(stage_);
+    const auto k1 = fixed<M>(static_cast<const Joints&>(k1_)), k2 = fixed<M>(static_cast<const Joints&>(k2_)),
+               k3 = fixed<M>(static_cast<const Joints&>(k3_)), k4 = fixed<M>(static_cast<const Joints&>(k4_));
+    x0 = x;
     bool limited = false;
-    auto stage = [&](const Joints& k, S factor) {
-      stage_ = start_;
-      stage_.noalias() += factor * k;
-      if (options_.enforce_limits && project_to_limits(*model_, stage_)) limited = true;
+    auto evaluate = [&](const auto& k, S factor, const PathPoint<S>& desired, Joints& k_next) {
+      stage = x0 + factor * k;
+      if (options_.enforce_limits && project_to_limits(*model_, stage)) limited = true;
+      const Status s = rate_in<C>(desired, stage_, k_next);
+      status = worst(status, s);
+      return s != Status::invalid_input;
     };
-    stage(k1_, h / S(2));
-    Status s = rate(path, t + h / S(2), stage_, k2_);
-    if (s == Status::invalid_input) return s;
-    status = worst(status, s);
-    stage(k2_, h / S(2));
-    s = rate(path, t + h / S(2), stage_, k3_);
-    if (s == Status::invalid_input) return s;
-    status = worst(status, s);
-    stage(k3_, h);
-    s = rate(path, t + h, stage_, k4_);
-    if (s == Status::invalid_input) return s;
-    status = worst(status, s);
-    q = start_;
-    q.noalias() += (h / S(6)) * (k1_ + S(2) * k2_ + S(2) * k3_ + k4_);
-    if (options_.enforce_limits && project_to_limits(*model_, q)) limited = true;
-    if (!q.allFinite()) {
-      q = start_;
+    const PathPoint<S> mid = evaluate_path(path, t + h / S(2));
+    if (!evaluate(k1, h / S(2), mid, k2_) || !evaluate(k2, h / S(2), mid, k3_) ||
+        !evaluate(k3, h, evaluate_path(path, t + h), k4_))
+      return Status::invalid_input;
+    x = x0 + (h / S(6)) * (k1 + S(2) * k2 + S(2) * k3 + k4);
+    if (options_.enforce_limits && project_to_limits(*model_, x)) limited = true;
+    if (!detail::all_finite(x)) {
+      x = x0;
       return Status::invalid_input;
     }
     return limited ? worst(status, Status::limit_active) : status;

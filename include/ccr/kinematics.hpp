@@ -123,26 +123,27 @@ struct SectionColumns {
 
 /// SectionColumns of section st with base frame Rb and end frame Re (world), lever the
 /// vector from its end to the tool point. The theta charts use the geometry of the
-/// torsion-free frames directly: turning theta turns the section about its base z axis zb
-/// and untwists it about its end tangent ze; bending at fixed theta turns it about
-/// a = Rb (-sin theta, cos theta, 0); neither needs the derivative arc functions.
+/// torsion-free frames directly: turning theta turns the section about its base z axis
+/// and untwists it about its end tangent, so in the base frame its end moves by z x p and
+/// its frame turns by z - R z = (-f u, -f v, g beta^2) (exact near straight); bending at
+/// fixed theta turns it about a = Rb (-sin theta, cos theta, 0). Neither needs the
+/// derivative arc functions.
 template <Chart C, typename S>
-void section_columns(const SectionState<S>& st, const Mat3<S>& Rb, const Mat3<S>& Re, const Vec3<S>& lever,
-                     SectionColumns<S>& out) {
+CCR_ALWAYS_INLINE void section_columns(const SectionState<S>& st, const Mat3<S>& Rb, const Mat3<S>& Re,
+                                       const Vec3<S>& lever, SectionColumns<S>& out) {
   const Vec3<S> chord = Rb * st.p;  // start to end of the section, world
   if constexpr (has_theta(C)) {
     constexpr int b = C == Chart::paper ? 1 : 0;  // the beta column; theta follows it
     const S ct = st.dxi_dq(1, b), sn = st.dxi_dq(2, b);
-    const Vec3<S> zb = Rb.col(2);
-    const Vec3<S> ze = Re.col(2);
-    out.dw[b + 1] = zb - ze;
-    out.dx[b + 1] = zb.cross(chord) + out.dw[b + 1].cross(lever);
+    out.dw[b + 1].noalias() = Rb * Vec3<S>(-st.R(0, 2), -st.R(1, 2), st.fn.g * st.beta * st.beta);
+    out.dx[b + 1].noalias() = Rb * Vec3<S>(-st.p.y(), st.p.x(), S(0));
+    out.dx[b + 1] += out.dw[b + 1].cross(lever);
     out.dw[b] = ct * Rb.col(1) - sn * Rb.col(0);
     if constexpr (C == Chart::paper) {
       // beta at fixed kappa moves the end along its tangent by ds = dbeta / kappa; kappa at
       // fixed beta scales the chord: d/dkappa = -chord / kappa.
       const S inv_kappa = st.dxi_dq(0, 1);
-      out.dx[1] = inv_kappa * ze + out.dw[1].cross(lever);
+      out.dx[1] = inv_kappa * Re.col(2) + out.dw[1].cross(lever);
       out.dx[0] = -inv_kappa * chord;
       out.dw[0].setZero();
     } else {

@@ -13,6 +13,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "ccr/detail/config.hpp"
+
 namespace ccr {
 
 /// Marks a size chosen at run time.
@@ -65,6 +67,14 @@ void resize(std::array<T, K>&, int) {}
 template <typename T>
 void resize(std::vector<T>& v, int n) {
   v.resize(static_cast<std::size_t>(n));
+}
+
+/// True when every entry of x is finite, with no branch per entry: x * 0 is 0 for a
+/// finite entry and NaN for an infinite or NaN one.
+template <typename Derived>
+bool all_finite(const Eigen::DenseBase<Derived>& x) {
+  using Scalar = typename Derived::Scalar;
+  return (x.derived().array() * Scalar(0)).sum() == Scalar(0);
 }
 }  // namespace detail
 

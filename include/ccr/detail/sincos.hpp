@@ -8,11 +8,19 @@
 
 #include <cmath>
 
+#include "ccr/detail/config.hpp"
+
 namespace ccr {
 namespace detail {
 
+/// sin and cos of one angle, returned in registers.
+struct SinCos {
+  double s;
+  double c;
+};
+
 /// sin(r), cos(r) for |r| <= pi/4 (fdlibm __kernel_sin / __kernel_cos coefficients).
-inline void sincos_kernel(double r, double& s, double& c) {
+inline SinCos sincos_kernel(double r) {
   constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
                    S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
                    S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
@@ -21,26 +29,21 @@ inline void sincos_kernel(double r, double& s, double& c) {
                    C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
   const double z = r * r;
   const double ps = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
-  s = r + r * z * (S1 + z * ps);
   const double pc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
   // cos r = 1 - z/2 + z pc, summed so that the rounding of 1 - z/2 is recovered (fdlibm's w trick).
   const double hz = 0.5 * z;
   const double w = 1.0 - hz;
-  c = w + (((1.0 - w) - hz) + z * pc);
+  return {r + r * z * (S1 + z * ps), w + (((1.0 - w) - hz) + z * pc)};
 }
 
-/// s = sin(x), c = cos(x).
-inline void sincos(double x, double& s, double& c) {
-  if (std::abs(x) <= 0.785398163397448279) {  // pi/4 (rounded down): no reduction
-    sincos_kernel(x, s, c);
-    return;
-  }
+/// The library functions, for arguments beyond the exact reduction or not finite.
+CCR_NOINLINE inline SinCos sincos_libm(double x) { return {std::sin(x), std::cos(x)}; }
+
+/// sin(x) and cos(x).
+inline SinCos sin_cos(double x) {
+  if (std::abs(x) <= 0.785398163397448279) return sincos_kernel(x);  // pi/4 (rounded down): no reduction
   constexpr double kLimit = 823549.6644;  // 2^19 pi/2: the three-part reduction is exact below
-  if (!(std::abs(x) <= kLimit)) {
-    s = std::sin(x);
-    c = std::cos(x);
-    return;
-  }
+  if (!(std::abs(x) <= kLimit)) return sincos_libm(x);
   constexpr double kTwoOverPi = 6.36619772367581382433e-01;
   constexpr double kPio2_1 = 1.57079632673412561417e+00;   // first 33 bits of pi/2
   constexpr double kPio2_2 = 6.07710050630396597660e-11;   // next 33 bits
@@ -48,15 +51,20 @@ inline void sincos(double x, double& s, double& c) {
   // Round to nearest by the 1.5 * 2^52 trick (exact for |x 2/pi| < 2^51; no libm call).
   constexpr double kRound = 6755399441055744.0;
   const double n = (x * kTwoOverPi + kRound) - kRound;
-  const double r = ((x - n * kPio2_1) - n * kPio2_2) - n * kPio2_3;
-  double sr, cr;
-  sincos_kernel(r, sr, cr);
+  const SinCos k = sincos_kernel(((x - n * kPio2_1) - n * kPio2_2) - n * kPio2_3);
   switch (static_cast<long>(n) & 3) {
-    case 0: s = sr; c = cr; break;
-    case 1: s = cr; c = -sr; break;
-    case 2: s = -sr; c = -cr; break;
-    default: s = -cr; c = sr; break;
+    case 0: return k;
+    case 1: return {k.c, -k.s};
+    case 2: return {-k.s, -k.c};
+    default: return {-k.c, k.s};
   }
+}
+
+/// s = sin(x), c = cos(x).
+inline void sincos(double x, double& s, double& c) {
+  const SinCos r = sin_cos(x);
+  s = r.s;
+  c = r.c;
 }
 
 /// float: computed in double, then rounded.

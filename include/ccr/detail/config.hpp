@@ -1,0 +1,23 @@
+#pragma once
+/// \file detail/config.hpp
+/// Inlining hints for the per-step kernels.
+
+/// Forces inlining of a small per-section kernel into its loop, so that its values stay in
+/// registers instead of being spilled around a call.
+#if defined(__GNUC__) || defined(__clang__)
+#define CCR_ALWAYS_INLINE inline __attribute__((always_inline))
+#elif defined(_MSC_VER)
+#define CCR_ALWAYS_INLINE __forceinline
+#else
+#define CCR_ALWAYS_INLINE inline
+#endif
+
+/// Keeps a rarely taken path (e.g. a library fallback) out of line, so that it does not
+/// crowd the registers of the hot path.
+#if defined(__GNUC__) || defined(__clang__)
+#define CCR_NOINLINE __attribute__((noinline, cold))
+#elif defined(_MSC_VER)
+#define CCR_NOINLINE __declspec(noinline)
+#else
+#define CCR_NOINLINE
+#endif
