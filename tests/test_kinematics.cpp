@@ -1084,22 +1084,18 @@ TEST_CASE("Invalid input: forward_kinematics reports invalid_input and writes no
 // Hidden ([.]) so that the default run stays green until the fix lands; run it with
 //   test_kinematics "[bug]"
 // (Release only: with assertions the unfixed code aborts inside Eigen).
-TEST_CASE("BUG: tip_jacobians must reject an output with the wrong number of rows", "[.][bug][kinematics]") {
-#ifndef NDEBUG
-  WARN("skipped in a build with assertions: the unfixed code aborts on Eigen's size assertion");
-#else
+TEST_CASE("tip_jacobians rejects an output with the wrong number of rows", "[kinematics]") {
   const ccr::RobotSpec<double> spec = make_spec({Chart::paper, AngleConvention::relative}, 3, false);
   const ccr::Model<double, Dyn> model = build<Dyn>(spec);
   ccr::KinematicsData<double, Dyn> data(model);
   std::mt19937 g = make_rng(14);
   REQUIRE(ccr::forward_kinematics(model, data, random_q(spec, g, Regime::random)) == Status::ok);
-  MatX two_rows = MatX::Zero(2, model.dof());  // memory-safe even unfixed: the writes are truncated to 2 rows
+  MatX two_rows = MatX::Zero(2, model.dof());
   MatX Jw(3, model.dof());
   CHECK(ccr::tip_jacobians(model, data, two_rows, Jw) == Status::invalid_input);
   CHECK(ccr::tip_position_jacobian(model, data, two_rows) == Status::invalid_input);
   MatX Jx(3, model.dof());
   CHECK(ccr::tip_jacobians(model, data, Jx, two_rows) == Status::invalid_input);
-#endif
 }
 
 TEST_CASE("make_model rejects bad specs with a message naming the field", "[kinematics][model]") {

@@ -599,7 +599,10 @@ class ClikSolver {
     return std::sqrt(std::max(eig.eigenvalues()[T == Task::direction ? 1 : 0], S(0)));
   }
 
-  /// q0dot_ = -k_rest (q - q_rest) - k_lim grad H(q), H the limit-avoidance cost.
+  /// q0dot_ = -k_rest (q - q_rest) - k_lim grad H(q), H the limit-avoidance cost
+  /// H = sum over sections of ((lo + m - x)/m)^2 inside the lower margin and
+  /// ((x - hi + m)/m)^2 inside the upper one, for the arc length s (extensible charts),
+  /// the bending angle and the curvature.
   void secondary_objective(const Joints& q) {
     q0dot_is_zero_ = !(options_.rest_gain > S(0)) && !(options_.limit_gain > S(0));
     if (q0dot_is_zero_) return;

@@ -196,7 +196,8 @@ void tip_jacobians_in(const Model<S, N>& model, const KinematicsData<S, N>& data
 /// Checks sizes and dispatches on the chart; J_w_q may be null.
 template <typename S, int N, typename JX, typename JW>
 Status tip_jacobians_impl(const Model<S, N>& model, const KinematicsData<S, N>& data, JX& J_x_q, JW* J_w_q) {
-  if (data.status == Status::invalid_input || J_x_q.cols() != model.dof() || (J_w_q && J_w_q->cols() != model.dof()))
+  if (data.status == Status::invalid_input || J_x_q.rows() != 3 || J_x_q.cols() != model.dof() ||
+      (J_w_q && (J_w_q->rows() != 3 || J_w_q->cols() != model.dof())))
     return Status::invalid_input;
   switch (model.chart) {
     case Chart::paper: tip_jacobians_in<Chart::paper>(model, data, J_x_q, J_w_q); break;
