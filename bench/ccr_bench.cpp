@@ -7,7 +7,12 @@
 ///                                    just that case K times, untimed (for callgrind:
 ///                                    instructions per call = difference of two K / their difference)
 ///
-/// Options: --case {fk, fk_jac, cables, clik_step, baseline_step}, --sections N,
+/// Cases: fk (forward kinematics), fk_jac (and the tip position Jacobian), cables (9 cable
+/// lengths from computed kinematics), clik_step (one RK4 step, paper path for n = 3),
+/// baseline_step (baseline.hpp's step, n = 3), clik_run (ClikSolver::run over 1 s of the
+/// paper's robot and path, reported per step: the C++ side of pyccr's Solver.run).
+///
+/// Options: --case {fk, fk_jac, cables, clik_step, baseline_step, clik_run}, --sections N,
 /// --scalar {double, float}, --size {fixed, dynamic}, --chart {paper, inextensible,
 /// exponential}, --iters K, --format {table, csv, json}, --samples S (timed batches).
 
@@ -205,6 +210,31 @@ bool run_case(const std::string& name, int n, ccr::Chart chart, const Config& cf
     out = time_calls(call, cfg.samples, 1);
     return true;
   }
+  if (name == "clik_run") {
+    // The paper's robot (relative angles) and path, as pyccr.paper_robot() and pyccr.Solver.run.
+    if (!(n == 3 && N == 3 && chart == ccr::Chart::paper)) return false;
+    ccr::Model<S, 3> paper;
+    ccr::make_model(ccr::paper_robot<S>(), paper);
+    ccr::SolverOptions<S> options;
+    options.enforce_limits = false;
+    ccr::ClikSolver<S, 3> solver(paper, options);
+    ccr::JointVector<S, 3> q0(9), q(9);
+    q0 << S(1.0), S(0.3), S(0.0), S(1.0), S(0.5), S(0.5), S(1.0), S(0.7), S(0.5);
+    const long steps = 1000;
+    long records = 0;
+    auto call = [&](long) {
+      q = q0;
+      keep(solver.run(ccr::PaperPath<S>{}, q, S(0), S(steps) * options.dt, [&](const auto&) { ++records; }, int(steps)));
+      keep(q);
+    };
+    if (cfg.iters > 0) {
+      for (long k = 0; k < cfg.iters; ++k) call(k);
+      return true;
+    }
+    out = time_calls(call, std::max(10, cfg.samples / 100), 1);
+    for (double* v : {&out.mean_ns, &out.p50_ns, &out.p99_ns, &out.max_ns}) *v /= double(steps);
+    return true;
+  }
   if (name == "baseline_step") {
     if (!(n == 3 && N == 3 && chart == ccr::Chart::paper && std::is_same<S, double>::value)) return false;
     ccr_bench::PlainClik plain;
@@ -295,7 +325,7 @@ void print(const std::vector<Result>& results, const std::string& format) {
 
 int usage(const char* message) {
   std::fprintf(stderr,
-               "ccr_bench: %s\nusage: ccr_bench [--case fk|fk_jac|cables|clik_step|baseline_step] [--sections N]\n"
+               "ccr_bench: %s\nusage: ccr_bench [--case fk|fk_jac|cables|clik_step|baseline_step|clik_run] [--sections N]\n"
                "                 [--scalar double|float] [--size fixed|dynamic] [--chart paper|inextensible|exponential]\n"
                "                 [--iters K] [--format table|csv|json] [--samples S]\n",
                message);
@@ -324,7 +354,7 @@ int main(int argc, char** argv) {
     else if (key == "--samples") cfg.samples = std::max(10, std::atoi(value.c_str()));
     else return usage(("unknown option " + key).c_str());
   }
-  const std::vector<std::string> cases = {"fk", "fk_jac", "cables", "clik_step", "baseline_step"};
+  const std::vector<std::string> cases = {"fk", "fk_jac", "cables", "clik_step", "baseline_step", "clik_run"};
   const std::vector<int> counts = {1, 2, 3, 4, 8, 16, 32};
   const std::vector<std::string> scalars = {"double", "float"};
   const std::vector<std::string> sizes = {"fixed", "dynamic"};

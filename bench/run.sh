@@ -1,0 +1,200 @@
+#!/usr/bin/env bash
+# bench/run.sh: ccr's benchmark in one command (docs/benchmarks.md).
+#
+# Builds ccr_bench in build/release (baseline x86-64 with the project's Release flags, and
+# -march=native), then prints
+#   1. the machine, the compiler and the flags;
+#   2. instructions per call from callgrind, the difference of two runs of K1 and K2 calls
+#      divided by K2 - K1 (so set-up cost cancels), for fk_jac, cables, clik_step and
+#      baseline_step, baseline x86-64 and native, against the budget of DESIGN section 7;
+#   3. the timing table (mean, p50, p99, worst per call; n = 1..32, fixed and Dynamic);
+#   4. the baselines side by side from this run, with ratios: the plain-Eigen C++ step
+#      (bench/baseline.hpp), a plain NumPy step (bench/numpy_clik.py) and, when pyccr is
+#      importable from .venv, pyccr's whole trajectory and batch FK (bench/pyccr_bench.py).
+#
+# Environment: CCR_BUILD_DIR (default build/release), CCR_JOBS (default 2),
+# CCR_BENCH_K1 / CCR_BENCH_K2 (default 1000 / 3000), CCR_BENCH_SAMPLES (default 2000).
+# Timings on a shared, loaded machine are noisy (they only ever grow); instruction counts are not.
+set -euo pipefail
+
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+BUILD=${CCR_BUILD_DIR:-$ROOT/build/release}
+JOBS=${CCR_JOBS:-2}
+K1=${CCR_BENCH_K1:-1000}
+K2=${CCR_BENCH_K2:-3000}
+SAMPLES=${CCR_BENCH_SAMPLES:-2000}
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+
+say() { printf '\n== %s\n' "$*"; }
+
+# Installs a Debian package when its command is missing (through sudo when not root).
+need() {
+  command -v "$1" >/dev/null 2>&1 && return 0
+  local sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  echo "bench/run.sh: installing $2" >&2
+  $sudo apt-get install -y "$2" >/dev/null 2>&1 || { $sudo apt-get update >/dev/null 2>&1 && $sudo apt-get install -y "$2" >/dev/null 2>&1; } || return 1
+}
+
+need cmake cmake
+need g++ g++ || true
+if [ ! -f "$BUILD/CMakeCache.txt" ]; then
+  cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
+fi
+echo "building ccr_bench, ccr_bench_native, ccr_bench_native_cg in $BUILD ..." >&2
+cmake --build "$BUILD" -j "$JOBS" --target ccr_bench ccr_bench_native ccr_bench_native_cg >&2
+BENCH="$BUILD/bench/ccr_bench"
+NATIVE="$BUILD/bench/ccr_bench_native"
+NATIVE_CG="$BUILD/bench/ccr_bench_native_cg"
+
+cache() { sed -n "s/^$1:[A-Z]*=//p" "$BUILD/CMakeCache.txt" | head -1; }
+CXX=$(cache CMAKE_CXX_COMPILER)
+FLAGS="$(cache CMAKE_CXX_FLAGS) $(cache CMAKE_CXX_FLAGS_RELEASE) -std=c++17"
+HAS_AVX512=$(grep -q avx512f /proc/cpuinfo && echo yes || echo no)
+
+say "Machine"
+echo "cpu      : $(lscpu | sed -n 's/^Model name: *//p' | head -1) ($(nproc) logical cores; load average $(cut -d' ' -f1-3 /proc/loadavg))"
+echo "compiler : $("$CXX" --version | head -1)"
+echo "flags    : baseline x86-64: ${FLAGS# }"
+echo "           native:          ${FLAGS# } -march=native"
+echo "           native, callgrind: ${FLAGS# } -march=native -mno-avx512f$([ "$HAS_AVX512" = yes ] && echo '  (valgrind cannot decode AVX-512)')"
+echo "eigen    : $(sed -n 's/#define EIGEN_\(WORLD\|MAJOR\|MINOR\)_VERSION \([0-9]*\)/\2/p' /usr/include/eigen3/Eigen/src/Core/util/Macros.h 2>/dev/null | paste -sd. -)"
+
+say "Instructions per call (callgrind; n = 3, double, paper chart, fixed N; (I(K2) - I(K1)) / (K2 - K1), K1 = $K1, K2 = $K2)"
+instr() {  # binary case iters -> total instructions
+  valgrind --tool=callgrind --callgrind-out-file=/dev/null "$1" --case "$2" --sections 3 --iters "$3" 2>&1 |
+    awk '/Collected/ {print $4}'
+}
+per_call() {  # binary case
+  local a b
+  a=$(instr "$1" "$2" "$K1") && b=$(instr "$1" "$2" "$K2") && [ -n "$a" ] && [ -n "$b" ] &&
+    echo $(((b - a) / (K2 - K1))) || echo "n/a"
+}
+if need valgrind valgrind; then
+  printf '%-15s %8s %16s %16s\n' case budget "baseline x86-64" native
+  for c in fk_jac cables clik_step baseline_step; do
+    case $c in clik_step) budget=5000 ;; *) budget=- ;; esac
+    base=$(per_call "$BENCH" "$c")
+    nat=$(per_call "$NATIVE_CG" "$c")
+    printf '%-15s %8s %16s %16s\n' "$c" "$budget" "$base" "$nat"
+    echo "$c $base $nat" >>"$TMP/instr.txt"
+  done
+  echo
+  echo "clik_step instructions per step against n (baseline x86-64; fixed N up to 8, Dynamic above; K = 200, 600):"
+  K1=200 K2=600
+  for n in 1 2 3 4 8 16 32; do
+    size=fixed
+    [ "$n" -gt 8 ] && size=dynamic
+    a=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null "$BENCH" --case clik_step --sections "$n" --size "$size" --iters "$K1" 2>&1 | awk '/Collected/ {print $4}')
+    b=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null "$BENCH" --case clik_step --sections "$n" --size "$size" --iters "$K2" 2>&1 | awk '/Collected/ {print $4}')
+    echo "$n $size $(((b - a) / (K2 - K1)))" >>"$TMP/sweep.txt"
+  done
+  python3 - "$TMP/sweep.txt" <<'PYEOF'
+import sys
+rows = [line.split() for line in open(sys.argv[1])]
+ns = [int(r[0]) for r in rows]; ys = [int(r[2]) for r in rows]
+mn, my = sum(ns) / len(ns), sum(ys) / len(ys)
+slope = sum((x - mn) * (y - my) for x, y in zip(ns, ys)) / sum((x - mn) ** 2 for x in ns)
+icpt = my - slope * mn
+worst = max(abs(y - (icpt + slope * x)) / y for x, y in zip(ns, ys))
+for (n, size, y) in rows:
+    print(f"  n = {n:>2} ({size:<7}): {int(y):>7} instructions, {int(y) / int(n):>6.0f} per section")
+print(f"  least squares: {icpt:.0f} + {slope:.0f} n instructions; largest relative deviation from the line {100 * worst:.1f} %")
+PYEOF
+else
+  echo "valgrind is not available: no instruction counts"
+fi
+
+say "Timings [ns per call] (double, paper chart; fk_jac, cables budget 250 / 50 ns; clik_step budget 1 us median)"
+for v in baseline native; do
+  bin=$BENCH
+  [ "$v" = native ] && bin=$NATIVE
+  "$bin" --scalar double --chart paper --samples "$SAMPLES" --format csv >"$TMP/$v.csv"
+done
+python3 - "$TMP" <<'EOF'
+import csv, sys
+tmp = sys.argv[1]
+rows = {v: list(csv.DictReader(open(f"{tmp}/{v}.csv"))) for v in ("baseline", "native")}
+print(f"{'case':<14} {'n':>3} {'size':<8}" + "".join(f"{v + ' ' + s:>15}" for v in ("baseline", "native") for s in ("mean", "p50", "p99", "worst")))
+native = {(r["case"], r["sections"], r["size"]): r for r in rows["native"]}
+for r in rows["baseline"]:
+    k = (r["case"], r["sections"], r["size"])
+    cols = [r[c] for c in ("mean_ns", "p50_ns", "p99_ns", "max_ns")]
+    n = native.get(k)
+    cols += [n[c] for c in ("mean_ns", "p50_ns", "p99_ns", "max_ns")] if n else ["-"] * 4
+    print(f"{r['case']:<14} {r['sections']:>3} {r['size']:<8}" + "".join(f"{c:>15}" for c in cols))
+# Linear in n: ns per section of clik_step (Dynamic: every n).
+print("\nclik_step median per section [ns / n], baseline x86-64:", ", ".join(
+    f"n={r['sections']} {r['size']}: {float(r['p50_ns']) / int(r['sections']):.0f}"
+    for r in rows["baseline"] if r["case"] == "clik_step"))
+EOF
+
+say "Baselines side by side (this run; n = 3, double, paper chart; per RK4 step unless noted)"
+PY=python3
+[ -x "$ROOT/.venv/bin/python" ] && PY="$ROOT/.venv/bin/python"
+if ! "$PY" -c "import numpy" >/dev/null 2>&1; then
+  echo "installing numpy into .venv ..." >&2
+  [ -x "$ROOT/.venv/bin/python" ] || python3 -m venv "$ROOT/.venv" >&2
+  PY="$ROOT/.venv/bin/python"
+  "$PY" -m pip install -q numpy >&2 || true
+fi
+if "$PY" -c "import numpy" >/dev/null 2>&1; then
+  "$PY" "$ROOT/bench/numpy_clik.py" --json --steps 3000 >"$TMP/numpy.json" || echo '{}' >"$TMP/numpy.json"
+else
+  echo '{}' >"$TMP/numpy.json"
+fi
+if "$PY" -c "import pyccr" >/dev/null 2>&1; then
+  "$PY" "$ROOT/bench/pyccr_bench.py" --json >"$TMP/pyccr.json" || echo '{}' >"$TMP/pyccr.json"
+else
+  echo '{"skipped": "pyccr is not importable from .venv"}' >"$TMP/pyccr.json"
+fi
+python3 - "$TMP" <<'EOF'
+import csv, json, sys
+tmp = sys.argv[1]
+def find(variant, case, size="fixed"):
+    for r in csv.DictReader(open(f"{tmp}/{variant}.csv")):
+        if r["case"] == case and r["sections"] == "3" and r["size"] == size:
+            return {k: float(r[k]) for k in ("mean_ns", "p50_ns", "p99_ns", "max_ns")}
+    return None
+instr = {}
+try:
+    for line in open(f"{tmp}/instr.txt"):
+        c, b, n = line.split()
+        instr[c] = (b, n)
+except FileNotFoundError:
+    pass
+ccr = find("baseline", "clik_step")
+ccr_native = find("native", "clik_step")
+rows = []
+def add(name, stats, ref, note=""):
+    if stats is None:
+        rows.append((name, "-", "-", "-", "-", "-", note)); return
+    ratio = stats["p50_ns"] / ref["p50_ns"] if ref else float("nan")  # medians: robust to a loaded machine
+    rows.append((name, *(f"{stats[k] / 1000:.2f}" for k in ("mean_ns", "p50_ns", "p99_ns", "max_ns")), f"{ratio:.1f}", note))
+add("ccr ClikSolver<double,3>::step", ccr, ccr, f"{instr.get('clik_step', ('?',))[0]} instructions")
+add("  the same, -march=native", ccr_native, ccr, f"{instr.get('clik_step', ('?', '?'))[1]} instructions")
+add("plain-Eigen baseline (baseline.hpp)", find("baseline", "baseline_step"), ccr, f"{instr.get('baseline_step', ('?',))[0]} instructions")
+npy = json.load(open(f"{tmp}/numpy.json"))
+if "mean_us" in npy:
+    add(f"NumPy {npy['numpy']} (numpy_clik.py)", {k + "_ns": npy[k.replace("max", "worst") + "_us"] * 1000 for k in ("mean", "p50", "p99", "max")}, ccr, f"Python {npy['python']}")
+else:
+    add("NumPy (numpy_clik.py)", None, ccr, "numpy not available")
+print(f"{'implementation':<38} {'mean us':>9} {'p50 us':>9} {'p99 us':>9} {'worst us':>9} {'x ccr':>7}  note (x ccr: ratio of medians)")
+for r in rows:
+    print(f"{r[0]:<38} {r[1]:>9} {r[2]:>9} {r[3]:>9} {r[4]:>9} {r[5]:>7}  {r[6]}")
+py = json.load(open(f"{tmp}/pyccr.json"))
+print()
+if "trajectory_ns_per_step" in py:
+    run_cpp = find("baseline", "clik_run")
+    fk_cpp = find("baseline", "fk")
+    t, f = py["trajectory_ns_per_step"], py["batch_fk_ns_per_config"]
+    print(f"pyccr {py['pyccr']} Solver.run, {py['trajectory_steps']} steps in one call: {t:.0f} ns per step; "
+          f"C++ ClikSolver::run (clik_run): {run_cpp['mean_ns']:.0f} ns per step mean, {run_cpp['p50_ns']:.0f} p50 "
+          f"-> pyccr / C++ = {t / run_cpp['p50_ns']:.2f} (budget 1.2)")
+    print(f"pyccr Robot.tip_positions over {py['batch_fk_configs']:.0e} configurations: {f:.0f} ns per configuration; "
+          f"C++ forward_kinematics (fk): {fk_cpp['mean_ns']:.0f} ns mean, {fk_cpp['p50_ns']:.0f} p50 "
+          f"-> pyccr / C++ = {f / fk_cpp['p50_ns']:.2f}")
+else:
+    print("pyccr:", py.get("skipped", "failed"))
+EOF
