@@ -158,7 +158,9 @@ Array joints_arg(const Robot& robot, py::handle obj, const std::string& name) {
 }
 
 Array joints_batch_arg(const Robot& robot, py::handle obj, const std::string& name) {
-  Array a = to_array(obj, name, {-1, robot.dof()}, "(K, m=" + std::to_string(robot.dof()) + ")");
+  const bool empty_sequence = (py::isinstance<py::list>(obj) || py::isinstance<py::tuple>(obj)) && py::len(obj) == 0;
+  Array a = empty_sequence ? Array(std::vector<py::ssize_t>{0, static_cast<py::ssize_t>(robot.dof())})  // [] = no rows
+                           : to_array(obj, name, {-1, robot.dof()}, "(K, m=" + std::to_string(robot.dof()) + ")");
   require_finite(a, name);
   return a;
 }
