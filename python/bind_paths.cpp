@@ -105,6 +105,17 @@ py::object make_path_object(const ccr::AnyPath<double>& path) {
   }
 }
 
+SolverPath::SolverPath(py::handle obj) {
+  if (py::isinstance<PathObject>(obj)) {
+    builtin_ = &obj.cast<const PathObject&>().path;
+    return;
+  }
+  if (!PyCallable_Check(obj.ptr()))
+    fail("path: expected a pyccr path (PaperPath, CirclePath, LinePath, WaypointPath, SampledPath) or a callable "
+         "f(t) -> (position (3,), velocity (3,)), got " + py::repr(obj).cast<std::string>());
+  callable_.emplace(obj);
+}
+
 ccr::PathPoint<double> CallablePath::operator()(double t) const {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   ccr::PathPoint<double> point{ccr::Vec3<double>::Constant(nan), ccr::Vec3<double>::Constant(nan)};

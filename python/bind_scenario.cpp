@@ -238,7 +238,10 @@ Raises CcrError naming the source, the line when known, the key and the rule.)do
       "run_scenario",
       [](py::object scenario) {
         const Scenario& sc = scenario_arg(scenario);
-        Trajectory trajectory(sc.robot, sc.task, static_cast<std::size_t>(sc.steps() / sc.decimation + 2));
+        // Rows of ccr::io::run_scenario: every decimation-th of the steps + 1 records, and the last.
+        const long steps = sc.steps();
+        const long rows = steps / sc.decimation + 1 + (steps % sc.decimation != 0 ? 1 : 0);
+        Trajectory trajectory(sc.robot, sc.task, static_cast<std::size_t>(rows));
         ccr::io::RunSummary summary;
         {
           py::gil_scoped_release release;

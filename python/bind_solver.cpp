@@ -3,6 +3,7 @@
 /// Dynamic, three tasks), single evaluations and steps, the one-shot IK, and whole runs
 /// collected in C++ into preallocated NumPy columns.
 
+#include <limits>
 #include <mutex>
 
 #include "common.hpp"
@@ -301,8 +302,8 @@ step and the end. With start_on_path, first solves the one-shot IK to the path's
 (CcrError if unreachable). Computed in C++ without the GIL (a Python callable path
 takes it per evaluation); rows collected in C++ into preallocated arrays.
 
-Returns a dict of 1-D arrays (one per row) named exactly like the CSV columns of ccr_sim
-(DESIGN section 6), in CSV order: t_s; xd_m yd_m zd_m; vxd_mps vyd_mps vzd_mps;
+Returns a dict of 1-D arrays, one per column (one value per row), named exactly like
+the CSV columns of ccr_sim (DESIGN section 6), in CSV order: t_s; xd_m yd_m zd_m; vxd_mps vyd_mps vzd_mps;
 x_m y_m z_m; ex_m ey_m ez_m; per section i: kappa{i}_1pm beta{i}_rad theta{i}_rad
 s{i}_m (theta in the robot's angle convention); per cable k of section i:
 dL{i}_{k}_m (rest-referenced) dLbend{i}_{k}_m (the paper's) vL{i}_{k}_mps
@@ -367,6 +368,9 @@ ccr::SolverOptions<double> options_from(const Robot& robot, ccr::Task task, cons
     if (py::object v = get(key)) {
       if (py::isinstance<py::bool_>(v) || !py::isinstance<py::int_>(v))
         fail(std::string(key) + ": expected an integer, got " + py::repr(v).cast<std::string>());
+      const py::int_ big(v);
+      if (big < py::int_(std::numeric_limits<int>::min()) || big > py::int_(std::numeric_limits<int>::max()))
+        fail(std::string(key) + ": " + py::repr(v).cast<std::string>() + " is outside the range of a C int");
       field = v.cast<int>();
     }
   };

@@ -265,7 +265,7 @@ struct Trajectory::Impl {
 #endif
 };
 
-Trajectory::Trajectory(const ccr::RobotSpec<double>& spec, ccr::Task task, std::size_t rows)
+Trajectory::Trajectory(const ccr::RobotSpec<double>& spec, ccr::Task task, std::size_t capacity)
     : impl_(std::make_unique<Impl>()) {
   impl_->spec = spec;
   impl_->task = task;
@@ -276,7 +276,9 @@ Trajectory::Trajectory(const ccr::RobotSpec<double>& spec, ccr::Task task, std::
 #else
   columns_ = fallback_columns(spec, task);
 #endif
-  values_.reserve(rows * columns_.size());
+  capacity_ = capacity;
+  block_ = py::array_t<double>({static_cast<py::ssize_t>(columns_.size()), static_cast<py::ssize_t>(capacity)});
+  data_ = block_.mutable_data();
   row_.reserve(columns_.size());
 }
 
@@ -288,25 +290,29 @@ void Trajectory::add_dynamic() {
 #else
   fallback_row(impl_->spec, impl_->task, record_, row_);
 #endif
-  values_.insert(values_.end(), row_.begin(), row_.end());
+  if (rows_ < capacity_) {
+    double* out = data_ + rows_;
+    for (std::size_t c = 0; c < row_.size(); ++c) out[c * capacity_] = row_[c];
+  }
+  ++rows_;
 }
 
 py::dict Trajectory::to_dict() const {
-  const std::size_t cols = columns_.size(), n = rows();
-  py::array_t<double> block({static_cast<py::ssize_t>(cols), static_cast<py::ssize_t>(n)});
-  double* b = block.mutable_data();
-  for (std::size_t r = 0; r < n; ++r)
-    for (std::size_t c = 0; c < cols; ++c) b[c * n + r] = values_[r * cols + c];
+  if (rows_ > capacity_)
+    fail("internal error: a run produced " + std::to_string(rows_) + " rows, " + std::to_string(capacity_) +
+         " were expected");
+  const py::ssize_t n = static_cast<py::ssize_t>(rows_);
   py::dict out;
-  for (std::size_t c = 0; c < cols; ++c) {
+  for (std::size_t c = 0; c < columns_.size(); ++c) {
+    const double* column = data_ + c * capacity_;
     if (columns_[c] == "status") {
-      py::array_t<std::int8_t> status({static_cast<py::ssize_t>(n)});
-      for (std::size_t r = 0; r < n; ++r) status.mutable_data()[r] = static_cast<std::int8_t>(b[c * n + r]);
+      py::array_t<std::int8_t> status({n});
+      for (py::ssize_t r = 0; r < n; ++r) status.mutable_data()[r] = static_cast<std::int8_t>(column[r]);
       out[py::str(columns_[c])] = status;
     } else {
-      // A contiguous 1-D view of row c of the block (the block stays alive through it).
-      out[py::str(columns_[c])] = py::array_t<double>({static_cast<py::ssize_t>(n)}, {py::ssize_t(sizeof(double))},
-                                                      b + c * n, block);
+      // A contiguous 1-D view of the block's row c (the block stays alive through it).
+      out[py::str(columns_[c])] =
+          py::array_t<double>({n}, {static_cast<py::ssize_t>(sizeof(double))}, column, block_);
     }
   }
   return out;

@@ -10,6 +10,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -206,21 +207,36 @@ class CallablePath {
   std::shared_ptr<std::exception_ptr> error_ = std::make_shared<std::exception_ptr>();
 };
 
-/// Calls f with the ccr path behind obj: an AnyPath for a pyccr.Path, a CallablePath for a
-/// Python callable (its exception, if any, is raised after f returns). Raises CcrError otherwise.
+/// The path handed to a solver: a built-in ccr path (evaluated in C++, no Python call)
+/// or a Python callable. One type for both, so each ClikSolver is instantiated once.
+class SolverPath {
+ public:
+  /// From a pyccr path object or a callable (either must outlive this); else CcrError.
+  explicit SolverPath(py::handle obj);
+  ccr::PathPoint<double> operator()(double t) const {
+    return builtin_ ? ccr::evaluate_path(*builtin_, t) : (*callable_)(t);
+  }
+  /// Raises the callable's recorded exception, if any.
+  void rethrow() const {
+    if (callable_) callable_->rethrow();
+  }
+
+ private:
+  const ccr::AnyPath<double>* builtin_ = nullptr;
+  std::optional<CallablePath> callable_;
+};
+
+/// Calls f(const SolverPath&) for the path behind obj; an exception raised by a Python
+/// callable path takes precedence over whatever f raised or returned.
 template <typename F>
 decltype(auto) with_path(py::handle obj, F&& f) {
-  if (py::isinstance<PathObject>(obj)) return f(obj.cast<const PathObject&>().path);
-  if (!PyCallable_Check(obj.ptr()))
-    fail("path: expected a pyccr path (PaperPath, CirclePath, LinePath, WaypointPath, SampledPath) or a callable "
-         "f(t) -> (position (3,), velocity (3,)), got " + py::repr(obj).cast<std::string>());
-  const CallablePath callable(obj);
+  const SolverPath path(obj);
   try {
-    auto result = f(callable);
-    callable.rethrow();
+    auto result = f(path);
+    path.rethrow();
     return result;
   } catch (...) {
-    callable.rethrow();  // the callable's own error explains the failure best
+    path.rethrow();  // the callable's own error explains the failure best
     throw;
   }
 }
@@ -249,21 +265,22 @@ ccr::DampingMode damping_mode_arg(py::handle obj);
 /// Per-section numbering of cables: cable j (0-based) is cable number_in_section[j] (1-based) of its section.
 std::vector<int> cable_numbers_in_section(const ccr::RobotSpec<double>& spec);
 
-/// Collects the rows of a run in C++ (row-major, reserved up front) and hands them to
-/// Python as a dict of 1-D arrays, one per column, in CSV order.
+/// Collects the rows of a run in C++, straight into one preallocated NumPy block
+/// (columns x capacity), and hands them to Python as a dict of 1-D arrays, one per
+/// column, in CSV order (views of the block).
 class Trajectory {
  public:
-  /// The layout of runs of this robot and task; `rows` is the expected row count (reserved).
-  Trajectory(const ccr::RobotSpec<double>& spec, ccr::Task task, std::size_t rows);
+  /// The layout of runs of this robot and task, room for `capacity` rows. Needs the GIL.
+  Trajectory(const ccr::RobotSpec<double>& spec, ccr::Task task, std::size_t capacity);
   ~Trajectory();
   Trajectory(const Trajectory&) = delete;
   Trajectory& operator=(const Trajectory&) = delete;
 
   const std::vector<std::string>& columns() const { return columns_; }
-  /// Rows collected so far.
-  std::size_t rows() const { return columns_.empty() ? 0 : values_.size() / columns_.size(); }
-  /// Time [s] of the last row (t0 if none).
-  double last_time() const { return values_.empty() ? 0.0 : values_[values_.size() - columns_.size()]; }
+  /// Rows passed to add() so far (beyond the capacity they are counted, not kept).
+  std::size_t rows() const { return rows_; }
+  /// Time [s] of the last row kept (0 if none).
+  double last_time() const { return rows_ == 0 ? 0.0 : data_[std::min(rows_, capacity_) - 1]; }
 
   /// Appends a record (any N). Touches no Python object: call it without the GIL.
   template <typename R>
@@ -286,6 +303,7 @@ class Trajectory {
   }
 
   /// The dict {column: array (rows,)}: float64 columns, status as int8 codes of Status.
+  /// Raises CcrError if more rows came than the capacity.
   py::dict to_dict() const;
 
  private:
@@ -294,7 +312,9 @@ class Trajectory {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::vector<std::string> columns_;
-  std::vector<double> values_;  // row-major
+  py::array_t<double> block_;  // (columns, capacity), C order: column c is contiguous
+  double* data_ = nullptr;
+  std::size_t capacity_ = 0, rows_ = 0;
   std::vector<double> row_;
   ccr::StepRecord<double, ccr::Dynamic> record_;
 };

@@ -89,7 +89,8 @@ def q_paper():
 
 
 def ccr_sim_binary():
-    exe = ROOT / "build" / "release" / "apps" / "ccr_sim"
+    """build/release/apps/ccr_sim (scripts/run.sh and test.sh build it), or $CCR_SIM; None if absent."""
+    exe = Path(os.environ["CCR_SIM"]) if os.environ.get("CCR_SIM") else ROOT / "build" / "release" / "apps" / "ccr_sim"
     return exe if exe.is_file() else None
 
 

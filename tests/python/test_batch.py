@@ -25,6 +25,9 @@ def test_batch_equals_per_call(rng, paper_robot):
 
 def test_empty_batch(paper_robot):
     assert paper_robot.tip_positions(np.zeros((0, 9))).shape == (0, 3)
+    assert paper_robot.tip_positions([]).shape == (0, 3)  # an empty list of rows
+    with pytest.raises(pyccr.CcrError, match=r"Q: expected shape \(K, m=9\), got \(0,\)"):
+        paper_robot.tip_positions(np.zeros(0))
     assert paper_robot.tip_jacobian_batch(np.zeros((0, 9))).shape == (0, 3, 9)
 
 

@@ -128,6 +128,10 @@ def test_solver_option_errors(paper_robot):
         pyccr.Solver(paper_robot, rest_gain=1.0, q_rest=[1.0])
     with pytest.raises(pyccr.CcrError, match="solver.q_rest: required when rest_gain > 0"):
         pyccr.Solver(paper_robot, rest_gain=1.0)
+    with pytest.raises(pyccr.CcrError, match="ik_max_iterations: 2147483648 is outside the range of a C int"):
+        pyccr.Solver(paper_robot, ik_max_iterations=2 ** 31)
+    with pytest.raises(pyccr.CcrError, match="unreachable_window: expected an integer, got 2.5"):
+        pyccr.Solver(paper_robot, unreachable_window=2.5)
     with pytest.raises(TypeError):
         pyccr.Solver(paper_robot, dtt=1e-3)  # unknown keyword
 
