@@ -12,8 +12,7 @@ Known gaps of the library are kept out of the random strategies and pinned by
 strict xfail tests at the end (docs/robustness.md, "Known gaps"): Jacobians at
 subnormal curvatures overflow, robots longer than ~1e307 m overflow, and the
 exponential charts return NaN for bending angles |(u, v)| above ~1e154 rad,
-solve_to reports error = inf for targets ~1e154 m away, and integer solver options
-outside the C int range raise RuntimeError instead of CcrError. When a
+and solve_to reports error = inf for targets ~1e154 m away. When a
 fix lands, the xfail tests fail (strict) and the bounds below can be lifted.
 """
 
@@ -466,9 +465,8 @@ def test_known_gap_solve_to_far_target_error():
     assert math.isfinite(ik.error), "solve_to reported error = inf"
 
 
-@pytest.mark.xfail(strict=True, reason="known gap: Solver's integer options cast with py::cast<int>, so values "
-                   "outside the C int range raise RuntimeError (pybind11 cast_error) instead of CcrError")
 @pytest.mark.parametrize("value", [2 ** 31, -(2 ** 31) - 1, 2 ** 64])
-def test_known_gap_solver_int_option_range(value):
-    with pytest.raises(pyccr.CcrError):
+def test_solver_int_option_range(value):
+    """Fixed gap: integer options outside the C int range raise CcrError (no longer RuntimeError)."""
+    with pytest.raises(pyccr.CcrError, match="outside the range of a C int"):
         pyccr.Solver(pyccr.paper_robot(), ik_max_iterations=value)
