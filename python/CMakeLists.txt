@@ -45,4 +45,6 @@ else()
   message(STATUS "pyccr: scenario bindings off (no ccr_io target; toml++ missing?)")
 endif()
 
-install(TARGETS _pyccr LIBRARY DESTINATION pyccr)
+# Component "python": the wheel installs only this (pyproject.toml install.components),
+# not the C++ headers and CMake package of the top-level install rules.
+install(TARGETS _pyccr LIBRARY DESTINATION pyccr COMPONENT python)
