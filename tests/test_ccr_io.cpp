@@ -108,8 +108,8 @@ TEST_CASE("paper scenario: compiled in, resolved as documented", "[io][scenario]
   CHECK(sc.solver.gain(0, 0) == 10.0);
   CHECK(sc.solver.gain(1, 1) == 10.0);
   CHECK(sc.solver.damping == 1e-3);
-  CHECK(sc.solver.limit_gain == 1.0);
-  CHECK(sc.solver.limit_margin == 0.1);
+  CHECK(sc.solver.limit_gain == 30.0);
+  CHECK(sc.solver.limit_margin == 0.2);
   CHECK(sc.start_on_path);
   CHECK(sc.output_file == "paper.csv");
   CHECK(sc.decimation == 10);

@@ -146,47 +146,48 @@ bool all_finite(const Rec& r) {
          r.accel.allFinite();
 }
 
-/// The limit-avoidance cost H(q) of docs/solver.md, written from the documentation in
-/// the paper chart's own variables: per section, ((lo + m - x)/m)^2 below lo + m and
-/// ((x - hi + m)/m)^2 above hi - m, for x = s (m = margin L0), |beta| (m = margin
-/// beta_max) and |kappa| (m = margin kappa_lim), infinite limits skipped.
-double barrier(double x, double lo, double hi, double m) {
-  if (x < lo + m) return ((lo + m - x) / m) * ((lo + m - x) / m);
-  if (x > hi - m) return ((x - hi + m) / m) * ((x - hi + m) / m);
-  return 0.0;
-}
-
-template <int N>
-double limit_cost_paper(const ccr::Model<double, N>& model, const Eigen::VectorXd& q, double margin) {
-  double H = 0;
-  for (int i = 0; i < model.n; ++i) {
-    const double kappa = q[3 * i], beta = q[3 * i + 1];
-    const double s = beta / kappa;
-    const double L = model.lengths[i];
-    H += barrier(s, model.s_min[i], model.s_max[i], margin * L);
-    if (std::isfinite(model.beta_max[i]))
-      H += barrier(std::abs(beta), -model.beta_max[i], model.beta_max[i], margin * model.beta_max[i]);
-    const double kl = model.hole_radius_max[i] > 0
-                          ? std::min(model.kappa_max[i], (1 - 1e-6) / model.hole_radius_max[i])
-                          : model.kappa_max[i];
-    if (std::isfinite(kl)) H += barrier(std::abs(kappa), -kl, kl, margin * kl);
-  }
-  return H;
-}
-
-/// q0dot = -k_lim grad H (central differences of limit_cost_paper).
+/// The limit-avoidance q0dot of docs/solver.md, written from the documentation in the
+/// paper chart's own variables: per section and per limit g >= 0 (g = s - s_min, s_max - s
+/// with margin m = margin L0; beta_max - |beta|, m = margin beta_max; kappa_lim - |kappa|,
+/// m = margin kappa_lim; infinite limits skipped) inside its margin (g < m),
+/// q0dot += k_lim (m - g) a / |a|^2 with a = dg/dq by central differences.
 template <int N>
 Eigen::VectorXd limit_q0dot_paper(const ccr::Model<double, N>& model, const Eigen::VectorXd& q, double k_lim,
                                   double margin) {
-  Eigen::VectorXd g(q.size());
-  for (int c = 0; c < q.size(); ++c) {
-    const double h = 1e-7 * std::max(1.0, std::abs(q[c]));
-    Eigen::VectorXd qp = q, qm = q;
-    qp[c] += h;
-    qm[c] -= h;
-    g[c] = (limit_cost_paper(model, qp, margin) - limit_cost_paper(model, qm, margin)) / (2 * h);
+  Eigen::VectorXd q0dot = Eigen::VectorXd::Zero(q.size());
+  for (int i = 0; i < model.n; ++i) {
+    const double L = model.lengths[i];
+    const double kl = model.hole_radius_max[i] > 0
+                          ? std::min(model.kappa_max[i], (1 - 1e-6) / model.hole_radius_max[i])
+                          : model.kappa_max[i];
+    // g(q) for limit k of section i.
+    auto limit = [&](int k, const Eigen::VectorXd& x) {
+      const double kappa = x[3 * i], beta = x[3 * i + 1], s = beta / kappa;
+      switch (k) {
+        case 0: return s - model.s_min[i];
+        case 1: return model.s_max[i] - s;
+        case 2: return model.beta_max[i] - std::abs(beta);
+        default: return kl - std::abs(kappa);
+      }
+    };
+    const double scale[4] = {L, L, model.beta_max[i], kl};
+    for (int k = 0; k < 4; ++k) {
+      if (!std::isfinite(scale[k])) continue;
+      const double m = margin * scale[k];
+      const double g = limit(k, q);
+      if (!(g < m)) continue;
+      Eigen::VectorXd a = Eigen::VectorXd::Zero(q.size());
+      for (int c = 3 * i; c < 3 * i + 3; ++c) {
+        const double h = 1e-7 * std::max(1.0, std::abs(q[c]));
+        Eigen::VectorXd qp = q, qm = q;
+        qp[c] += h;
+        qm[c] -= h;
+        a[c] = (limit(k, qp) - limit(k, qm)) / (2 * h);
+      }
+      q0dot += k_lim * (m - g) / a.squaredNorm() * a;
+    }
   }
-  return -k_lim * g;
+  return q0dot;
 }
 
 /// Runs the paper path as in test 1 and keeps every record.
@@ -195,12 +196,16 @@ struct PaperRun {
   std::vector<Rec> records;
 };
 
+/// Limit avoidance of scenarios/paper.toml: with it the paper path never reaches a hard limit.
+constexpr double kPaperLimitGain = 30.0, kPaperLimitMargin = 0.2;
+
 PaperRun run_paper(const Model3& model, double lambda, double h, double limit_gain, bool enforce = true) {
   ccr::SolverOptions<double> o;
   o.dt = h;
   o.damping = lambda;
   o.gain = 10.0 * Eigen::Matrix<double, 6, 6>::Identity();
   o.limit_gain = limit_gain;
+  o.limit_margin = kPaperLimitMargin;
   o.enforce_limits = enforce;
   ccr::ClikSolver<double, 3> solver(model, o);
   INFO(solver.setup().message);
@@ -220,7 +225,7 @@ PaperRun run_paper(const Model3& model, double lambda, double h, double limit_ga
 
 TEST_CASE("paper path: arc lengths stay in their limits and the error stays below the DLS floor", "[clik][paper]") {
   const Model3 model = build<3>(paper_spec(0.2, 3.0));
-  const double kp = 10.0, k_lim = 1.0, margin = ccr::SolverOptions<double>{}.limit_margin;
+  const double kp = 10.0, k_lim = kPaperLimitGain, margin = kPaperLimitMargin;
   const double lambdas[] = {1e-3, 1e-2};
   const double steps[] = {1e-3, 4e-3};
   // C: slack on the first-order floor (it neglects the lag e_dot / kp of the error
@@ -288,7 +293,7 @@ TEST_CASE("paper path: the h-dependent part of the tracking error is fourth orde
   const Model3 model = build<3>(paper_spec(0.2, 3.0));
   const double steps[] = {4e-3, 2e-3, 1e-3, 5e-4};
   std::vector<PaperRun> runs;
-  for (double h : steps) runs.push_back(run_paper(model, 1e-3, h, 1.0));
+  for (double h : steps) runs.push_back(run_paper(model, 1e-3, h, kPaperLimitGain));
   double diff[3] = {0, 0, 0};
   for (int k = 0; k < 3; ++k) {
     const PaperRun& coarse = runs[k];
@@ -908,7 +913,8 @@ TEST_CASE("float: the solver compiles and tracks the paper path", "[clik][float]
     ModelF model;
     REQUIRE(ccr::make_model(spec, model).status == Status::ok);
     ccr::SolverOptions<float> o;  // dt = 1e-3, lambda = 1e-3, Kp = 10 I
-    o.limit_gain = 1.0f;
+    o.limit_gain = float(kPaperLimitGain);
+    o.limit_margin = float(kPaperLimitMargin);
     ccr::ClikSolver<float, N> solver(model, o);
     REQUIRE(solver.setup().status == Status::ok);
     ccr::JointVector<float, N> q(9);

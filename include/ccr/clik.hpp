@@ -60,13 +60,13 @@ struct SolverOptions {
   S singular_threshold = S(0.05);                              ///< adaptive: sigma_min [m per unit q] where damping starts
   S rest_gain = S(0);                                          ///< k_rest [1/s]: q0dot = -k_rest (q - q_rest)
   VecX<S> q_rest;                                              ///< rest configuration in the model's chart (empty: none)
-  S limit_gain = S(0);                                         ///< k_lim: q0dot -= k_lim grad H (limit avoidance)
+  S limit_gain = S(0);                                         ///< k_lim [1/s]: limit avoidance, a margin intrusion recedes at rate k_lim
   S limit_margin = S(0.1);                                     ///< avoidance acts within this fraction of a limit (of L0 for s)
   bool enforce_limits = true;                                  ///< project onto the hard limits after each stage
   Vec3<S> target_direction = Vec3<S>::UnitZ();                 ///< direction task: desired tool z axis (world, unit)
   Mat3<S> target_rotation = Mat3<S>::Identity();               ///< pose task: desired tool rotation (world)
   S unreachable_error = S(1e-2);                               ///< task error [m] above which a stall means unreachable
-  int unreachable_window = 200;                                ///< evaluations without progress that make a stall
+  int unreachable_window = 200;                                ///< consecutive stalled steps that mean unreachable (update_stall)
   // One-shot IK (solve_to)
   S ik_tolerance = S(std::is_same<S, float>::value ? 1e-5 : 1e-9);  ///< [m] (and rad for orientation rows)
   int ik_max_iterations = 200;
@@ -138,6 +138,14 @@ BuildResult check_solver_options(const Model<S, N>& model, const SolverOptions<S
   return {};
 }
 
+/// |kappa| limit of section i [1/m]: the model's kappa_max, and r kappa < 1 (with a 1e-6
+/// relative margin) for the largest hole radius r through its disks.
+template <typename S, int N>
+S curvature_limit(const Model<S, N>& model, int i) {
+  return model.hole_radius_max[i] > S(0) ? std::min(model.kappa_max[i], (S(1) - S(1e-6)) / model.hole_radius_max[i])
+                                         : model.kappa_max[i];
+}
+
 /// Projects q onto the model's hard limits: |beta| <= beta_max, |kappa| <= min(kappa_max,
 /// (1 - 1e-6) / r_max) (r kappa < 1), s in [s_min, s_max] in the extensible charts.
 /// Returns true when q was changed. Allocates nothing.
@@ -158,9 +166,7 @@ bool project_to_limits(const Model<S, N>& model, Eigen::MatrixBase<Derived>& q) 
     }
   };
   for (int i = 0; i < model.n; ++i) {
-    const S kappa_lim = model.hole_radius_max[i] > S(0)
-                            ? std::min(model.kappa_max[i], (S(1) - S(1e-6)) / model.hole_radius_max[i])
-                            : model.kappa_max[i];
+    const S kappa_lim = curvature_limit(model, i);
     const S L = model.lengths[i];
     switch (model.chart) {
       case Chart::paper: {
@@ -269,9 +275,11 @@ class ClikSolver {
   void reset() {
     best_error_ = std::numeric_limits<S>::infinity();
     stall_ = 0;
+    stall_status_ = Status::ok;
   }
 
-  /// Eq. (17) at (t, q): writes qdot. Leaves kinematics() at q. Allocates nothing.
+  /// Eq. (17) at (t, q): writes qdot. Leaves kinematics() at q. Allocates nothing. A single
+  /// evaluation has no history, so it never returns unreachable (step() and run() do).
   template <typename Path>
   Status rate(const Path& path, S t, const Joints& q, Joints& qdot) {
     if (setup_.status != Status::ok || q.size() != model_->dof() || qdot.size() != model_->dof())
@@ -282,8 +290,8 @@ class ClikSolver {
   }
 
   /// One RK4 step of size options().dt from (t, q); q is advanced in place. With
-  /// enforce_limits every stage is projected onto the hard limits. Allocates nothing.
-  /// On invalid_input q is left unchanged.
+  /// enforce_limits every stage is projected onto the hard limits. Counts toward the stall
+  /// history (unreachable). Allocates nothing. On invalid_input q is left unchanged.
   template <typename Path>
   Status step(const Path& path, S t, Joints& q) {
     if (setup_.status != Status::ok || q.size() != model_->dof()) return Status::invalid_input;
@@ -292,48 +300,38 @@ class ClikSolver {
       constexpr Chart C = decltype(chart)::value;
       const Status s1 = rate_in<C>(desired, q, k1_);
       if (s1 == Status::invalid_input) return s1;
-      return advance_in<C>(path, t, q, s1);
+      const Status s = advance_in<C>(path, t, q, s1);
+      if (s == Status::invalid_input) return s;
+      return worst(s, update_stall(s1 == Status::limit_active || s == Status::limit_active));
     });
   }
   /// One-shot IK: iterates the damped step dq = J* e (no path velocity) toward a fixed
   /// target position (and the options' orientation target for the orientation tasks)
-  /// until |e| < ik_tolerance. Returns unreachable when the error stops decreasing
-  /// above the tolerance, ok (or limit_active) when converged. Allocates nothing.
+  /// until |e| < ik_tolerance. With limit_gain > 0 the converged q is then moved in the
+  /// null space out of the limit margins as far as the task allows (so that a run does not
+  /// start with the avoidance pushing), and converged again. Returns unreachable when the
+  /// error stops decreasing above the tolerance; ok when converged, limit_active when
+  /// converged with a limit at its bound. Allocates nothing.
   IkResult<S> solve_to(const Vec3<S>& target, Joints& q) {
     IkResult<S> result;
     if (setup_.status != Status::ok || q.size() != model_->dof() || !target.allFinite() || !q.allFinite())
       return result;
-    const PathPoint<S> fixed{target, Vec3<S>::Zero()};
-    S last_error = std::numeric_limits<S>::infinity();
-    int no_progress = 0;
+    desired_ = PathPoint<S>{target, Vec3<S>::Zero()};
     // Start inside the hard limits: a converged q must satisfy them even when the start does not.
-    bool limited = options_.enforce_limits && project_to_limits(*model_, q);
-    for (int it = 0; it <= options_.ik_max_iterations; ++it) {
-      desired_ = fixed;
-      if (forward_kinematics(*model_, kin_, q) == Status::invalid_input) return result;
-      task_jacobian_and_error();
-      const S err = error_.norm();
-      result.iterations = it;
-      result.error = err;
-      if (err < options_.ik_tolerance) {
-        result.status = limited ? Status::limit_active : Status::ok;
-        return result;
+    if (options_.enforce_limits) project_to_limits(*model_, q);
+    result = converge(q, 0);
+    if (result.status == Status::ok && options_.limit_gain > S(0) && limit_intrusion() > S(0)) {
+      start_ = q;  // the converged q, kept in case the relaxed one does not converge again
+      const int relaxed = relax_limit_margins(q, result.iterations);
+      const IkResult<S> polished = converge(q, relaxed);
+      if (polished.status == Status::ok) {
+        result = polished;
+      } else {
+        q = start_;
+        result.iterations = converge(q, polished.iterations).iterations;
       }
-      no_progress = err < last_error * (S(1) - S(1e-4)) ? 0 : no_progress + 1;
-      if (no_progress >= 10 || it == options_.ik_max_iterations) break;
-      last_error = std::min(last_error, err);
-      // Levenberg-Marquardt-like damping that shrinks as the error does; limits that
-      // block the step are clamped as in rate().
-      const S lambda = std::max(options_.damping, std::min(S(0.1), err));
-      q0dot_.setZero();
-      q0dot_is_zero_ = true;
-      if (!ik_step(lambda, stage_)) return result;
-      const S step_norm = stage_.norm();
-      if (step_norm > options_.ik_max_step) stage_ *= options_.ik_max_step / step_norm;
-      q += stage_;
-      if (options_.enforce_limits && project_to_limits(*model_, q)) limited = true;
     }
-    result.status = Status::unreachable;
+    if (result.status == Status::ok && at_a_limit()) result.status = Status::limit_active;
     return result;
   }
 
@@ -368,16 +366,17 @@ class ClikSolver {
       }
       const Status s1 = rate(path, t, q, k1_);
       if (s1 == Status::invalid_input) return s1;
-      st = worst(st, s1);
+      st = worst(st, worst(s1, stall_status_));  // the stall as of the step that led here
       if (record) {
-        st = worst(st, fill_record(t, q, s1));
+        st = fill_record(t, q, st);
         worst_status = worst(worst_status, st);
         sink(static_cast<const Record&>(record_));
       }
       if (last) break;
       const Status sa = advance(path, t, q, s1);
       if (sa == Status::invalid_input) return sa;
-      worst_status = worst(worst_status, sa);
+      const bool limited = s1 == Status::limit_active || sa == Status::limit_active;
+      worst_status = worst(worst_status, worst(sa, update_stall(limited)));
     }
     return worst_status;
   }
@@ -432,7 +431,7 @@ class ClikSolver {
     if (!clamped_damped_solve<M>(A, lambda_, v, qdot, limited)) return Status::invalid_input;
     if (limited) status = worst(status, Status::limit_active);
     if (!detail::all_finite(fixed<M>(qdot))) return Status::invalid_input;
-    return worst(status, stall_status());
+    return status;
   }
 
   /// Fills J_ (task Jacobian) and error_ (task error) at the kinematics in kin_ (valid).
@@ -473,13 +472,96 @@ class ClikSolver {
     return clamped_damped_solve<Dynamic>(A, lambda, error_, dq, limited) && dq.allFinite();
   }
 
+  /// Adds the step dq (at most ik_max_step long) to q and projects q onto the hard limits.
+  void take_ik_step(Joints& q, Joints& dq) const {
+    const S step_norm = dq.norm();
+    if (step_norm > options_.ik_max_step) dq *= options_.ik_max_step / step_norm;
+    q += dq;
+    if (options_.enforce_limits) project_to_limits(*model_, q);
+  }
+
+  /// Damped steps dq = J* e (no secondary objective) toward desired_ until |e| < ik_tolerance
+  /// (ok), no progress for 10 iterations or ik_max_iterations (unreachable), or a q outside
+  /// the chart (invalid_input); iterations counted from `done`. kin_ and error_ end at q.
+  IkResult<S> converge(Joints& q, int done) {
+    IkResult<S> result;
+    S last_error = std::numeric_limits<S>::infinity();
+    int no_progress = 0;
+    for (int it = done;; ++it) {
+      result.iterations = it;
+      if (forward_kinematics(*model_, kin_, q) == Status::invalid_input) return result;
+      task_jacobian_and_error();
+      const S err = error_.norm();
+      result.error = err;
+      if (err < options_.ik_tolerance) {
+        result.status = Status::ok;
+        return result;
+      }
+      no_progress = err < last_error * (S(1) - S(1e-4)) ? 0 : no_progress + 1;
+      if (no_progress >= 10 || it >= done + options_.ik_max_iterations) break;
+      last_error = std::min(last_error, err);
+      // Levenberg-Marquardt-like damping that shrinks as the error does; limits that
+      // block the step are clamped as in rate().
+      const S lambda = std::max(options_.damping, std::min(S(0.1), err));
+      q0dot_is_zero_ = true;
+      if (!ik_step(lambda, stage_)) return result;
+      take_ik_step(q, stage_);
+    }
+    result.status = Status::unreachable;
+    return result;
+  }
+
+  /// From a converged q: steps dq = J* e + (I - J* J) p, p the limit push of secondary_objective
+  /// at unit gain (each step would remove every margin intrusion alone), until no limit is
+  /// inside its margin or the total intrusion stops falling (1e-3 relative, 10 iterations);
+  /// at most ik_max_iterations. Returns the iteration count, from `done`.
+  int relax_limit_margins(Joints& q, int done) {
+    S best = limit_intrusion();
+    int it = done, no_progress = 0;
+    while (it < done + options_.ik_max_iterations && no_progress < 10) {
+      ++it;
+      q0dot_.setZero();
+      add_limit_push(S(1));
+      q0dot_is_zero_ = false;
+      if (!ik_step(options_.damping, stage_)) break;
+      take_ik_step(q, stage_);
+      if (forward_kinematics(*model_, kin_, q) == Status::invalid_input) break;  // converge() reports it
+      task_jacobian_and_error();
+      const S intrusion = limit_intrusion();
+      if (!(intrusion > S(0))) break;
+      no_progress = intrusion < best * (S(1) - S(1e-3)) ? 0 : no_progress + 1;
+      best = std::min(best, intrusion);
+    }
+    return it;
+  }
+
+  /// Sum over the limits inside their margin of (m - g) / m at kin_ (0: none inside).
+  S limit_intrusion() const {
+    S total = S(0);
+    for (int i = 0; i < model_->n; ++i)
+      for_each_limit(i, [&](S g, S scale, const Vec3<S>&) {
+        const S margin = options_.limit_margin * scale;
+        if (g < margin) total += (margin - g) / margin;
+      });
+    return total;
+  }
+
+  /// True when a limit of kin_ sits at its bound (within 1e-7 of its size).
+  bool at_a_limit() const {
+    bool any = false;
+    for (int i = 0; i < model_->n; ++i)
+      for_each_limit(i, [&](S g, S scale, const Vec3<S>&) { any = any || g <= S(1e-7) * scale; });
+    return any;
+  }
+
   /// qdot = J* v + (I - J* J) q0dot_ with A = J J^T (undamped on entry) + lambda^2 I,
   /// factored once. Limits at their bound that qdot pushes beyond are clamped: solved
   /// again with J P and P q0dot, P the block-diagonal per-section projector off their
   /// gradients (sets limited). Modifies J_ and q0dot_ then. False if A is not SPD.
   template <int M>
   bool clamped_damped_solve(TaskMatrix A, S lambda, const TaskVector& v, Joints& qdot, bool& limited) {
-    A.diagonal().array() += lambda * lambda;
+    lambda_sq_ = lambda * lambda;
+    A.diagonal().array() += lambda_sq_;
     if (!llt_.compute(A)) return false;
     damped_solve<M>(v, qdot);
     if (!options_.enforce_limits || !find_blocking_limits(qdot)) return true;
@@ -490,7 +572,7 @@ class ClikSolver {
     }
     if (!q0dot_is_zero_) apply_limit_projector(q0dot_);
     A = gram<M>();
-    A.diagonal().array() += lambda * lambda;
+    A.diagonal().array() += lambda_sq_;
     if (!llt_.compute(A)) return false;
     damped_solve<M>(v, qdot);
     apply_limit_projector(qdot);  // removes round-off along the clamped directions
@@ -498,13 +580,17 @@ class ClikSolver {
     return true;
   }
 
-  /// qdot = J* v + (I - J* J) q0dot with the factored A = J J^T + lambda^2 I.
+  /// qdot = J* v + (I - J* J) q0dot with the factored A = J J^T + lambda^2 I; also the
+  /// task-velocity residual |v - J qdot| = lambda^2 |A^-1 (v - J q0dot)| and |v| (update_stall()).
   template <int M>
   void damped_solve(const TaskVector& v, Joints& qdot) {
     const auto J = task_jacobian<M>();
     auto x = fixed<M>(qdot);
+    task_command_ = v.norm();
     if (q0dot_is_zero_) {
-      x.noalias() = J.transpose() * llt_.solve(v);
+      const TaskVector y = llt_.solve(v);
+      x.noalias() = J.transpose() * y;
+      task_residual_ = lambda_sq_ * y.norm();
       return;
     }
     const auto q0 = fixed<M>(static_cast<const Joints&>(q0dot_));
@@ -513,6 +599,7 @@ class ClikSolver {
     const TaskVector y = llt_.solve(v - Jq0);
     x = q0;
     x.noalias() += J.transpose() * y;
+    task_residual_ = lambda_sq_ * y.norm();
   }
 
   /// The lower triangle of J J^T (all the factorisations read), by column outer products.
@@ -537,12 +624,11 @@ class ClikSolver {
     for (int i = 0; i < model_->n; ++i) {
       LimitBasis& basis = blocking_[i];
       basis.count = 0;
-      const SectionState<S>& st = kin_.sections[i];
-      const S kappa_lim = curvature_limit(i);
-      auto consider = [&](S g, S scale, const Vec3<S>& grad_xi) {
+      const Mat3<S>& dxi_dq = kin_.sections[i].dxi_dq;
+      for_each_limit(i, [&](S g, S scale, const Vec3<S>& grad_xi) {
         if (!(g <= S(1e-7) * scale)) return;
         Vec3<S> a = Vec3<S>::Zero();
-        for (int c = 0; c < d; ++c) a[c] = grad_xi.dot(st.dxi_dq.col(c));
+        for (int c = 0; c < d; ++c) a[c] = grad_xi.dot(dxi_dq.col(c));
         S rate_g = S(0);
         for (int c = 0; c < d; ++c) rate_g += a[c] * qdot[i * d + c];
         if (!(rate_g < S(0))) return;
@@ -551,21 +637,7 @@ class ClikSolver {
         if (!(norm > S(1e-12))) return;
         basis.axes.col(basis.count++) = a / norm;
         any = true;
-      };
-      const S L = model_->lengths[i];
-      if (is_extensible(model_->chart)) {
-        consider(st.s - model_->s_min[i], L, Vec3<S>(S(1), S(0), S(0)));
-        if (std::isfinite(model_->s_max[i])) consider(model_->s_max[i] - st.s, L, Vec3<S>(S(-1), S(0), S(0)));
-      }
-      if (st.beta > S(0)) {
-        const Vec3<S> dbeta(S(0), st.u / st.beta, st.v / st.beta);
-        if (std::isfinite(model_->beta_max[i])) consider(model_->beta_max[i] - st.beta, model_->beta_max[i], -dbeta);
-        if (std::isfinite(kappa_lim)) {
-          const S kappa = st.beta / st.s;
-          const Vec3<S> dkappa = Vec3<S>(-kappa / st.s, S(0), S(0)) + dbeta / st.s;
-          consider(kappa_lim - kappa, kappa_lim, -dkappa);
-        }
-      }
+      });
     }
     return any;
   }
@@ -583,12 +655,7 @@ class ClikSolver {
     }
   }
 
-  /// |kappa| limit of section i: the model's, and r kappa < 1 for its largest hole.
-  S curvature_limit(int i) const {
-    return model_->hole_radius_max[i] > S(0)
-               ? std::min(model_->kappa_max[i], (S(1) - S(1e-6)) / model_->hole_radius_max[i])
-               : model_->kappa_max[i];
-  }
+  S curvature_limit(int i) const { return ccr::curvature_limit(*model_, i); }
 
   /// sigma_min of J from A = J J^T (before damping). The direction task's 6 rows have rank 5
   /// by construction (z . z_dot = 0, eigenvector (0, z)): its smallest eigenvalue is that
@@ -599,59 +666,74 @@ class ClikSolver {
     return std::sqrt(std::max(eig.eigenvalues()[T == Task::direction ? 1 : 0], S(0)));
   }
 
-  /// q0dot_ = -k_rest (q - q_rest) - k_lim grad H(q), H the limit-avoidance cost
-  /// H = sum over sections of ((lo + m - x)/m)^2 inside the lower margin and
-  /// ((x - hi + m)/m)^2 inside the upper one, for the arc length s (extensible charts),
-  /// the bending angle and the curvature.
+  /// Calls visit(g, scale, grad_xi) for each finite limit g >= 0 of section i at kin_, with
+  /// grad_xi = dg/d(s, u, v) and scale the limit's size: the arc length in the extensible
+  /// charts (g = s - s_min and s_max - s, scale L0), the bending angle (g = beta_max - |beta|,
+  /// scale beta_max) and the curvature (g = kappa_lim - |kappa|, scale kappa_lim). The last
+  /// two are skipped at beta = 0, where they are at their widest.
+  template <typename Visit>
+  void for_each_limit(int i, Visit&& visit) const {
+    const SectionState<S>& st = kin_.sections[i];
+    if (is_extensible(model_->chart)) {
+      visit(st.s - model_->s_min[i], model_->lengths[i], Vec3<S>(S(1), S(0), S(0)));
+      if (std::isfinite(model_->s_max[i]))
+        visit(model_->s_max[i] - st.s, model_->lengths[i], Vec3<S>(S(-1), S(0), S(0)));
+    }
+    if (!(st.beta > S(0))) return;
+    const Vec3<S> dbeta(S(0), st.u / st.beta, st.v / st.beta);
+    if (std::isfinite(model_->beta_max[i])) visit(model_->beta_max[i] - st.beta, model_->beta_max[i], Vec3<S>(-dbeta));
+    const S kappa_lim = curvature_limit(i);
+    if (std::isfinite(kappa_lim)) {
+      const S kappa = st.beta / st.s;  // d kappa = d beta / s - kappa ds / s
+      visit(kappa_lim - kappa, kappa_lim, Vec3<S>(Vec3<S>(kappa / st.s, S(0), S(0)) - dbeta / st.s));
+    }
+  }
+
+  /// q0dot_ = -k_rest (q - q_rest) + k_lim sum_k (m_k - g_k) a_k / |a_k|^2 over the limits
+  /// g_k of for_each_limit inside their margin (g_k < m_k = limit_margin x scale), with
+  /// a_k = dg_k/dq: each intrusion alone would recede as dg_k/dt = k_lim (m_k - g_k), a
+  /// first-order return with time constant 1 / k_lim whatever the units of g_k.
   void secondary_objective(const Joints& q) {
     q0dot_is_zero_ = !(options_.rest_gain > S(0)) && !(options_.limit_gain > S(0));
     if (q0dot_is_zero_) return;
     q0dot_.setZero();
     if (options_.rest_gain > S(0)) q0dot_ = -options_.rest_gain * (q - q_rest_);
-    if (!(options_.limit_gain > S(0))) return;
+    if (options_.limit_gain > S(0)) add_limit_push(options_.limit_gain);
+  }
+
+  /// q0dot_ += gain sum_k (m_k - g_k) a_k / |a_k|^2 (secondary_objective()) at kin_.
+  void add_limit_push(S gain) {
     const int d = model_->dof_per_section();
     for (int i = 0; i < model_->n; ++i) {
-      const SectionState<S>& st = kin_.sections[i];
-      // grad H in natural coordinates (s, u, v), then dxi/dq^T.
-      Vec3<S> grad = Vec3<S>::Zero();
-      const S m = options_.limit_margin;
-      if (is_extensible(model_->chart)) {
-        const S ms = m * model_->lengths[i];
-        grad[0] += barrier_slope(st.s, model_->s_min[i], model_->s_max[i], ms);
-      }
-      if (st.beta > S(0)) {
-        const Vec3<S> dbeta(S(0), st.u / st.beta, st.v / st.beta);
-        if (std::isfinite(model_->beta_max[i]))
-          grad += barrier_slope(st.beta, -model_->beta_max[i], model_->beta_max[i], m * model_->beta_max[i]) * dbeta;
-        const S kappa_lim = curvature_limit(i);
-        if (std::isfinite(kappa_lim)) {
-          const S kappa = st.beta / st.s;
-          const Vec3<S> dkappa = Vec3<S>(-kappa / st.s, S(0), S(0)) + dbeta / st.s;
-          grad += barrier_slope(kappa, -kappa_lim, kappa_lim, m * kappa_lim) * dkappa;
-        }
-      }
-      for (int c = 0; c < d; ++c) q0dot_[i * d + c] -= options_.limit_gain * grad.dot(st.dxi_dq.col(c));
+      const Mat3<S>& dxi_dq = kin_.sections[i].dxi_dq;
+      for_each_limit(i, [&](S g, S scale, const Vec3<S>& grad_xi) {
+        const S margin = options_.limit_margin * scale;
+        if (!(g < margin)) return;
+        Vec3<S> a = Vec3<S>::Zero();
+        for (int c = 0; c < d; ++c) a[c] = grad_xi.dot(dxi_dq.col(c));
+        const S a2 = a.squaredNorm();
+        if (!(a2 > S(0))) return;
+        const S push = gain * (margin - g) / a2;
+        for (int c = 0; c < d; ++c) q0dot_[i * d + c] += push * a[c];
+      });
     }
   }
 
-  /// d/dx of ((lo + m - x)/m)^2 below lo + m and ((x - hi + m)/m)^2 above hi - m.
-  static S barrier_slope(S x, S lo, S hi, S m) {
-    if (x < lo + m) return -S(2) * (lo + m - x) / (m * m);
-    if (x > hi - m) return S(2) * (x - hi + m) / (m * m);
-    return S(0);
-  }
-
-  /// Updates the stall counter from the error at the last evaluation.
-  Status stall_status() {
+  /// Stall detection, once per step, from its last evaluation: a step stalls when the task
+  /// error is above unreachable_error, has not improved on its best by 1e-4 relative, and
+  /// either a limit was clamped or projected in the step (`limited`) or most of the
+  /// commanded task velocity v cannot be produced (|v - J qdot| > |v| / 2): the target pulls
+  /// the tip where it cannot go. unreachable after unreachable_window consecutive stalled
+  /// steps. Tracking with a steady lag and no limit (the task velocity met) never stalls.
+  Status update_stall(bool limited) {
     const S err = error_.norm();
-    if (err < options_.unreachable_error || err < best_error_ * (S(1) - S(1e-4))) {
-      best_error_ = std::min(best_error_, err);
-      if (err < options_.unreachable_error) best_error_ = err;
-      stall_ = 0;
-      return Status::ok;
-    }
-    ++stall_;
-    return stall_ >= options_.unreachable_window ? Status::unreachable : Status::ok;
+    const bool improved = err < best_error_ * (S(1) - S(1e-4));
+    const bool close = err < options_.unreachable_error;
+    if (improved || close) best_error_ = err;
+    const bool blocked = limited || task_residual_ > S(0.5) * task_command_;
+    stall_ = improved || close || !blocked ? 0 : stall_ + 1;
+    stall_status_ = stall_ >= options_.unreachable_window ? Status::unreachable : Status::ok;
+    return stall_status_;
   }
 
   /// The rest of an RK4 step once k1_ = rate(t, q) is known.
@@ -758,8 +840,12 @@ class ClikSolver {
   };
   SectionArray<LimitBasis, N> blocking_;
   Joints stage_scratch_;
-  S best_error_ = S(0);
-  int stall_ = 0;
+  S lambda_sq_ = S(0);      ///< lambda^2 of the last solve
+  S task_residual_ = S(0);  ///< |v - J qdot| of the last solve
+  S task_command_ = S(0);   ///< |v| of the last solve
+  S best_error_ = S(0);     ///< smallest task error of the stall history
+  int stall_ = 0;           ///< consecutive stalled steps
+  Status stall_status_ = Status::ok;  ///< update_stall()'s last result
   bool q0dot_is_zero_ = true;  ///< no secondary objective: q0dot_ is 0 and its term is skipped
 };
 
