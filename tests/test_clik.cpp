@@ -1117,6 +1117,76 @@ TEST_CASE("limits: the hard limits hold after every step, and clamping is report
   }
 }
 
+TEST_CASE("limits: the cable travel holds after every step, and the cables stop at it", "[clik][limits][cables]") {
+  // The paper run needs |Delta L| up to 0.24 / 0.37 / 0.87 m (sections 1 / 2 / 3, arc-length
+  // changes included); a travel of 0.2 m stops cables of every section.
+  const double travel = 0.2;
+  ccr::RobotSpec<double> spec = paper_spec(0.2, 3.0);
+  auto run = [&](double cable_travel, double limit_gain) {
+    spec.cable_travel = cable_travel;
+    const Model3 model = build<3>(spec);
+    ccr::SolverOptions<double> o;
+    o.limit_gain = limit_gain;
+    o.limit_margin = kPaperLimitMargin;
+    ccr::ClikSolver<double, 3> solver(model, o);
+    REQUIRE(solver.setup().status == Status::ok);
+    Joints<3> q = paper_q0();
+    PaperRun out;
+    out.status = solver.run(ccr::PaperPath<double>{}, q, 0.0, 2 * kPi,
+                            [&out](const ccr::StepRecord<double, 3>& r) { out.records.push_back(keep(r)); });
+    return out;
+  };
+  auto largest_delta = [](const PaperRun& r) {
+    double m = 0;
+    for (const Rec& rec : r.records) m = std::max(m, rec.delta.cwiseAbs().maxCoeff());
+    return m;
+  };
+  // Without a travel the run goes far past it: the checks below can fail.
+  const PaperRun unlimited = run(std::numeric_limits<double>::infinity(), kPaperLimitGain);
+  CHECK(largest_delta(unlimited) > 4 * travel);
+  // A finite travel that is never approached changes nothing, to the last bit.
+  const PaperRun far = run(10.0, kPaperLimitGain);
+  REQUIRE(far.records.size() == unlimited.records.size());
+  bool identical = true;
+  for (std::size_t k = 0; k < far.records.size(); ++k)
+    identical = identical && far.records[k].q == unlimited.records[k].q && far.records[k].delta == unlimited.records[k].delta;
+  CHECK(identical);
+  for (double k_lim : {0.0, kPaperLimitGain}) {
+    const PaperRun r = run(travel, k_lim);
+    CAPTURE(k_lim);
+    REQUIRE(r.status != Status::invalid_input);
+    int at_travel = 0, limited = 0, outward = 0;
+    double worst_excess = 0, speed_max = 0, worst_outward = 0;
+    for (const Rec& rec : r.records) {
+      REQUIRE(all_finite(rec));
+      speed_max = std::max(speed_max, rec.speed.cwiseAbs().maxCoeff());
+      bool on = false;
+      for (int j = 0; j < rec.delta.size(); ++j) {
+        const double d = std::abs(rec.delta[j]);
+        worst_excess = std::max(worst_excess, d / travel - 1);
+        if (d >= travel * (1 - 1e-7)) {
+          on = true;
+          // d|Delta L|/dt of a cable at its travel: the clamp lets it only come back.
+          const double out = (rec.delta[j] > 0 ? 1 : -1) * rec.speed[j];
+          worst_outward = std::max(worst_outward, out);
+          if (out > 1e-6) ++outward;
+        }
+      }
+      if (on) ++at_travel;
+      if (rec.status == Status::limit_active) ++limited;
+    }
+    std::printf("[test_clik] cable travel %.2f m, k_lim %.0f: %zu records, %d with a cable at its travel, %d "
+                "limit_active, largest |Delta L| / travel - 1 = %.2e, largest outward speed at the travel %.2e m/s (%d records "
+                "above 1e-6; largest |speed| %.3f m/s), run %s\n",
+                travel, k_lim, r.records.size(), at_travel, limited, worst_excess, worst_outward, outward, speed_max,
+                ccr::to_string(r.status));
+    CHECK(worst_excess <= 1e-9);
+    CHECK(at_travel > 100);
+    CHECK(limited > 100);
+    CHECK(outward == 0);
+  }
+}
+
 TEST_CASE("limits: run records report the clamping of the step that produced them", "[clik][limits]") {
   const Model3 model = build<3>(paper_spec(0.5, 1.5, 0.6, 2.5));
   ccr::SolverOptions<double> o;

@@ -247,6 +247,13 @@ class ClikSolver {
     else q_rest_.setZero();
     detail::resize(blocking_, model.n);
     stage_scratch_.setZero(model.dof());
+    travel_limited_ = std::isfinite(model.cable_travel) && model.cable_count > 0;
+    cable_unit_.setZero(model.cable_count);
+    cable_rates_.setZero(model.cable_count);
+    axis_scratch_.setZero(model.dof());
+    dense_axes_.setZero(model.dof(), model.dof());
+    J_free_.setZero(kRows, model.dof());
+    q0dot_free_.setZero(model.dof());
     // Size the record once, so that filling it never allocates.
     record_.q.setZero(model.dof());
     record_.qdot.setZero(model.dof());
@@ -318,7 +325,7 @@ class ClikSolver {
       return result;
     desired_ = PathPoint<S>{target, Vec3<S>::Zero()};
     // Start inside the hard limits: a converged q must satisfy them even when the start does not.
-    if (options_.enforce_limits) project_to_limits(*model_, q);
+    if (options_.enforce_limits) project_to_all_limits(q);
     result = converge(q, 0);
     if (result.status == Status::ok && options_.limit_gain > S(0) && limit_intrusion() > S(0)) {
       start_ = q;  // the converged q, kept in case the relaxed one does not converge again
@@ -351,7 +358,7 @@ class ClikSolver {
       const IkResult<S> ik = solve_to(evaluate_path(path, t0).position, q);
       if (ik.status == Status::unreachable || ik.status == Status::invalid_input) return ik.status;
       worst_status = worst(worst_status, ik.status);
-    } else if (options_.enforce_limits && project_to_limits(*model_, q)) {
+    } else if (options_.enforce_limits && project_to_all_limits(q)) {
       worst_status = worst(worst_status, Status::limit_active);  // start inside the hard limits, as solve_to does
     }
     const long steps = static_cast<long>(std::ceil((t_end - t0) / options_.dt - S(1e-9)));
@@ -412,6 +419,7 @@ class ClikSolver {
     Status status = detail::forward_kinematics_in<C>(*model_, kin_, q);
     kin_.status = status;
     if (status == Status::invalid_input) return status;
+    if (travel_limited_) cable_lengths(*model_, kin_, cables_);
     task_jacobian_and_error<C>();
     TaskVector v = gain_ * error_;
     v.template head<3>() += desired_.velocity;
@@ -473,11 +481,20 @@ class ClikSolver {
   }
 
   /// Adds the step dq (at most ik_max_step long) to q and projects q onto the hard limits.
-  void take_ik_step(Joints& q, Joints& dq) const {
+  void take_ik_step(Joints& q, Joints& dq) {
     const S step_norm = dq.norm();
     if (step_norm > options_.ik_max_step) dq *= options_.ik_max_step / step_norm;
     q += dq;
-    if (options_.enforce_limits) project_to_limits(*model_, q);
+    if (options_.enforce_limits) project_to_all_limits(q);
+  }
+
+  /// forward_kinematics at q into kin_ (and the cable lengths when the travel is limited),
+  /// then the task Jacobian and error. False outside the chart.
+  bool evaluate_at(const Joints& q) {
+    if (forward_kinematics(*model_, kin_, q) == Status::invalid_input) return false;
+    if (travel_limited_) cable_lengths(*model_, kin_, cables_);
+    task_jacobian_and_error();
+    return true;
   }
 
   /// Damped steps dq = J* e (no secondary objective) toward desired_ until |e| < ik_tolerance
@@ -489,8 +506,7 @@ class ClikSolver {
     int no_progress = 0;
     for (int it = done;; ++it) {
       result.iterations = it;
-      if (forward_kinematics(*model_, kin_, q) == Status::invalid_input) return result;
-      task_jacobian_and_error();
+      if (!evaluate_at(q)) return result;
       const S err = error_.norm();
       result.error = err;
       if (err < options_.ik_tolerance) {
@@ -525,8 +541,7 @@ class ClikSolver {
       q0dot_is_zero_ = false;
       if (!ik_step(options_.damping, stage_)) break;
       take_ik_step(q, stage_);
-      if (forward_kinematics(*model_, kin_, q) == Status::invalid_input) break;  // converge() reports it
-      task_jacobian_and_error();
+      if (!evaluate_at(q)) break;  // converge() reports it
       const S intrusion = limit_intrusion();
       if (!(intrusion > S(0))) break;
       no_progress = intrusion < best * (S(1) - S(1e-3)) ? 0 : no_progress + 1;
@@ -543,6 +558,12 @@ class ClikSolver {
         const S margin = options_.limit_margin * scale;
         if (g < margin) total += (margin - g) / margin;
       });
+    if (travel_limited_) {
+      const S margin = options_.limit_margin * model_->cable_travel;
+      for_each_cable_limit([&](int, S g, S) {
+        if (g < margin) total += (margin - g) / margin;
+      });
+    }
     return total;
   }
 
@@ -551,6 +572,8 @@ class ClikSolver {
     bool any = false;
     for (int i = 0; i < model_->n; ++i)
       for_each_limit(i, [&](S g, S scale, const Vec3<S>&) { any = any || g <= S(1e-7) * scale; });
+    if (travel_limited_)
+      for_each_cable_limit([&](int, S g, S) { any = any || g <= S(1e-7) * model_->cable_travel; });
     return any;
   }
 
@@ -564,18 +587,28 @@ class ClikSolver {
     A.diagonal().array() += lambda_sq_;
     if (!llt_.compute(A)) return false;
     damped_solve<M>(v, qdot);
-    if (!options_.enforce_limits || !find_blocking_limits(qdot)) return true;
-    for (int r = 0; r < kRows; ++r) {
-      stage_scratch_ = J_.row(r).transpose();
-      apply_limit_projector(stage_scratch_);
-      J_.row(r) = stage_scratch_.transpose();
-    }
-    if (!q0dot_is_zero_) apply_limit_projector(q0dot_);
-    A = gram<M>();
-    A.diagonal().array() += lambda_sq_;
-    if (!llt_.compute(A)) return false;
-    damped_solve<M>(v, qdot);
-    apply_limit_projector(qdot);  // removes round-off along the clamped directions
+    if (!options_.enforce_limits || !find_blocking_limits(qdot, false)) return true;
+    // Active set: the clamped qdot may push other limits at their bound; add them and solve
+    // again until none does (each pass adds at least one axis, so at most m passes).
+    J_free_ = J_;
+    q0dot_free_ = q0dot_;
+    do {
+      J_ = J_free_;
+      for (int r = 0; r < kRows; ++r) {
+        stage_scratch_ = J_.row(r).transpose();
+        apply_limit_projector(stage_scratch_);
+        J_.row(r) = stage_scratch_.transpose();
+      }
+      if (!q0dot_is_zero_) {
+        q0dot_ = q0dot_free_;
+        apply_limit_projector(q0dot_);
+      }
+      A = gram<M>();
+      A.diagonal().array() += lambda_sq_;
+      if (!llt_.compute(A)) return false;
+      damped_solve<M>(v, qdot);
+      apply_limit_projector(qdot);  // removes round-off along the clamped directions
+    } while (find_blocking_limits(qdot, true));
     limited = true;
     return true;
   }
@@ -613,17 +646,29 @@ class ClikSolver {
     return A;
   }
 
-  /// Collects, per section, the unit gradients (in that section's joint variables) of the
-  /// limits g >= 0 that sit at their bound (g <= tolerance) while qdot decreases them:
-  /// arc length (extensible charts), bending angle, curvature. Orthonormalised within
-  /// the section; sections do not share variables (these limits do not depend on theta).
-  /// Returns true if any limit blocks.
-  bool find_blocking_limits(const Joints& qdot) {
+  /// Collects the unit gradients of the limits g >= 0 that sit at their bound (g <= 1e-7 of
+  /// the limit's size) while qdot decreases them, as the axes of the projector P of
+  /// apply_limit_projector(). First pass (accumulate = false): the section limits (arc
+  /// length, bending angle, curvature; they do not depend on theta) orthonormalised within
+  /// their section, then the cable travels (dense gradients) orthonormalised against all
+  /// axes so far. Later passes add, as dense axes, the limits that the clamped qdot still
+  /// decreases. Returns true if it added an axis.
+  bool find_blocking_limits(const Joints& qdot, bool accumulate) {
     const int d = model_->dof_per_section();
-    bool any = false;
+    bool added = false;
+    if (!accumulate) dense_axis_count_ = 0;
+    // Appends a (m values) as a dense axis once orthogonal to every axis so far.
+    auto add_dense = [&](Joints& a) {
+      const S norm0 = a.norm();
+      apply_limit_projector(a);
+      const S norm = a.norm();
+      if (!(norm > S(1e-9) * norm0) || dense_axis_count_ >= dense_axes_.cols()) return;
+      dense_axes_.col(dense_axis_count_++) = a / norm;
+      added = true;
+    };
     for (int i = 0; i < model_->n; ++i) {
       LimitBasis& basis = blocking_[i];
-      basis.count = 0;
+      if (!accumulate) basis.count = 0;
       const Mat3<S>& dxi_dq = kin_.sections[i].dxi_dq;
       for_each_limit(i, [&](S g, S scale, const Vec3<S>& grad_xi) {
         if (!(g <= S(1e-7) * scale)) return;
@@ -632,14 +677,110 @@ class ClikSolver {
         S rate_g = S(0);
         for (int c = 0; c < d; ++c) rate_g += a[c] * qdot[i * d + c];
         if (!(rate_g < S(0))) return;
+        if (accumulate) {
+          Joints& full = axis_scratch_;
+          full.setZero();
+          for (int c = 0; c < d; ++c) full[i * d + c] = a[c];
+          add_dense(full);
+          return;
+        }
         for (int j = 0; j < basis.count; ++j) a -= basis.axes.col(j).dot(a) * basis.axes.col(j);
         const S norm = a.norm();
         if (!(norm > S(1e-12))) return;
         basis.axes.col(basis.count++) = a / norm;
-        any = true;
+        added = true;
       });
     }
-    return any;
+    if (!travel_limited_) return added;
+    // Cables at their travel that qdot pulls further: dg/dt = a . qdot < 0 with g = travel - |delta|.
+    cable_length_rates(*model_, kin_, cables_, qdot, cable_rates_);
+    for_each_cable_limit([&](int j, S g, S sign) {
+      if (!(g <= S(1e-7) * model_->cable_travel) || !(sign * cable_rates_[j] < S(0))) return;
+      cable_limit_gradient(j, sign, axis_scratch_);
+      add_dense(axis_scratch_);
+    });
+    return added;
+  }
+
+  /// Calls visit(j, g, sign) for every cable j at kin_ (cable_lengths done) with
+  /// g = cable_travel - |delta_j| [m] and sign = the sign of delta_j (+1 at 0).
+  template <typename Visit>
+  void for_each_cable_limit(Visit&& visit) const {
+    for (int j = 0; j < model_->cable_count; ++j) {
+      const S delta = cables_.delta[j];
+      visit(j, model_->cable_travel - std::abs(delta), delta < S(0) ? S(-1) : S(1));
+    }
+  }
+
+  /// a = dg/dq of cable j's travel limit g = cable_travel - |delta_j| (sign: of delta_j):
+  /// since d(delta)/dq = -J_l, a = sign J_l^T e_j, in O(n + cables).
+  void cable_limit_gradient(int j, S sign, Joints& a) {
+    cable_unit_.setZero();
+    cable_unit_[j] = sign;
+    cable_jacobian_transpose_times(*model_, kin_, cables_, cable_unit_, a);
+  }
+
+  /// Moves q back onto the cable travel where a cable exceeds it: per sweep, the worst
+  /// cable's linearised minimal-norm correction q += (|delta| - travel) a / |a|^2 (a = dg/dq),
+  /// then the other hard limits again (cyclic projection); up to 32 sweeps, until every
+  /// excess is below 1e-12 of the travel. Leaves kin_ and cables_ at q. True if q changed.
+  bool project_to_cable_travel(Joints& q) {
+    bool changed = false;
+    for (int sweep = 0; sweep < 32; ++sweep) {
+      if (forward_kinematics(*model_, kin_, q) == Status::invalid_input) return changed;
+      cable_lengths(*model_, kin_, cables_);
+      int worst_cable = -1;
+      S worst_excess = S(1e-12) * model_->cable_travel, worst_sign = S(1);
+      for_each_cable_limit([&](int j, S g, S sign) {
+        if (-g > worst_excess) {
+          worst_cable = j;
+          worst_excess = -g;
+          worst_sign = sign;
+        }
+      });
+      if (worst_cable < 0) return changed;
+      Joints& a = axis_scratch_;
+      cable_limit_gradient(worst_cable, worst_sign, a);
+      const S a2 = a.squaredNorm();
+      if (!(a2 > S(0))) return changed;
+      q += (worst_excess / a2) * a;
+      project_to_limits(*model_, q);
+      changed = true;
+    }
+    return changed;
+  }
+
+  /// Largest |delta_j| - cable_travel at cables_ [m] (<= 0: every cable within its travel).
+  S cable_excess() const {
+    S excess = -std::numeric_limits<S>::infinity();
+    for_each_cable_limit([&](int, S g, S) { excess = std::max(excess, -g); });
+    return excess;
+  }
+
+  /// q <- start_ + alpha (q - start_) with the largest alpha in [0, 1] (bisection, 30 halvings)
+  /// that keeps every cable within its travel, then the other hard limits; start_ (the step's
+  /// start) is taken as inside. Leaves kin_ and cables_ at q.
+  void shorten_to_cable_travel(Joints& q) {
+    S inside = S(0), outside = S(1);
+    for (int it = 0; it < 30; ++it) {
+      const S alpha = (inside + outside) / S(2);
+      stage_ = start_ + alpha * (q - start_);
+      project_to_limits(*model_, stage_);
+      const bool ok = forward_kinematics(*model_, kin_, stage_) != Status::invalid_input &&
+                      (cable_lengths(*model_, kin_, cables_), cable_excess() <= S(1e-12) * model_->cable_travel);
+      (ok ? inside : outside) = alpha;
+    }
+    stage_ = start_ + inside * (q - start_);
+    project_to_limits(*model_, stage_);
+    q = stage_;
+    forward_kinematics(*model_, kin_, q);
+    cable_lengths(*model_, kin_, cables_);
+  }
+
+  /// project_to_limits, and the cable travel when it is finite.
+  bool project_to_all_limits(Joints& q) {
+    const bool changed = project_to_limits(*model_, q);
+    return (travel_limited_ && project_to_cable_travel(q)) || changed;
   }
 
   /// x <- P x: removes from each section's block its components along the blocking limits.
@@ -653,6 +794,7 @@ class ClikSolver {
         for (int c = 0; c < d; ++c) x[i * d + c] -= dot * basis.axes(c, j);
       }
     }
+    for (int k = 0; k < dense_axis_count_; ++k) x -= dense_axes_.col(k).dot(x) * dense_axes_.col(k);
   }
 
   S curvature_limit(int i) const { return ccr::curvature_limit(*model_, i); }
@@ -717,6 +859,15 @@ class ClikSolver {
         for (int c = 0; c < d; ++c) q0dot_[i * d + c] += push * a[c];
       });
     }
+    if (!travel_limited_) return;
+    const S margin = options_.limit_margin * model_->cable_travel;
+    for_each_cable_limit([&](int j, S g, S sign) {
+      if (!(g < margin)) return;
+      Joints& a = axis_scratch_;
+      cable_limit_gradient(j, sign, a);
+      const S a2 = a.squaredNorm();
+      if (a2 > S(0)) q0dot_ += (gain * (margin - g) / a2) * a;
+    });
   }
 
   /// Stall detection, once per step, from its last evaluation: a step stalls when the task
@@ -768,10 +919,14 @@ class ClikSolver {
         !evaluate(k3, h, evaluate_path(path, t + h), k4_))
       return Status::invalid_input;
     x = x0 + (h / S(6)) * (k1 + S(2) * k2 + S(2) * k3 + k4);
-    if (options_.enforce_limits && project_to_limits(*model_, x)) limited = true;
+    if (options_.enforce_limits && project_to_all_limits(q)) limited = true;
     if (!detail::all_finite(x)) {
       x = x0;
       return Status::invalid_input;
+    }
+    if (options_.enforce_limits && travel_limited_ && cable_excess() > S(1e-9) * model_->cable_travel) {
+      shorten_to_cable_travel(q);  // the projection did not converge: keep the travel by a shorter step
+      limited = true;
     }
     return limited ? worst(status, Status::limit_active) : status;
   }
@@ -840,6 +995,16 @@ class ClikSolver {
   };
   SectionArray<LimitBasis, N> blocking_;
   Joints stage_scratch_;
+  // Cable travel as a limit (travel_limited_: finite travel and cables).
+  bool travel_limited_ = false;
+  CableVector<S, N> cable_unit_, cable_rates_;  ///< e_j (signed), J_l qdot
+  Joints axis_scratch_;                         ///< one limit's gradient (m values)
+  /// Blocking-limit axes beyond the per-section ones (cables, later active-set passes):
+  /// orthonormal, orthogonal to the section axes; the first dense_axis_count_ columns.
+  Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, times(3, N), times(3, N)> dense_axes_;
+  int dense_axis_count_ = 0;
+  TaskJacobian J_free_;                         ///< J_ before clamping (clamped_damped_solve)
+  Joints q0dot_free_;                           ///< q0dot_ before clamping
   S lambda_sq_ = S(0);      ///< lambda^2 of the last solve
   S task_residual_ = S(0);  ///< |v - J qdot| of the last solve
   S task_command_ = S(0);   ///< |v| of the last solve
