@@ -1,8 +1,9 @@
 /// \file bind_scenario.cpp
 /// ccr/io (scenario files): load_scenario from a path, TOML text or a dict (converted to a
 /// toml::table in C++ and handed to the same parser), run_scenario and its files. Compiled
-/// in only when the ccr_io library (which needs toml++) exists; otherwise the functions
-/// raise CcrError.
+/// in only when the ccr_io library (which needs toml++) exists; otherwise (a PyPI-only build:
+/// toml++ is not on PyPI) the functions exist and raise CcrError saying that scenario support
+/// needs toml++ at build time, and Scenario is a placeholder class (HAS_SCENARIOS is False).
 
 #include "common.hpp"
 
@@ -277,13 +278,33 @@ nothing is replaced unless the run succeeds). json_path None: the CSV's stem + .
 
 #else
 
+namespace {
+
+/// Why scenario support is missing; every scenario call raises CcrError with it.
+constexpr const char* kNoScenarios =
+    "pyccr was built without scenario support: toml++ (Debian: libtomlplusplus-dev) was not found "
+    "when pyccr was built, so ccr_io was left out. Install toml++ and rebuild pyccr "
+    "(pip install --force-reinstall --no-cache-dir .) to use scenario files; everything else works";
+
+/// Stands in for pyccr.Scenario, so that the name exists (isinstance, annotations) in every build.
+struct NoScenario {};
+
+}  // namespace
+
 void bind_scenario(py::module_& m) {
-  static const char* const kWhy =
-      "scenario files are unavailable: toml++ (and so the ccr_io library) was missing when pyccr was built";
+  py::class_<NoScenario>(m, "Scenario",
+                         "Unavailable: pyccr was built without toml++ (HAS_SCENARIOS is False); "
+                         "constructing it raises CcrError.")
+      .def(py::init([](const py::args&, const py::kwargs&) -> NoScenario {
+        fail(std::string("Scenario: ") + kNoScenarios);
+      }));
   for (const char* name : {"load_scenario", "paper_scenario", "paper_scenario_toml", "run_scenario",
-                           "run_scenario_to_files"})
+                           "run_scenario_to_files"}) {
+    const std::string why = std::string(name) + ": " + kNoScenarios;
     m.def(
-        name, [](py::args, py::kwargs) -> py::object { fail(kWhy); }, "Unavailable: toml++ was missing at build time.");
+        name, [why](const py::args&, const py::kwargs&) -> py::object { fail(why); },
+        "Unavailable: pyccr was built without toml++ (HAS_SCENARIOS is False); raises CcrError.");
+  }
 }
 
 #endif

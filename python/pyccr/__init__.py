@@ -12,6 +12,10 @@ carrying the C++ message.
 >>> robot.tip_position([2.0, 0.3, 0.1, 1.5, 0.5, 1.0, 1.0, 0.4, -0.5]).shape
 (3,)
 
+Scenario files (``load_scenario``, ``paper_scenario``, ``run_scenario``, ...) need toml++
+at build time (Debian's libtomlplusplus-dev; it is not on PyPI). Without it ``HAS_SCENARIOS``
+is ``False`` and those calls raise :class:`CcrError` saying so; everything else works.
+
 Plots of a ccr_sim run: ``python -m pyccr.plot RUN.csv --out DIR`` (needs matplotlib).
 """
 
@@ -30,6 +34,7 @@ from ._pyccr import (
     Path,
     Robot,
     SampledPath,
+    Scenario,
     Solver,
     Status,
     Task,
@@ -48,9 +53,6 @@ from ._pyccr import (
     varied_disk_cables,
 )
 
-if HAS_SCENARIOS:
-    from ._pyccr import Scenario  # noqa: F401
-
 __all__ = [
     "HAS_SCENARIOS",
     "AngleConvention",
@@ -66,6 +68,7 @@ __all__ = [
     "Path",
     "Robot",
     "SampledPath",
+    "Scenario",
     "Solver",
     "Status",
     "Task",
@@ -82,4 +85,4 @@ __all__ = [
     "run_scenario",
     "run_scenario_to_files",
     "varied_disk_cables",
-] + (["Scenario"] if HAS_SCENARIOS else [])
+]

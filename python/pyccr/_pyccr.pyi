@@ -8,6 +8,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __version__: str
+# False when pyccr was built without toml++ (e.g. from PyPI packages alone): then the
+# scenario functions below raise CcrError saying so, and Scenario cannot be made.
 HAS_SCENARIOS: bool
 
 F64 = NDArray[np.float64]
@@ -240,8 +242,10 @@ class Solver:
         start_on_path: bool = True,
     ) -> Dict[str, NDArray[Any]]: ...
 
+# Scenario files (ccr_io): need toml++ at build time (HAS_SCENARIOS); without it every
+# function below raises CcrError and Scenario is a placeholder.
 class Scenario:
-    """Only when HAS_SCENARIOS."""
+    """A resolved scenario (from load_scenario or paper_scenario); real only when HAS_SCENARIOS."""
 
     name: str
     description: str

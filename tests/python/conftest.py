@@ -94,4 +94,8 @@ def ccr_sim_binary():
     return exe if exe.is_file() else None
 
 
-requires_scenarios = pytest.mark.skipif(not pyccr.HAS_SCENARIOS, reason="pyccr built without toml++ (no scenarios)")
+# Scenario files need toml++ at build time (not on PyPI): a PyPI-only build has
+# HAS_SCENARIOS False, and its scenario tests are skipped with this reason
+# (test_scenarios.py checks the CcrError such a build raises instead).
+NO_SCENARIOS_REASON = "pyccr was built without toml++ (libtomlplusplus-dev), so without scenario support"
+requires_scenarios = pytest.mark.skipif(not pyccr.HAS_SCENARIOS, reason=NO_SCENARIOS_REASON)

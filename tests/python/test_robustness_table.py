@@ -17,7 +17,7 @@ import pytest
 
 import pyccr
 
-from conftest import ROOT, ccr_sim_binary
+from conftest import NO_SCENARIOS_REASON, ROOT, ccr_sim_binary
 
 DOC = ROOT / "docs" / "robustness.md"
 
@@ -106,7 +106,7 @@ def test_row(kind, call, exc, code, status, text, tmp_path):
     if kind == "py":
         assert code is None, "a py row gets an exception or a status, not an exit code"
         if "load_scenario" in call and not pyccr.HAS_SCENARIOS:
-            pytest.skip("pyccr built without scenarios")
+            pytest.skip(NO_SCENARIOS_REASON)
         run_py(call, exc, status, text)
     else:
         assert code is not None, "a sim row gets an exit code"

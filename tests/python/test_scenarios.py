@@ -18,10 +18,24 @@ else:  # pragma: no cover
 SHORT = ["solver.duration=0.3"]
 
 
-@pytest.mark.skipif(pyccr.HAS_SCENARIOS, reason="pyccr was built with scenarios")
-def test_without_toml_the_functions_explain():
-    with pytest.raises(pyccr.CcrError, match="toml\\+\\+ .* was missing when pyccr was built"):
-        pyccr.load_scenario("scenarios/paper.toml")
+SCENARIO_CALLS = ["load_scenario", "paper_scenario", "paper_scenario_toml", "run_scenario", "run_scenario_to_files"]
+
+
+@pytest.mark.skipif(pyccr.HAS_SCENARIOS, reason="pyccr was built with scenarios (toml++ found)")
+@pytest.mark.parametrize("name", SCENARIO_CALLS + ["Scenario"])
+def test_without_toml_the_functions_explain(name):
+    """A build without toml++ keeps every scenario name; each call raises CcrError naming the cause."""
+    assert name in pyccr.__all__
+    with pytest.raises(pyccr.CcrError, match=f"^{name}: pyccr was built without scenario support: "
+                                             "toml\\+\\+ \\(Debian: libtomlplusplus-dev\\) was not found"):
+        getattr(pyccr, name)("scenarios/paper.toml")
+
+
+def test_scenario_names_exist_in_every_build():
+    for name in SCENARIO_CALLS + ["Scenario"]:
+        assert name in pyccr.__all__ and callable(getattr(pyccr, name)), name
+    assert isinstance(pyccr.HAS_SCENARIOS, bool)
+    assert not isinstance(object(), pyccr.Scenario)
 
 
 @requires_scenarios
@@ -126,7 +140,7 @@ def test_run_scenario_to_files(tmp_path):
 
 
 @requires_scenarios
-@pytest.mark.skipif(ccr_sim_binary() is None, reason="build/release/apps/ccr_sim is not built")
+@pytest.mark.skipif(ccr_sim_binary() is None, reason="ccr_sim is not built (build/release/apps/ccr_sim or $CCR_SIM)")
 def test_paper_scenario_agrees_with_ccr_sim(tmp_path):
     csv = tmp_path / "p.csv"
     subprocess.run([str(ccr_sim_binary()), "-o", str(csv)], check=True, cwd=tmp_path, capture_output=True)
