@@ -539,8 +539,10 @@ class ClikSolver {
       basis.count = 0;
       const SectionState<S>& st = kin_.sections[i];
       const S kappa_lim = curvature_limit(i);
-      auto consider = [&](S g, S scale, const Vec3<S>& grad_xi) {
+      // gradient() gives grad g in (s, u, v); it is evaluated only for a limit at its bound.
+      auto consider = [&](S g, S scale, auto gradient) {
         if (!(g <= S(1e-7) * scale)) return;
+        const Vec3<S> grad_xi = gradient();
         Vec3<S> a = Vec3<S>::Zero();
         for (int c = 0; c < d; ++c) a[c] = grad_xi.dot(st.dxi_dq.col(c));
         S rate_g = S(0);
@@ -554,16 +556,18 @@ class ClikSolver {
       };
       const S L = model_->lengths[i];
       if (is_extensible(model_->chart)) {
-        consider(st.s - model_->s_min[i], L, Vec3<S>(S(1), S(0), S(0)));
-        if (std::isfinite(model_->s_max[i])) consider(model_->s_max[i] - st.s, L, Vec3<S>(S(-1), S(0), S(0)));
+        consider(st.s - model_->s_min[i], L, [] { return Vec3<S>(S(1), S(0), S(0)); });
+        if (std::isfinite(model_->s_max[i]))
+          consider(model_->s_max[i] - st.s, L, [] { return Vec3<S>(S(-1), S(0), S(0)); });
       }
       if (st.beta > S(0)) {
-        const Vec3<S> dbeta(S(0), st.u / st.beta, st.v / st.beta);
-        if (std::isfinite(model_->beta_max[i])) consider(model_->beta_max[i] - st.beta, model_->beta_max[i], -dbeta);
+        auto dbeta = [&st] { return Vec3<S>(S(0), st.u / st.beta, st.v / st.beta); };
+        if (std::isfinite(model_->beta_max[i]))
+          consider(model_->beta_max[i] - st.beta, model_->beta_max[i], [&] { return Vec3<S>(-dbeta()); });
         if (std::isfinite(kappa_lim)) {
           const S kappa = st.beta / st.s;
-          const Vec3<S> dkappa = Vec3<S>(-kappa / st.s, S(0), S(0)) + dbeta / st.s;
-          consider(kappa_lim - kappa, kappa_lim, -dkappa);
+          consider(kappa_lim - kappa, kappa_lim,
+                   [&] { return Vec3<S>(-(Vec3<S>(-kappa / st.s, S(0), S(0)) + dbeta() / st.s)); });
         }
       }
     }
@@ -661,34 +665,31 @@ class ClikSolver {
                           [&](auto chart) { return advance_in<decltype(chart)::value>(path, t, q, status); });
   }
 
-  /// advance() for chart C: the stages combined in place on vectors of compile-time size
+  /// advance() for chart C: the stages combined in place by loops of compile-time length
   /// (fixed N), the path evaluated once for the two middle stages.
   template <Chart C, typename Path>
   Status advance_in(const Path& path, S t, Joints& q, Status status) {
     constexpr int M = joints_in(C);
+    const int m = M == Dynamic ? static_cast<int>(q.size()) : M;
     const S h = options_.dt;
-    auto x = fixed<M>(q);
-    auto x0 = fixed<M>(start_);
-    auto stage = fixed<M>(stage_);
-    const auto k1 = fixed<M>(static_cast<const Joints&>(k1_)), k2 = fixed<M>(static_cast<const Joints&>(k2_)),
-               k3 = fixed<M>(static_cast<const Joints&>(k3_)), k4 = fixed<M>(static_cast<const Joints&>(k4_));
-    x0 = x;
+    for (int j = 0; j < m; ++j) start_[j] = q[j];
     bool limited = false;
-    auto evaluate = [&](const auto& k, S factor, const PathPoint<S>& desired, Joints& k_next) {
-      stage = x0 + factor * k;
-      if (options_.enforce_limits && project_to_limits(*model_, stage)) limited = true;
+    auto evaluate = [&](const Joints& k, S factor, const PathPoint<S>& desired, Joints& k_next) {
+      for (int j = 0; j < m; ++j) stage_[j] = start_[j] + factor * k[j];
+      if (options_.enforce_limits && project_to_limits(*model_, stage_)) limited = true;
       const Status s = rate_in<C>(desired, stage_, k_next);
       status = worst(status, s);
       return s != Status::invalid_input;
     };
     const PathPoint<S> mid = evaluate_path(path, t + h / S(2));
-    if (!evaluate(k1, h / S(2), mid, k2_) || !evaluate(k2, h / S(2), mid, k3_) ||
-        !evaluate(k3, h, evaluate_path(path, t + h), k4_))
+    if (!evaluate(k1_, h / S(2), mid, k2_) || !evaluate(k2_, h / S(2), mid, k3_) ||
+        !evaluate(k3_, h, evaluate_path(path, t + h), k4_))
       return Status::invalid_input;
-    x = x0 + (h / S(6)) * (k1 + S(2) * k2 + S(2) * k3 + k4);
-    if (options_.enforce_limits && project_to_limits(*model_, x)) limited = true;
-    if (!detail::all_finite(x)) {
-      x = x0;
+    const S h6 = h / S(6);
+    for (int j = 0; j < m; ++j) q[j] = start_[j] + h6 * (k1_[j] + S(2) * k2_[j] + S(2) * k3_[j] + k4_[j]);
+    if (options_.enforce_limits && project_to_limits(*model_, q)) limited = true;
+    if (!detail::all_finite(fixed<M>(q))) {
+      q = start_;
       return Status::invalid_input;
     }
     return limited ? worst(status, Status::limit_active) : status;

@@ -76,14 +76,24 @@ Status forward_kinematics_in(const Model<S, N>& model, KinematicsData<S, N>& dat
     const Status si = set_section_from_chart<C>(q_i, theta_abs, model.lengths[i], st);
     if (si == Status::invalid_input) return Status::invalid_input;
     status = worst(status, si);
-    const Mat3<S>& Rb = section_base_rotation(model, data, i);
     data.ops[i] = section_base_position(model, data, i);
-    data.ops[i].noalias() += Rb * st.p;
-    data.oRs[i].noalias() = Rb * st.R;
+    if (i == 0 && model.base_rotation_is_identity) {
+      data.ops[i] += st.p;
+      data.oRs[i] = st.R;
+    } else {
+      const Mat3<S>& Rb = section_base_rotation(model, data, i);
+      data.ops[i].noalias() += Rb * st.p;
+      data.oRs[i].noalias() = Rb * st.R;
+    }
   }
-  data.oR_tip.noalias() = data.oRs[n - 1] * model.tool_rotation;
-  data.op_tip = data.ops[n - 1];
-  data.op_tip.noalias() += data.oRs[n - 1] * model.tool_offset;
+  if (model.tool_is_trivial) {
+    data.oR_tip = data.oRs[n - 1];
+    data.op_tip = data.ops[n - 1];
+  } else {
+    data.oR_tip.noalias() = data.oRs[n - 1] * model.tool_rotation;
+    data.op_tip = data.ops[n - 1];
+    data.op_tip.noalias() += data.oRs[n - 1] * model.tool_offset;
+  }
   return status;
 }
 
@@ -169,7 +179,7 @@ CCR_ALWAYS_INLINE void section_columns(const SectionState<S>& st, const Mat3<S>&
 
 /// tip_jacobians for a chart known at compile time; J_w_q may be null.
 template <Chart C, typename S, int N, typename JX, typename JW>
-void tip_jacobians_in(const Model<S, N>& model, const KinematicsData<S, N>& data, JX& J_x_q, JW* J_w_q) {
+CCR_ALWAYS_INLINE void tip_jacobians_in(const Model<S, N>& model, const KinematicsData<S, N>& data, JX& J_x_q, JW* J_w_q) {
   constexpr int d = dof_per_section(C);
   const int n = N == Dynamic ? model.n : N;
   const bool relative_theta = has_theta(C) && model.angles == AngleConvention::relative;

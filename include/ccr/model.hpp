@@ -137,6 +137,9 @@ struct Model {
   Vec3<S> base_position = Vec3<S>::Zero();          ///< [m]
   Mat3<S> tool_rotation = Mat3<S>::Identity();      ///< end disk from tool
   Vec3<S> tool_offset = Vec3<S>::Zero();            ///< [m], in the end-disk frame
+  // Derived by make_model from the four fields above, so that the chain skips identity products.
+  bool base_rotation_is_identity = true;            ///< base_rotation == I
+  bool tool_is_trivial = true;                      ///< tool_rotation == I and tool_offset == 0
 
   // Cables, numbered from 0 here (from 1 in files and messages).
   int cable_count = 0;
@@ -284,6 +287,8 @@ BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
   m.base_position = spec.base_position;
   m.tool_rotation = spec.tool_rotation;
   m.tool_offset = spec.tool_offset;
+  m.base_rotation_is_identity = spec.base_rotation == Mat3<S>::Identity();
+  m.tool_is_trivial = spec.tool_rotation == Mat3<S>::Identity() && spec.tool_offset == Vec3<S>::Zero();
   m.cable_count = cables;
   m.cable_section.resize(cables);
   m.cable_radius.resize(cables);

@@ -40,7 +40,7 @@ struct SectionState {
 
 /// Sets the natural coordinates and evaluates p and R (no chart data); beta = |(u, v)|.
 template <typename S>
-void evaluate_section(S s, S u, S v, S beta, SectionState<S>& st) {
+CCR_ALWAYS_INLINE void evaluate_section(S s, S u, S v, S beta, SectionState<S>& st) {
   st.s = s;
   st.u = u;
   st.v = v;
@@ -92,7 +92,7 @@ void section_derivatives(const SectionState<S>& st, Mat3<S>& dp_dxi, Mat3<S>& dw
 /// near_singular at most near_straight_angle() from straight for the theta charts.
 /// The chart is a template parameter so that the per-step code knows its structure.
 template <Chart C, typename S>
-Status set_section_from_chart(const S* q_i, S theta_abs, S L0, SectionState<S>& st) {
+CCR_ALWAYS_INLINE Status set_section_from_chart(const S* q_i, S theta_abs, S L0, SectionState<S>& st) {
   using std::abs;
   using std::isfinite;
   if constexpr (has_theta(C)) {

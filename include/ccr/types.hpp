@@ -72,7 +72,7 @@ void resize(std::vector<T>& v, int n) {
 /// True when every entry of x is finite, with no branch per entry: x * 0 is 0 for a
 /// finite entry and NaN for an infinite or NaN one.
 template <typename Derived>
-bool all_finite(const Eigen::DenseBase<Derived>& x) {
+CCR_ALWAYS_INLINE bool all_finite(const Eigen::DenseBase<Derived>& x) {
   using Scalar = typename Derived::Scalar;
   return (x.derived().array() * Scalar(0)).sum() == Scalar(0);
 }

@@ -72,7 +72,7 @@ S series(S x) {
 
 /// sin b, cos b, f and g of b >= 0.
 template <typename S>
-ArcValues<S> arc_values(S b) {
+CCR_ALWAYS_INLINE ArcValues<S> arc_values(S b) {
   const S half = b / S(2);
   S sh, ch;
   sincos(half, sh, ch);

@@ -20,7 +20,7 @@ struct SinCos {
 };
 
 /// sin(r), cos(r) for |r| <= pi/4 (fdlibm __kernel_sin / __kernel_cos coefficients).
-inline SinCos sincos_kernel(double r) {
+CCR_ALWAYS_INLINE SinCos sincos_kernel(double r) {
   constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
                    S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
                    S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
@@ -40,7 +40,7 @@ inline SinCos sincos_kernel(double r) {
 CCR_NOINLINE inline SinCos sincos_libm(double x) { return {std::sin(x), std::cos(x)}; }
 
 /// sin(x) and cos(x).
-inline SinCos sin_cos(double x) {
+CCR_ALWAYS_INLINE SinCos sin_cos(double x) {
   if (std::abs(x) <= 0.785398163397448279) return sincos_kernel(x);  // pi/4 (rounded down): no reduction
   constexpr double kLimit = 823549.6644;  // 2^19 pi/2: the three-part reduction is exact below
   if (!(std::abs(x) <= kLimit)) return sincos_libm(x);
@@ -61,7 +61,7 @@ inline SinCos sin_cos(double x) {
 }
 
 /// s = sin(x), c = cos(x).
-inline void sincos(double x, double& s, double& c) {
+CCR_ALWAYS_INLINE void sincos(double x, double& s, double& c) {
   const SinCos r = sin_cos(x);
   s = r.s;
   c = r.c;

@@ -9,6 +9,8 @@
 
 #include <Eigen/Cholesky>
 
+#include "ccr/detail/config.hpp"
+
 namespace ccr {
 namespace detail {
 
@@ -34,7 +36,7 @@ class SpdSolver<S, 3> {
  public:
   using Matrix = Eigen::Matrix<S, 3, 3>;
   using Vector = Eigen::Matrix<S, 3, 1>;
-  bool compute(const Matrix& A) {
+  CCR_ALWAYS_INLINE bool compute(const Matrix& A) {
     using std::sqrt;
     const S d0 = A(0, 0);
     if (!(d0 > S(0))) return false;
@@ -50,7 +52,7 @@ class SpdSolver<S, 3> {
     l22_ = sqrt(d2);
     return true;
   }
-  Vector solve(const Vector& b) const {
+  CCR_ALWAYS_INLINE Vector solve(const Vector& b) const {
     // L y = b, then L^T x = y.
     const S y0 = b[0] / l00_;
     const S y1 = (b[1] - l10_ * y0) / l11_;
