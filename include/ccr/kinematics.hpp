@@ -131,8 +131,8 @@ struct SectionColumns {
   Vec3<S> dw[3];
 };
 
-/// SectionColumns of section st with base frame Rb and end frame Re (world), lever the
-/// vector from its end to the tool point. The theta charts use the geometry of the
+/// SectionColumns of section st with base frame Rb and end frame Re (world), chord the
+/// vector from its start to its end and lever from its end to the tool point (world). The theta charts use the geometry of the
 /// torsion-free frames directly: turning theta turns the section about its base z axis
 /// and untwists it about its end tangent, so in the base frame its end moves by z x p and
 /// its frame turns by z - R z = (-f u, -f v, g beta^2) (exact near straight); bending at
@@ -140,14 +140,13 @@ struct SectionColumns {
 /// derivative arc functions.
 template <Chart C, typename S>
 CCR_ALWAYS_INLINE void section_columns(const SectionState<S>& st, const Mat3<S>& Rb, const Mat3<S>& Re,
-                                       const Vec3<S>& lever, SectionColumns<S>& out) {
-  const Vec3<S> chord = Rb * st.p;  // start to end of the section, world
+                                       const Vec3<S>& chord, const Vec3<S>& lever, SectionColumns<S>& out) {
   if constexpr (has_theta(C)) {
     constexpr int b = C == Chart::paper ? 1 : 0;  // the beta column; theta follows it
     const S ct = st.dxi_dq(1, b), sn = st.dxi_dq(2, b);
-    out.dw[b + 1].noalias() = Rb * Vec3<S>(-st.R(0, 2), -st.R(1, 2), st.fn.g * st.beta * st.beta);
-    out.dx[b + 1].noalias() = Rb * Vec3<S>(-st.p.y(), st.p.x(), S(0));
-    out.dx[b + 1] += out.dw[b + 1].cross(lever);
+    // Rb (-f u, -f v, g beta^2) and Rb (z x p), written without their zero terms (R(2, 0) = -f u).
+    out.dw[b + 1] = st.R(2, 0) * Rb.col(0) + st.R(2, 1) * Rb.col(1) + (st.fn.g * st.beta * st.beta) * Rb.col(2);
+    out.dx[b + 1] = st.p.x() * Rb.col(1) - st.p.y() * Rb.col(0) + out.dw[b + 1].cross(lever);
     out.dw[b] = ct * Rb.col(1) - sn * Rb.col(0);
     if constexpr (C == Chart::paper) {
       // beta at fixed kappa moves the end along its tangent by ds = dbeta / kappa; kappa at
@@ -188,7 +187,8 @@ CCR_ALWAYS_INLINE void tip_jacobians_in(const Model<S, N>& model, const Kinemati
   SectionColumns<S> cols;
   for (int i = n - 1; i >= 0; --i) {
     const Vec3<S> lever = data.op_tip - data.ops[i];
-    section_columns<C>(data.sections[i], section_base_rotation(model, data, i), data.oRs[i], lever, cols);
+    const Vec3<S> chord = data.ops[i] - section_base_position(model, data, i);
+    section_columns<C>(data.sections[i], section_base_rotation(model, data, i), data.oRs[i], chord, lever, cols);
     if (relative_theta) {
       // d/d(theta_rel_i) = sum over sections k >= i of d/d(theta_abs_k).
       theta_sum_x += cols.dx[d - 1];
