@@ -1,12 +1,19 @@
 #pragma once
 /// \file detail/sincos.hpp
 /// sin and cos of one angle in one call, without a library call for the angles
-/// kinematics meets (|x| <= 2^19 pi/2): Cody-Waite reduction by pi/2 in three parts,
-/// then fdlibm's minimax kernels on [-pi/4, pi/4] (error below 1 ulp of the kernel,
-/// about 1-2 ulp overall). Larger or non-finite arguments fall back to std::sin/cos.
-/// float is computed in double and rounded.
+/// kinematics meets (|x| <= 2^19 pi/2): Cody-Waite reduction by pi/2 in four parts,
+/// then fdlibm's minimax kernels on [-pi/4, pi/4]: within 1 ulp of the exact values there
+/// and 2 ulp after the reduction (tests/test_sincos.cpp measures it). Larger or non-finite
+/// arguments fall back to std::sin/cos. float is computed in double and rounded. With
+/// SSE2 the sine and cosine polynomials are evaluated side by side in the two lanes of one
+/// register (the same operations, so the same results, in half the instructions).
 
 #include <cmath>
+
+#if defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2)
+#include <emmintrin.h>
+#define CCR_SINCOS_SSE2 1
+#endif
 
 #include "ccr/detail/config.hpp"
 
@@ -19,21 +26,50 @@ struct SinCos {
   double c;
 };
 
-/// sin(r), cos(r) for |r| <= pi/4 (fdlibm __kernel_sin / __kernel_cos coefficients).
+/// The kernel's coefficients (fdlibm __kernel_sin / __kernel_cos) and the reduction's constants.
+namespace sincos_constants {
+constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
+                 S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
+                 S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
+constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
+                 C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
+                 C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+constexpr double kPiOver4 = 0.785398163397448279;         // rounded down: no reduction up to here
+constexpr double kLimit = 823549.6644;                    // 2^19 pi/2: n kPio2_1..3 are exact below
+constexpr double kTwoOverPi = 6.36619772367581382433e-01;
+// pi/2 in four parts (fdlibm's pio2_1, pio2_2, pio2_3: 33 bits each, then the tail pio2_3t):
+// without the tail, pi/2 has 99 bits and sin near k pi (cos near k pi + pi/2) loses up to
+// ~10^4 ulp (tests/test_sincos.cpp).
+constexpr double kPio2_1 = 1.57079632673412561417e+00;
+constexpr double kPio2_2 = 6.07710050630396597660e-11;
+constexpr double kPio2_3 = 2.02226624871116645580e-21;
+constexpr double kPio2_3t = 8.47842766036889956997e-32;
+constexpr double kRound = 6755399441055744.0;             // 1.5 * 2^52: x + kRound - kRound rounds x to an integer
+}  // namespace sincos_constants
+
+/// sin(r), cos(r) for |r| <= pi/4 (fdlibm's kernels).
 CCR_ALWAYS_INLINE SinCos sincos_kernel(double r) {
-  constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
-                   S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
-                   S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
-  constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
-                   C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
-                   C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+  using namespace sincos_constants;
   const double z = r * r;
-  const double ps = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+  // ps = S1 + z (S2 + ... + z S6), pc = z (C1 + z (C2 + ... + z C6)), both by Horner.
+#if defined(CCR_SINCOS_SSE2)
+  struct alignas(16) Pair {
+    double s, c;
+  };
+  static constexpr Pair k[] = {{S6, C6}, {S5, C5}, {S4, C4}, {S3, C3}, {S2, C2}, {S1, C1}};
+  const __m128d zz = _mm_set1_pd(z);
+  __m128d p = _mm_load_pd(&k[0].s);
+  for (int i = 1; i < 6; ++i) p = _mm_add_pd(_mm_load_pd(&k[i].s), _mm_mul_pd(zz, p));
+  const double ps = _mm_cvtsd_f64(p);
+  const double pc = z * _mm_cvtsd_f64(_mm_unpackhi_pd(p, p));
+#else
+  const double ps = S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6))));
   const double pc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+#endif
   // cos r = 1 - z/2 + z pc, summed so that the rounding of 1 - z/2 is recovered (fdlibm's w trick).
   const double hz = 0.5 * z;
   const double w = 1.0 - hz;
-  return {r + r * z * (S1 + z * ps), w + (((1.0 - w) - hz) + z * pc)};
+  return {r + r * z * ps, w + (((1.0 - w) - hz) + z * pc)};
 }
 
 /// The library functions, for arguments beyond the exact reduction or not finite.
@@ -41,17 +77,12 @@ CCR_NOINLINE inline SinCos sincos_libm(double x) { return {std::sin(x), std::cos
 
 /// sin(x) and cos(x).
 CCR_ALWAYS_INLINE SinCos sin_cos(double x) {
-  if (std::abs(x) <= 0.785398163397448279) return sincos_kernel(x);  // pi/4 (rounded down): no reduction
-  constexpr double kLimit = 823549.6644;  // 2^19 pi/2: the three-part reduction is exact below
+  using namespace sincos_constants;
+  if (std::abs(x) <= kPiOver4) return sincos_kernel(x);
   if (!(std::abs(x) <= kLimit)) return sincos_libm(x);
-  constexpr double kTwoOverPi = 6.36619772367581382433e-01;
-  constexpr double kPio2_1 = 1.57079632673412561417e+00;   // first 33 bits of pi/2
-  constexpr double kPio2_2 = 6.07710050630396597660e-11;   // next 33 bits
-  constexpr double kPio2_3 = 2.02226624871116645580e-21;   // the rest
   // Round to nearest by the 1.5 * 2^52 trick (exact for |x 2/pi| < 2^51; no libm call).
-  constexpr double kRound = 6755399441055744.0;
   const double n = (x * kTwoOverPi + kRound) - kRound;
-  const SinCos k = sincos_kernel(((x - n * kPio2_1) - n * kPio2_2) - n * kPio2_3);
+  const SinCos k = sincos_kernel((((x - n * kPio2_1) - n * kPio2_2) - n * kPio2_3) - n * kPio2_3t);
   switch (static_cast<long>(n) & 3) {
     case 0: return k;
     case 1: return {k.c, -k.s};
