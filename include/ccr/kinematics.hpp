@@ -132,12 +132,12 @@ struct SectionColumns {
 };
 
 /// SectionColumns of section st with base frame Rb and end frame Re (world), chord the
-/// vector from its start to its end and lever from its end to the tool point (world). The theta charts use the geometry of the
-/// torsion-free frames directly: turning theta turns the section about its base z axis
-/// and untwists it about its end tangent, so in the base frame its end moves by z x p and
-/// its frame turns by z - R z = (-f u, -f v, g beta^2) (exact near straight); bending at
-/// fixed theta turns it about a = Rb (-sin theta, cos theta, 0). Neither needs the
-/// derivative arc functions.
+/// vector from its start to its end and lever from its end to the tool point (world).
+/// The theta charts use the geometry of the torsion-free frames directly: turning theta
+/// turns the section about its base z axis and untwists it about its end tangent, so in
+/// the base frame its end moves by z x p and its frame turns by z - R z = (-f u, -f v,
+/// g beta^2) (exact near straight); bending at fixed theta turns it about
+/// a = Rb (-sin theta, cos theta, 0). Neither needs the derivative arc functions.
 template <Chart C, typename S>
 CCR_ALWAYS_INLINE void section_columns(const SectionState<S>& st, const Mat3<S>& Rb, const Mat3<S>& Re,
                                        const Vec3<S>& chord, const Vec3<S>& lever, SectionColumns<S>& out) {
@@ -178,7 +178,8 @@ CCR_ALWAYS_INLINE void section_columns(const SectionState<S>& st, const Mat3<S>&
 
 /// tip_jacobians for a chart known at compile time; J_w_q may be null.
 template <Chart C, typename S, int N, typename JX, typename JW>
-CCR_ALWAYS_INLINE void tip_jacobians_in(const Model<S, N>& model, const KinematicsData<S, N>& data, JX& J_x_q, JW* J_w_q) {
+CCR_ALWAYS_INLINE void tip_jacobians_in(const Model<S, N>& model, const KinematicsData<S, N>& data, JX& J_x_q,
+                                        JW* J_w_q) {
   constexpr int d = dof_per_section(C);
   const int n = N == Dynamic ? model.n : N;
   const bool relative_theta = has_theta(C) && model.angles == AngleConvention::relative;
