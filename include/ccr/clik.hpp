@@ -894,34 +894,31 @@ class ClikSolver {
                           [&](auto chart) { return advance_in<decltype(chart)::value>(path, t, q, status); });
   }
 
-  /// advance() for chart C: the stages combined in place on vectors of compile-time size
+  /// advance() for chart C: the stages combined in place by loops of compile-time length
   /// (fixed N), the path evaluated once for the two middle stages.
   template <Chart C, typename Path>
   Status advance_in(const Path& path, S t, Joints& q, Status status) {
     constexpr int M = joints_in(C);
+    const int m = M == Dynamic ? static_cast<int>(q.size()) : M;
     const S h = options_.dt;
-    auto x = fixed<M>(q);
-    auto x0 = fixed<M>(start_);
-    auto stage = fixed<M>(stage_);
-    const auto k1 = fixed<M>(static_cast<const Joints&>(k1_)), k2 = fixed<M>(static_cast<const Joints&>(k2_)),
-               k3 = fixed<M>(static_cast<const Joints&>(k3_)), k4 = fixed<M>(static_cast<const Joints&>(k4_));
-    x0 = x;
+    for (int j = 0; j < m; ++j) start_[j] = q[j];
     bool limited = false;
-    auto evaluate = [&](const auto& k, S factor, const PathPoint<S>& desired, Joints& k_next) {
-      stage = x0 + factor * k;
-      if (options_.enforce_limits && project_to_limits(*model_, stage)) limited = true;
+    auto evaluate = [&](const Joints& k, S factor, const PathPoint<S>& desired, Joints& k_next) {
+      for (int j = 0; j < m; ++j) stage_[j] = start_[j] + factor * k[j];
+      if (options_.enforce_limits && project_to_limits(*model_, stage_)) limited = true;
       const Status s = rate_in<C>(desired, stage_, k_next);
       status = worst(status, s);
       return s != Status::invalid_input;
     };
     const PathPoint<S> mid = evaluate_path(path, t + h / S(2));
-    if (!evaluate(k1, h / S(2), mid, k2_) || !evaluate(k2, h / S(2), mid, k3_) ||
-        !evaluate(k3, h, evaluate_path(path, t + h), k4_))
+    if (!evaluate(k1_, h / S(2), mid, k2_) || !evaluate(k2_, h / S(2), mid, k3_) ||
+        !evaluate(k3_, h, evaluate_path(path, t + h), k4_))
       return Status::invalid_input;
-    x = x0 + (h / S(6)) * (k1 + S(2) * k2 + S(2) * k3 + k4);
+    const S h6 = h / S(6);
+    for (int j = 0; j < m; ++j) q[j] = start_[j] + h6 * (k1_[j] + S(2) * k2_[j] + S(2) * k3_[j] + k4_[j]);
     if (options_.enforce_limits && project_to_all_limits(q)) limited = true;
-    if (!detail::all_finite(x)) {
-      x = x0;
+    if (!detail::all_finite(fixed<M>(q))) {
+      q = start_;
       return Status::invalid_input;
     }
     if (options_.enforce_limits && travel_limited_ && cable_excess() > S(1e-9) * model_->cable_travel) {

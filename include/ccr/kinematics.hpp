@@ -76,14 +76,24 @@ Status forward_kinematics_in(const Model<S, N>& model, KinematicsData<S, N>& dat
     const Status si = set_section_from_chart<C>(q_i, theta_abs, model.lengths[i], st);
     if (si == Status::invalid_input) return Status::invalid_input;
     status = worst(status, si);
-    const Mat3<S>& Rb = section_base_rotation(model, data, i);
     data.ops[i] = section_base_position(model, data, i);
-    data.ops[i].noalias() += Rb * st.p;
-    data.oRs[i].noalias() = Rb * st.R;
+    if (i == 0 && model.base_rotation_is_identity) {
+      data.ops[i] += st.p;
+      data.oRs[i] = st.R;
+    } else {
+      const Mat3<S>& Rb = section_base_rotation(model, data, i);
+      data.ops[i].noalias() += Rb * st.p;
+      data.oRs[i].noalias() = Rb * st.R;
+    }
   }
-  data.oR_tip.noalias() = data.oRs[n - 1] * model.tool_rotation;
-  data.op_tip = data.ops[n - 1];
-  data.op_tip.noalias() += data.oRs[n - 1] * model.tool_offset;
+  if (model.tool_is_trivial) {
+    data.oR_tip = data.oRs[n - 1];
+    data.op_tip = data.ops[n - 1];
+  } else {
+    data.oR_tip.noalias() = data.oRs[n - 1] * model.tool_rotation;
+    data.op_tip = data.ops[n - 1];
+    data.op_tip.noalias() += data.oRs[n - 1] * model.tool_offset;
+  }
   return status;
 }
 
@@ -121,23 +131,22 @@ struct SectionColumns {
   Vec3<S> dw[3];
 };
 
-/// SectionColumns of section st with base frame Rb and end frame Re (world), lever the
-/// vector from its end to the tool point. The theta charts use the geometry of the
-/// torsion-free frames directly: turning theta turns the section about its base z axis
-/// and untwists it about its end tangent, so in the base frame its end moves by z x p and
-/// its frame turns by z - R z = (-f u, -f v, g beta^2) (exact near straight); bending at
-/// fixed theta turns it about a = Rb (-sin theta, cos theta, 0). Neither needs the
-/// derivative arc functions.
+/// SectionColumns of section st with base frame Rb and end frame Re (world), chord the
+/// vector from its start to its end and lever from its end to the tool point (world).
+/// The theta charts use the geometry of the torsion-free frames directly: turning theta
+/// turns the section about its base z axis and untwists it about its end tangent, so in
+/// the base frame its end moves by z x p and its frame turns by z - R z = (-f u, -f v,
+/// g beta^2) (exact near straight); bending at fixed theta turns it about
+/// a = Rb (-sin theta, cos theta, 0). Neither needs the derivative arc functions.
 template <Chart C, typename S>
 CCR_ALWAYS_INLINE void section_columns(const SectionState<S>& st, const Mat3<S>& Rb, const Mat3<S>& Re,
-                                       const Vec3<S>& lever, SectionColumns<S>& out) {
-  const Vec3<S> chord = Rb * st.p;  // start to end of the section, world
+                                       const Vec3<S>& chord, const Vec3<S>& lever, SectionColumns<S>& out) {
   if constexpr (has_theta(C)) {
     constexpr int b = C == Chart::paper ? 1 : 0;  // the beta column; theta follows it
     const S ct = st.dxi_dq(1, b), sn = st.dxi_dq(2, b);
-    out.dw[b + 1].noalias() = Rb * Vec3<S>(-st.R(0, 2), -st.R(1, 2), st.fn.g * st.beta * st.beta);
-    out.dx[b + 1].noalias() = Rb * Vec3<S>(-st.p.y(), st.p.x(), S(0));
-    out.dx[b + 1] += out.dw[b + 1].cross(lever);
+    // Rb (-f u, -f v, g beta^2) and Rb (z x p), written without their zero terms (R(2, 0) = -f u).
+    out.dw[b + 1] = st.R(2, 0) * Rb.col(0) + st.R(2, 1) * Rb.col(1) + (st.fn.g * st.beta * st.beta) * Rb.col(2);
+    out.dx[b + 1] = st.p.x() * Rb.col(1) - st.p.y() * Rb.col(0) + out.dw[b + 1].cross(lever);
     out.dw[b] = ct * Rb.col(1) - sn * Rb.col(0);
     if constexpr (C == Chart::paper) {
       // beta at fixed kappa moves the end along its tangent by ds = dbeta / kappa; kappa at
@@ -169,7 +178,8 @@ CCR_ALWAYS_INLINE void section_columns(const SectionState<S>& st, const Mat3<S>&
 
 /// tip_jacobians for a chart known at compile time; J_w_q may be null.
 template <Chart C, typename S, int N, typename JX, typename JW>
-void tip_jacobians_in(const Model<S, N>& model, const KinematicsData<S, N>& data, JX& J_x_q, JW* J_w_q) {
+CCR_ALWAYS_INLINE void tip_jacobians_in(const Model<S, N>& model, const KinematicsData<S, N>& data, JX& J_x_q,
+                                        JW* J_w_q) {
   constexpr int d = dof_per_section(C);
   const int n = N == Dynamic ? model.n : N;
   const bool relative_theta = has_theta(C) && model.angles == AngleConvention::relative;
@@ -178,7 +188,8 @@ void tip_jacobians_in(const Model<S, N>& model, const KinematicsData<S, N>& data
   SectionColumns<S> cols;
   for (int i = n - 1; i >= 0; --i) {
     const Vec3<S> lever = data.op_tip - data.ops[i];
-    section_columns<C>(data.sections[i], section_base_rotation(model, data, i), data.oRs[i], lever, cols);
+    const Vec3<S> chord = data.ops[i] - section_base_position(model, data, i);
+    section_columns<C>(data.sections[i], section_base_rotation(model, data, i), data.oRs[i], chord, lever, cols);
     if (relative_theta) {
       // d/d(theta_rel_i) = sum over sections k >= i of d/d(theta_abs_k).
       theta_sum_x += cols.dx[d - 1];
