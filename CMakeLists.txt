@@ -124,11 +124,14 @@ endif()
 
 # ---------------------------------------------------------------------------
 # Install: headers (incl. detail/ and the generated version.hpp), the ccr
-# target exported as ccr::ccr, and the package config files.
-# Compiled targets from src/ may join the export with
-#   install(TARGETS ccr_io EXPORT ccrTargets ...)
-# (add the matching find_dependency() lines to cmake/ccrConfig.cmake.in).
+# target exported as ccr::ccr, ccr_io as ccr::io (component io, when toml++ was
+# found; src/CMakeLists.txt), and the package config files.
 set(CCR_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/ccr")
+if(TARGET ccr_io)
+  set(CCR_HAS_IO TRUE)
+else()
+  set(CCR_HAS_IO FALSE)
+endif()
 
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/include/ccr"
         DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}"

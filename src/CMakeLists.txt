@@ -30,3 +30,7 @@ add_library(ccr::io ALIAS ccr_io)
 set_target_properties(ccr_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(ccr_io PUBLIC ccr::ccr tomlplusplus::tomlplusplus)
 target_compile_features(ccr_io PUBLIC cxx_std_17)
+# Installed and exported beside the header-only core: find_package(ccr COMPONENTS io)
+# gives ccr::io (its headers are include/ccr/io, installed with the rest).
+set_target_properties(ccr_io PROPERTIES EXPORT_NAME io)
+install(TARGETS ccr_io EXPORT ccrTargets ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}")

@@ -100,6 +100,7 @@ add_test(NAME downstream_find_package
     "-DCCR_CXX_COMPILER=${CMAKE_CXX_COMPILER}"
     "-DCCR_CXX_FLAGS=${CCR_DOWNSTREAM_CXX_FLAGS}"
     "-DCCR_NINJA=${CCR_NINJA_EXECUTABLE}"
+    "-DCCR_DOWNSTREAM_IO=$<BOOL:$<TARGET_EXISTS:ccr_io>>"
     -P "${CMAKE_CURRENT_SOURCE_DIR}/downstream/run.cmake")
 set_tests_properties(downstream_find_package PROPERTIES TIMEOUT 900)
 

@@ -1,7 +1,7 @@
 # Driver of the downstream_find_package test:
 #   cmake -DCCR_BUILD_DIR=... -DCCR_DOWNSTREAM_SOURCE_DIR=... -DCCR_WORK_DIR=...
 #         -DCCR_EXPECTED_VERSION=... [-DCCR_CONFIG=...] [-DCCR_CXX_COMPILER=...]
-#         [-DCCR_CXX_FLAGS=...] [-DCCR_NINJA=...] -P run.cmake
+#         [-DCCR_CXX_FLAGS=...] [-DCCR_NINJA=...] [-DCCR_DOWNSTREAM_IO=1] -P run.cmake
 # 1. cmake --install <build dir> --prefix <work>/prefix
 # 2. configure + build tests/downstream against that prefix (Ninja if given)
 # 3. run the app, check that it prints the expected version.
@@ -45,6 +45,9 @@ if(CCR_NINJA)
 endif()
 if(CCR_CXX_COMPILER)
   list(APPEND configure_cmd "-DCMAKE_CXX_COMPILER=${CCR_CXX_COMPILER}")
+endif()
+if(CCR_DOWNSTREAM_IO)
+  list(APPEND configure_cmd -DCCR_DOWNSTREAM_IO=ON)
 endif()
 if(CCR_CXX_FLAGS)
   list(APPEND configure_cmd "-DCMAKE_CXX_FLAGS=${CCR_CXX_FLAGS}"
