@@ -28,14 +28,15 @@ ccr_configure() {
   printf '%s\n' "$@" >"$stamp"
 }
 
-# ccr_build <build dir>
+# ccr_build DIR [cmake --build options, e.g. --target NAME]
 ccr_build() {
-  cmake --build "$1" -j "$CCR_JOBS"
+  cmake --build "$1" -j "$CCR_JOBS" "${@:2}"
 }
 
+# ccr_build_release [cmake --build options]: configure and build build/release.
 ccr_build_release() {
   ccr_configure "$CCR_RELEASE_DIR" "${CCR_RELEASE_ARGS[@]}"
-  ccr_build "$CCR_RELEASE_DIR"
+  ccr_build "$CCR_RELEASE_DIR" "$@"
 }
 
 # ccr_pip_install_project: build and install the Python package into .venv.

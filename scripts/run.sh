@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The main job: installs what is missing, builds build/release (shared with
-# scripts/test.sh), runs the paper's scenario with ccr_sim in out/ and plots
+# The main job: installs what is missing, builds ccr_sim in build/release (shared
+# with scripts/test.sh), runs the paper's scenario with ccr_sim in out/ and plots
 # it into out/figures. Extra arguments go to ccr_sim, e.g.
 #   scripts/run.sh --set solver.dt=1e-3
 set -euo pipefail
@@ -9,7 +9,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 source scripts/common.sh
 
 bash scripts/deps.sh
-ccr_build_release
+ccr_build_release --target ccr_sim  # only what it runs; scripts/test.sh builds the rest
 
 SIM="$CCR_RELEASE_DIR/apps/ccr_sim"
 if [[ ! -x "$SIM" ]]; then
