@@ -13,6 +13,7 @@
 
 #include "ccr/ccr.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/test_seed.hpp"
 #include "support/cable_reference.hpp"
 
 #include <algorithm>
@@ -36,17 +37,9 @@ namespace ref = ccr_test::cable_ref;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-unsigned test_seed() {
-  const char* env = std::getenv("CCR_TEST_SEED");
-  if (env != nullptr && *env != '\0') return static_cast<unsigned>(std::strtoul(env, nullptr, 10));
-  return 20240611u;
-}
+constexpr unsigned kDefaultSeed = 20240611u;
 
-std::mt19937 make_rng() {
-  const unsigned seed = test_seed();
-  std::printf("[test_cables] seed %u (set CCR_TEST_SEED to change)\n", seed);
-  return std::mt19937(seed);
-}
+std::mt19937 make_rng() { return ccr_test::make_rng("test_cables", "random configurations", kDefaultSeed); }
 
 double uniform(std::mt19937& g, double a, double b) { return std::uniform_real_distribution<double>(a, b)(g); }
 
@@ -890,7 +883,7 @@ namespace {
 
 template <int N>
 void check_no_allocation(Chart chart, AngleConvention angles, const LengthModel& lm) {
-  std::mt19937 g(test_seed());
+  std::mt19937 g(ccr_test::test_seed(kDefaultSeed));
   Robot<N> robot(make_spec(chart, angles, Layout::constant, lm, 3));
   const int m = robot.model.dof(), nc = robot.model.cable_count;
   const Eigen::VectorXd q = make_q(chart, Regime::random, robot.spec.lengths, g);

@@ -19,6 +19,7 @@
 
 #include "ccr/ccr.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/test_seed.hpp"
 
 #include <Eigen/SVD>
 
@@ -39,17 +40,7 @@ using ccr::Task;
 
 constexpr double kPi = 3.14159265358979323846;
 
-unsigned test_seed() {
-  const char* env = std::getenv("CCR_TEST_SEED");
-  if (env != nullptr && *env != '\0') return static_cast<unsigned>(std::strtoul(env, nullptr, 10));
-  return 20240917u;
-}
-
-std::mt19937 make_rng(const char* what) {
-  const unsigned seed = test_seed();
-  std::printf("[test_clik] %s: seed %u (set CCR_TEST_SEED to change)\n", what, seed);
-  return std::mt19937(seed);
-}
+std::mt19937 make_rng(const char* what) { return ccr_test::make_rng("test_clik", what, 20240917u); }
 
 double uniform(std::mt19937& g, double a, double b) { return std::uniform_real_distribution<double>(a, b)(g); }
 

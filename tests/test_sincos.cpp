@@ -21,19 +21,11 @@
 #include <random>
 #include <vector>
 
+#include "support/test_seed.hpp"
+
 namespace {
 
-unsigned test_seed() {
-  const char* env = std::getenv("CCR_TEST_SEED");
-  if (env != nullptr && *env != '\0') return static_cast<unsigned>(std::strtoul(env, nullptr, 10));
-  return 20240917u;
-}
-
-std::mt19937 make_rng(const char* what) {
-  const unsigned seed = test_seed();
-  std::printf("[test_sincos] %s: seed %u (set CCR_TEST_SEED to change)\n", what, seed);
-  return std::mt19937(seed);
-}
+std::mt19937 make_rng(const char* what) { return ccr_test::make_rng("test_sincos", what, 20240917u); }
 
 /// |value - ref| in units of the spacing of doubles at ref (an ulp of the double result).
 double ulp_error(double value, long double ref) {

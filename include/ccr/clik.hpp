@@ -619,11 +619,11 @@ class ClikSolver {
   void damped_solve(const TaskVector& v, Joints& qdot) {
     const auto J = task_jacobian<M>();
     auto x = fixed<M>(qdot);
-    task_command_ = v.norm();
+    task_command_sq_ = v.squaredNorm();
     if (q0dot_is_zero_) {
       const TaskVector y = llt_.solve(v);
       x.noalias() = J.transpose() * y;
-      task_residual_ = lambda_sq_ * y.norm();
+      task_residual_sq_ = lambda_sq_ * lambda_sq_ * y.squaredNorm();
       return;
     }
     const auto q0 = fixed<M>(static_cast<const Joints&>(q0dot_));
@@ -632,7 +632,7 @@ class ClikSolver {
     const TaskVector y = llt_.solve(v - Jq0);
     x = q0;
     x.noalias() += J.transpose() * y;
-    task_residual_ = lambda_sq_ * y.norm();
+    task_residual_sq_ = lambda_sq_ * lambda_sq_ * y.squaredNorm();
   }
 
   /// The lower triangle of J J^T (all the factorisations read), by column outer products.
@@ -881,7 +881,7 @@ class ClikSolver {
     const bool improved = err < best_error_ * (S(1) - S(1e-4));
     const bool close = err < options_.unreachable_error;
     if (improved || close) best_error_ = err;
-    const bool blocked = limited || task_residual_ > S(0.5) * task_command_;
+    const bool blocked = limited || task_residual_sq_ > S(0.25) * task_command_sq_;  // |v - J qdot| > |v| / 2
     stall_ = improved || close || !blocked ? 0 : stall_ + 1;
     stall_status_ = stall_ >= options_.unreachable_window ? Status::unreachable : Status::ok;
     return stall_status_;
@@ -1003,8 +1003,8 @@ class ClikSolver {
   TaskJacobian J_free_;                         ///< J_ before clamping (clamped_damped_solve)
   Joints q0dot_free_;                           ///< q0dot_ before clamping
   S lambda_sq_ = S(0);      ///< lambda^2 of the last solve
-  S task_residual_ = S(0);  ///< |v - J qdot| of the last solve
-  S task_command_ = S(0);   ///< |v| of the last solve
+  S task_residual_sq_ = S(0);  ///< |v - J qdot|^2 of the last solve
+  S task_command_sq_ = S(0);   ///< |v|^2 of the last solve
   S best_error_ = S(0);     ///< smallest task error of the stall history
   int stall_ = 0;           ///< consecutive stalled steps
   Status stall_status_ = Status::ok;  ///< update_stall()'s last result
