@@ -770,8 +770,28 @@ TEST_CASE("direction and pose tasks: solve_to reaches a reachable position and o
   std::mt19937 rng = make_rng("orientation tasks");
   const Model3 model = build<3>(paper_spec());
   const int trials = 20;
-  int ok_dir = 0, ok_pose = 0, it_dir = 0, it_pose = 0;
-  double pos_dir = 0, ang_dir = 0, pos_pose = 0, ang_pose = 0;
+  /// Worst outcome over the trials of one task.
+  struct Tally {
+    int converged = 0, iterations = 0;
+    double position = 0, angle = 0;
+  };
+  Tally dir, pose;
+  // Solves from q0 to the target with solver, checks position and angle(tool frame) errors.
+  auto attempt = [&](auto& solver, const Frame& target, auto angle, Tally& tally) {
+    Joints<3> q = paper_q0();
+    const ccr::IkResult<double> r = solver.solve_to(target.p, q);
+    const Frame f = tool_frame(model, q);
+    const double pos = (f.p - target.p).norm();
+    const double ang = angle(f);
+    const bool converged = r.status == Status::ok || r.status == Status::limit_active;
+    CHECK(converged);
+    CHECK(pos < 1e-9);
+    CHECK(ang < 1e-6);
+    tally.converged += converged && pos < 1e-9 && ang < 1e-6;
+    tally.position = std::max(tally.position, pos);
+    tally.angle = std::max(tally.angle, ang);
+    tally.iterations = std::max(tally.iterations, r.iterations);
+  };
   for (int trial = 0; trial < trials; ++trial) {
     const Joints<3> q_star = near_q0(rng, 0.3);  // the target is a forward-kinematics pose: reachable
     const Frame target = tool_frame(model, q_star);
@@ -783,41 +803,17 @@ TEST_CASE("direction and pose tasks: solve_to reaches a reachable position and o
     REQUIRE(sd.setup().status == Status::ok);
     REQUIRE(sp.setup().status == Status::ok);
     CAPTURE(trial);
-    {
-      Joints<3> q = paper_q0();
-      const ccr::IkResult<double> r = sd.solve_to(target.p, q);
-      const Frame f = tool_frame(model, q);
-      const double pos = (f.p - target.p).norm();
-      const double ang = std::atan2(f.R.col(2).cross(target.R.col(2)).norm(), f.R.col(2).dot(target.R.col(2)));
-      CHECK((r.status == Status::ok || r.status == Status::limit_active));
-      CHECK(pos < 1e-9);
-      CHECK(ang < 1e-6);
-      ok_dir += (r.status == Status::ok || r.status == Status::limit_active) && pos < 1e-9 && ang < 1e-6;
-      pos_dir = std::max(pos_dir, pos);
-      ang_dir = std::max(ang_dir, ang);
-      it_dir = std::max(it_dir, r.iterations);
-    }
-    {
-      Joints<3> q = paper_q0();
-      const ccr::IkResult<double> r = sp.solve_to(target.p, q);
-      const Frame f = tool_frame(model, q);
-      const double pos = (f.p - target.p).norm();
-      const double ang = Eigen::AngleAxisd(f.R.transpose() * target.R).angle();
-      CHECK((r.status == Status::ok || r.status == Status::limit_active));
-      CHECK(pos < 1e-9);
-      CHECK(ang < 1e-6);
-      ok_pose += (r.status == Status::ok || r.status == Status::limit_active) && pos < 1e-9 && ang < 1e-6;
-      pos_pose = std::max(pos_pose, pos);
-      ang_pose = std::max(ang_pose, ang);
-      it_pose = std::max(it_pose, r.iterations);
-    }
+    attempt(sd, target, [&](const Frame& f) {
+      return std::atan2(f.R.col(2).cross(target.R.col(2)).norm(), f.R.col(2).dot(target.R.col(2)));
+    }, dir);
+    attempt(sp, target, [&](const Frame& f) { return Eigen::AngleAxisd(f.R.transpose() * target.R).angle(); }, pose);
   }
   std::printf("[test_clik] solve_to, direction task: %d/%d converge, position error <= %.2e m, direction error <= %.2e rad, "
               "<= %d iterations\n",
-              ok_dir, trials, pos_dir, ang_dir, it_dir);
+              dir.converged, trials, dir.position, dir.angle, dir.iterations);
   std::printf("[test_clik] solve_to, pose task: %d/%d converge, position error <= %.2e m, rotation error <= %.2e rad, "
               "<= %d iterations\n",
-              ok_pose, trials, pos_pose, ang_pose, it_pose);
+              pose.converged, trials, pose.position, pose.angle, pose.iterations);
 }
 
 // ---------------------------------------------------------------------------
