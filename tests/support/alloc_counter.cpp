@@ -86,60 +86,56 @@ void* try_alloc_aligned(std::size_t size, std::align_val_t al) noexcept {
 #endif
 }
 
-void* counted_new(std::size_t size) {
+// The new-handler loops of [new.delete.single] / [new.delete.array], shared by the
+// four counted operator new variants: count the call, then try alloc() until it
+// returns memory, calling the installed new-handler after every failure.
+
+/// Throwing form: without a new-handler it throws std::bad_alloc (aborts without exceptions).
+template <typename Alloc>
+void* new_loop(Alloc alloc) {
   g_new_calls.fetch_add(1, std::memory_order_relaxed);
   for (;;) {
-    if (void* p = try_alloc(size)) return p;
+    if (void* p = alloc()) return p;
     std::new_handler handler = std::get_new_handler();
     if (handler == nullptr) out_of_memory();
     handler();
   }
+}
+
+/// Nothrow form: nullptr without a new-handler or when the handler throws.
+template <typename Alloc>
+void* new_loop_nothrow(Alloc alloc) noexcept {
+  g_new_calls.fetch_add(1, std::memory_order_relaxed);
+  for (;;) {
+    if (void* p = alloc()) return p;
+    std::new_handler handler = std::get_new_handler();
+    if (handler == nullptr) return nullptr;
+#if defined(__cpp_exceptions) || defined(__EXCEPTIONS)
+    try {
+      handler();
+    } catch (...) {
+      return nullptr;
+    }
+#else
+    handler();
+#endif
+  }
+}
+
+void* counted_new(std::size_t size) {
+  return new_loop([size]() noexcept { return try_alloc(size); });
 }
 
 void* counted_new_aligned(std::size_t size, std::align_val_t al) {
-  g_new_calls.fetch_add(1, std::memory_order_relaxed);
-  for (;;) {
-    if (void* p = try_alloc_aligned(size, al)) return p;
-    std::new_handler handler = std::get_new_handler();
-    if (handler == nullptr) out_of_memory();
-    handler();
-  }
+  return new_loop([size, al]() noexcept { return try_alloc_aligned(size, al); });
 }
 
 void* counted_new_nothrow(std::size_t size) noexcept {
-  g_new_calls.fetch_add(1, std::memory_order_relaxed);
-  for (;;) {
-    if (void* p = try_alloc(size)) return p;
-    std::new_handler handler = std::get_new_handler();
-    if (handler == nullptr) return nullptr;
-#if defined(__cpp_exceptions) || defined(__EXCEPTIONS)
-    try {
-      handler();
-    } catch (...) {
-      return nullptr;
-    }
-#else
-    handler();
-#endif
-  }
+  return new_loop_nothrow([size]() noexcept { return try_alloc(size); });
 }
 
 void* counted_new_aligned_nothrow(std::size_t size, std::align_val_t al) noexcept {
-  g_new_calls.fetch_add(1, std::memory_order_relaxed);
-  for (;;) {
-    if (void* p = try_alloc_aligned(size, al)) return p;
-    std::new_handler handler = std::get_new_handler();
-    if (handler == nullptr) return nullptr;
-#if defined(__cpp_exceptions) || defined(__EXCEPTIONS)
-    try {
-      handler();
-    } catch (...) {
-      return nullptr;
-    }
-#else
-    handler();
-#endif
-  }
+  return new_loop_nothrow([size, al]() noexcept { return try_alloc_aligned(size, al); });
 }
 
 void counted_delete(void* p) noexcept {
