@@ -77,6 +77,25 @@ const P& alternative(const PathObject& self) {
   return std::get<P>(self.path);
 }
 
+/// Binds a path built from samples (WaypointPath, SampledPath): Object(times (K,),
+/// points (K, 3)) and the read-only properties times and points.
+template <typename Object, typename Path>
+void bind_samples_path(py::module_& m, const char* name, const char* doc) {
+  py::class_<Object, PathObject>(m, name, doc)
+      .def(py::init([](py::object times, py::object points) {
+             Object p;
+             Path w;
+             samples_arg(times, points, w.times, w.points);
+             p.path = w;
+             return checked(p);
+           }),
+           py::arg("times"), py::arg("points"))
+      .def_property_readonly("times",
+                             [](const PathObject& s) { return samples_times(alternative<Path>(s).times); })
+      .def_property_readonly("points",
+                             [](const PathObject& s) { return samples_points(alternative<Path>(s).points); });
+}
+
 }  // namespace
 
 namespace {
@@ -232,41 +251,17 @@ velocity) is accepted by the solver too, but it takes the GIL at every evaluatio
       .def_property_readonly("duration",
                              [](const PathObject& s) { return alternative<ccr::LinePath<double>>(s).duration; });
 
-  py::class_<WaypointPathObject, PathObject>(m, "WaypointPath",
-                                             "Waypoints points (K, 3) [m] reached at times (K,) [s] (strictly "
-                                             "increasing, K >= 2), joined by straight segments with rest-to-rest "
-                                             "quintic timing (the tip stops at every waypoint).")
-      .def(py::init([](py::object times, py::object points) {
-             WaypointPathObject p;
-             ccr::WaypointPath<double> w;
-             samples_arg(times, points, w.times, w.points);
-             p.path = w;
-             return checked(p);
-           }),
-           py::arg("times"), py::arg("points"))
-      .def_property_readonly(
-          "times", [](const PathObject& s) { return samples_times(alternative<ccr::WaypointPath<double>>(s).times); })
-      .def_property_readonly("points", [](const PathObject& s) {
-        return samples_points(alternative<ccr::WaypointPath<double>>(s).points);
-      });
+  bind_samples_path<WaypointPathObject, ccr::WaypointPath<double>>(
+      m, "WaypointPath",
+      "Waypoints points (K, 3) [m] reached at times (K,) [s] (strictly "
+      "increasing, K >= 2), joined by straight segments with rest-to-rest "
+      "quintic timing (the tip stops at every waypoint).");
 
-  py::class_<SampledPathObject, PathObject>(m, "SampledPath",
-                                            "Sampled positions points (K, 3) [m] at times (K,) [s] (strictly "
-                                            "increasing, K >= 2), a C1 cubic Hermite spline with Catmull-Rom "
-                                            "tangents; clamped (at rest) outside [times[0], times[-1]].")
-      .def(py::init([](py::object times, py::object points) {
-             SampledPathObject p;
-             ccr::SampledPath<double> w;
-             samples_arg(times, points, w.times, w.points);
-             p.path = w;
-             return checked(p);
-           }),
-           py::arg("times"), py::arg("points"))
-      .def_property_readonly(
-          "times", [](const PathObject& s) { return samples_times(alternative<ccr::SampledPath<double>>(s).times); })
-      .def_property_readonly("points", [](const PathObject& s) {
-        return samples_points(alternative<ccr::SampledPath<double>>(s).points);
-      });
+  bind_samples_path<SampledPathObject, ccr::SampledPath<double>>(
+      m, "SampledPath",
+      "Sampled positions points (K, 3) [m] at times (K,) [s] (strictly "
+      "increasing, K >= 2), a C1 cubic Hermite spline with Catmull-Rom "
+      "tangents; clamped (at rest) outside [times[0], times[-1]].");
 }
 
 }  // namespace pyccr
