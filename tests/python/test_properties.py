@@ -410,38 +410,36 @@ def test_solve_to_bad_start(q0, form):
 # ---------------------------------------------------------------------------
 # Known gaps (docs/robustness.md): strict xfail, so a fix makes them fail here.
 
+def expect_finite_or_error(call, message):
+    """A known gap's check: call() either raises CcrError or returns only finite values;
+    a silent inf or NaN fails with message."""
+    try:
+        result = call()
+    except pyccr.CcrError:
+        return
+    assert np.all(np.isfinite(result)), message
+
+
 @pytest.mark.xfail(strict=True, reason="known gap: the paper chart's Jacobian columns grow like 1/kappa and "
                    "overflow to inf at subnormal curvatures (|kappa| < ~1e-308) without an error")
 def test_known_gap_subnormal_kappa_jacobian():
     robot = pyccr.paper_robot()
     q = np.array([1e-310, 3e-311, 0.1] * 3)
-    try:
-        J = robot.tip_jacobian(q)
-    except pyccr.CcrError:
-        return
-    assert np.all(np.isfinite(J)), "tip_jacobian returned inf silently"
+    expect_finite_or_error(lambda: robot.tip_jacobian(q), "tip_jacobian returned inf silently")
 
 
 @pytest.mark.xfail(strict=True, reason="known gap: make_model accepts lengths whose sum overflows "
                    "(e.g. 3 x 1e308 m) and the tip position then overflows to inf without an error")
 def test_known_gap_overflowing_lengths():
-    try:
-        robot = pyccr.Robot([1e308] * 3, chart="inextensible")
-        p = robot.tip_position([0.1, 0.0] * 3)
-    except pyccr.CcrError:
-        return
-    assert np.all(np.isfinite(p)), "tip_position returned inf silently"
+    expect_finite_or_error(lambda: pyccr.Robot([1e308] * 3, chart="inextensible").tip_position([0.1, 0.0] * 3),
+                           "tip_position returned inf silently")
 
 
 @pytest.mark.xfail(strict=True, reason="known gap: arc lengths near the double range (1e308 m) in the "
                    "extensible exponential chart overflow the tip position without an error")
 def test_known_gap_overflowing_arc_lengths():
     robot = pyccr.Robot([0.3, 0.3], chart="exponential_extensible")
-    try:
-        p = robot.tip_position([0.1, 0.1, 1e308] * 2)
-    except pyccr.CcrError:
-        return
-    assert np.all(np.isfinite(p)), "tip_position returned inf silently"
+    expect_finite_or_error(lambda: robot.tip_position([0.1, 0.1, 1e308] * 2), "tip_position returned inf silently")
 
 
 @pytest.mark.xfail(strict=True, reason="known gap: the exponential charts compute |(u, v)| as sqrt(u^2 + v^2), "
@@ -449,11 +447,7 @@ def test_known_gap_overflowing_arc_lengths():
 @pytest.mark.parametrize("chart, q", [("exponential", [0.0, 1e300]), ("exponential_extensible", [1e155, 0.0, 0.3])])
 def test_known_gap_exponential_huge_bend(chart, q):
     robot = pyccr.Robot([0.3], chart=chart)
-    try:
-        p = robot.tip_position(q)
-    except pyccr.CcrError:
-        return
-    assert np.all(np.isfinite(p)), "tip_position returned NaN silently"
+    expect_finite_or_error(lambda: robot.tip_position(q), "tip_position returned NaN silently")
 
 
 @pytest.mark.xfail(strict=True, reason="known gap: solve_to measures |x - target| with norm(), which overflows "
