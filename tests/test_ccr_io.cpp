@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -42,6 +43,8 @@ struct TempDir {
     fs::remove_all(path, ec);
   }
   std::string file(const std::string& name) const { return (path / name).string(); }
+  /// How many files and folders the folder holds (not recursive).
+  std::ptrdiff_t entries() const { return std::distance(fs::directory_iterator(path), fs::directory_iterator()); }
 };
 
 std::string read_file(const std::string& path) {
@@ -519,12 +522,7 @@ TEST_CASE("run_to_files: atomic CSV and sidecar", "[io][output]") {
       CHECK(side.find(key) != std::string::npos);
     CHECK(side.find(CCR_VERSION_STRING) != std::string::npos);
     // No temporary files left.
-    int files = 0;
-    for (const auto& e : fs::directory_iterator(dir.path)) {
-      (void)e;
-      ++files;
-    }
-    CHECK(files == 2);
+    CHECK(dir.entries() == 2);
   }
   SECTION("a failed run leaves existing targets byte-for-byte unchanged") {
     write_file(csv, "old csv\n");
@@ -536,12 +534,7 @@ TEST_CASE("run_to_files: atomic CSV and sidecar", "[io][output]") {
     CHECK_THROWS_AS(ccr::io::run_to_files(bad, csv, json), ccr::io::RunError);
     CHECK(read_file(csv) == "old csv\n");
     CHECK(read_file(json) == "old json\n");
-    int files = 0;
-    for (const auto& e : fs::directory_iterator(dir.path)) {
-      (void)e;
-      ++files;
-    }
-    CHECK(files == 2);
+    CHECK(dir.entries() == 2);
   }
   SECTION("unwritable targets fail before the run") {
     CHECK_THROWS_AS(ccr::io::run_to_files(sc, dir.file("missing/run.csv"), dir.file("missing/run.json")),
