@@ -31,8 +31,8 @@
 // centre - R (t/2) e_z), plus the thickness t once per gap. A straight section then
 // measures exactly its arc length.
 //
-// Header-only, depends on Eigen and ccr/chart.hpp (the Chart and AngleConvention
-// enums only).
+// Header-only, depends on Eigen, ccr/chart.hpp (the Chart and AngleConvention
+// enums only) and frames.hpp (Frame, rot_y, rot_z, shared with references.hpp).
 #ifndef CCR_TEST_CABLE_REFERENCE_HPP
 #define CCR_TEST_CABLE_REFERENCE_HPP
 
@@ -43,6 +43,7 @@
 #include <vector>
 
 #include "ccr/chart.hpp"
+#include "frames.hpp"
 
 namespace ccr_test {
 namespace cable_ref {
@@ -65,12 +66,6 @@ struct Hole {
   int section = 1;
   double r = 0.0;
   double sigma = 0.0;
-};
-
-/// A frame on the backbone (world from disk).
-struct Pose {
-  M3 R = M3::Identity();
-  V3 p = V3::Zero();
 };
 
 /// The chart's joint variables to natural coordinates, written independently of ccr:
@@ -125,22 +120,6 @@ inline std::vector<Natural> natural_coordinates(ccr::Chart chart, ccr::AngleConv
   return xs;
 }
 
-inline M3 rot_z(double a) {
-  M3 R;
-  R << std::cos(a), -std::sin(a), 0.0,  //
-      std::sin(a), std::cos(a), 0.0,    //
-      0.0, 0.0, 1.0;
-  return R;
-}
-
-inline M3 rot_y(double a) {
-  M3 R;
-  R << std::cos(a), 0.0, std::sin(a),  //
-      0.0, 1.0, 0.0,                   //
-      -std::sin(a), 0.0, std::cos(a);
-  return R;
-}
-
 /// Torsion-free disk frame at arc fraction tau, in the section's start frame.
 inline M3 section_rotation(const Natural& x, double tau) {
   const double th = x.theta();
@@ -153,8 +132,8 @@ inline V3 section_tangent(const Natural& x, double tau) { return section_rotatio
 /// Frames of one section at tau_k = k / K (k = 0..K) in the section's start frame;
 /// positions by composite Simpson on dp/dtau = s R(tau) e_z with enough panels per
 /// step that every section gets at least min_panels panels.
-inline std::vector<Pose> section_frames_local(const Natural& x, int K, int min_panels = 2000) {
-  std::vector<Pose> frames(static_cast<std::size_t>(K) + 1);
+inline std::vector<Frame> section_frames_local(const Natural& x, int K, int min_panels = 2000) {
+  std::vector<Frame> frames(static_cast<std::size_t>(K) + 1);
   const int per_step = std::max(1, (min_panels + K - 1) / K);
   const double h = 1.0 / (static_cast<double>(K) * per_step);  // one Simpson panel, in tau
   V3 p = V3::Zero();
@@ -181,17 +160,17 @@ inline std::vector<Pose> section_frames_local(const Natural& x, int K, int min_p
 /// frames[i][k] is the disk frame of section i (0-based) at tau = k / K.
 struct Backbone {
   int K = 0;
-  std::vector<std::vector<Pose>> frames;
-  Pose tip() const { return frames.back().back(); }
+  std::vector<std::vector<Frame>> frames;
+  Frame tip() const { return frames.back().back(); }
 };
 
 inline Backbone build_backbone(const std::vector<Natural>& xs, int K, int min_panels = 2000) {
   Backbone bb;
   bb.K = K;
-  Pose base;
+  Frame base;
   for (const Natural& x : xs) {
-    std::vector<Pose> local = section_frames_local(x, K, min_panels);
-    for (Pose& f : local) {
+    std::vector<Frame> local = section_frames_local(x, K, min_panels);
+    for (Frame& f : local) {
       f.p = base.p + base.R * f.p;
       f.R = base.R * f.R;
     }
@@ -202,7 +181,7 @@ inline Backbone build_backbone(const std::vector<Natural>& xs, int K, int min_pa
 }
 
 /// World position of the hole (r, sigma) in a disk frame.
-inline V3 hole_point(const Pose& f, double r, double sigma) {
+inline V3 hole_point(const Frame& f, double r, double sigma) {
   return f.p + f.R * V3(r * std::cos(sigma), r * std::sin(sigma), 0.0);
 }
 
@@ -211,7 +190,7 @@ inline V3 hole_point(const Pose& f, double r, double sigma) {
 inline double polyline_length(const Backbone& bb, const Hole& h, int stride) {
   double length = 0.0;
   for (int i = 0; i < h.section; ++i) {
-    const std::vector<Pose>& fr = bb.frames[static_cast<std::size_t>(i)];
+    const std::vector<Frame>& fr = bb.frames[static_cast<std::size_t>(i)];
     V3 prev = hole_point(fr[0], h.r, h.sigma);
     for (int k = stride; k <= bb.K; k += stride) {
       const V3 next = hole_point(fr[static_cast<std::size_t>(k)], h.r, h.sigma);
@@ -235,10 +214,10 @@ inline double discrete_length(const Backbone& bb, const Hole& h, double t) {
   double length = 0.0;
   const V3 ez = V3::UnitZ();
   for (int i = 0; i < h.section; ++i) {
-    const std::vector<Pose>& fr = bb.frames[static_cast<std::size_t>(i)];
+    const std::vector<Frame>& fr = bb.frames[static_cast<std::size_t>(i)];
     for (int k = 0; k < bb.K; ++k) {
-      const Pose& a = fr[static_cast<std::size_t>(k)];
-      const Pose& b = fr[static_cast<std::size_t>(k) + 1];
+      const Frame& a = fr[static_cast<std::size_t>(k)];
+      const Frame& b = fr[static_cast<std::size_t>(k) + 1];
       const V3 exit_face = hole_point(a, h.r, h.sigma) + a.R * (0.5 * t * ez);
       const V3 entry_face = hole_point(b, h.r, h.sigma) - b.R * (0.5 * t * ez);
       length += (entry_face - exit_face).norm() + t;
@@ -251,13 +230,13 @@ inline double discrete_length(const Backbone& bb, const Hole& h, double t) {
 /// faces at radius r on the inside of the bend of one section (m gaps, thickness t):
 /// <= 0 when adjacent disks touch or overlap there.
 inline double inner_face_gap(const Natural& x, double r, int m, double t) {
-  const std::vector<Pose> fr = section_frames_local(x, m);
+  const std::vector<Frame> fr = section_frames_local(x, m);
   const double sigma = x.theta();  // the hole nearest the bending axis
   const V3 ez = V3::UnitZ();
   double gap = 1e300;
   for (int k = 0; k < m; ++k) {
-    const Pose& a = fr[static_cast<std::size_t>(k)];
-    const Pose& b = fr[static_cast<std::size_t>(k) + 1];
+    const Frame& a = fr[static_cast<std::size_t>(k)];
+    const Frame& b = fr[static_cast<std::size_t>(k) + 1];
     const V3 ha = hole_point(a, r, sigma), hb = hole_point(b, r, sigma);
     const V3 dir = (hb - ha).normalized();
     const V3 exit_face = ha + a.R * (0.5 * t * ez);

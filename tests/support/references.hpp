@@ -14,7 +14,8 @@
 //   reference_backbone(...)           walk the torsion-free frames: RK4 on dp/ds = R e_z, dR/ds = R [w]x
 //   reference_tip(spec, arcs)         tool frame and tool point from the integrated backbone
 //   paper_chain(kappa, beta, theta)   eqs. (8)-(9) literally: T1 r1 + T1 T1y T2 r2 + ... (relative angles)
-//   rot_x / rot_y / rot_z, skew, vee  small helpers
+//   skew, vee                         small helpers
+//   Frame, rot_x / rot_y / rot_z      from frames.hpp (shared with cable_reference.hpp)
 //
 // Typical use (cable tests): place a hole on every sample frame and sum chords:
 //
@@ -35,11 +36,9 @@
 
 #include "ccr/chart.hpp"
 #include "ccr/model.hpp"
+#include "frames.hpp"
 
 namespace ccr_test {
-
-using Mat3 = Eigen::Matrix3d;
-using Vec3 = Eigen::Vector3d;
 
 /// One constant-curvature section in torsion-free natural coordinates:
 /// arc length s [m] and bending rotation vector (u, v) = beta (cos theta, sin theta) [rad]
@@ -52,29 +51,6 @@ struct ReferenceArc {
   double v = 0.0;
 };
 
-/// A frame: rotation (world from disk) and origin [m].
-struct Frame {
-  Mat3 R = Mat3::Identity();
-  Vec3 p = Vec3::Zero();
-};
-
-inline Mat3 rot_x(double a) {
-  Mat3 m;
-  m << 1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a);
-  return m;
-}
-/// The paper's T_iy (eq. 7).
-inline Mat3 rot_y(double a) {
-  Mat3 m;
-  m << std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a);
-  return m;
-}
-/// The paper's T_i (eqs. 4, 6).
-inline Mat3 rot_z(double a) {
-  Mat3 m;
-  m << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;
-  return m;
-}
 template <typename T>
 Eigen::Matrix<T, 3, 3> skew(const Eigen::Matrix<T, 3, 1>& w) {
   Eigen::Matrix<T, 3, 3> m;
