@@ -243,6 +243,7 @@ class ClikSolver {
         qdot_plus_(model.dof()), qdot_minus_(model.dof()),
         speed_plus_(model.cable_count), speed_minus_(model.cable_count) {
     gain_ = options.gain.template topLeftCorner<kRows, kRows>();
+    gain_is_scalar_ = gain_ == TaskMatrix::Identity() * gain_(0, 0);
     if (options.q_rest.size() == model.dof()) q_rest_ = options.q_rest;
     else q_rest_.setZero();
     detail::resize(blocking_, model.n);
@@ -421,7 +422,9 @@ class ClikSolver {
     if (status == Status::invalid_input) return status;
     if (travel_limited_) cable_lengths(*model_, kin_, cables_);
     task_jacobian_and_error<C>();
-    TaskVector v = gain_ * error_;
+    TaskVector v;
+    if (gain_is_scalar_) v = gain_(0, 0) * error_;
+    else v.noalias() = gain_ * error_;
     v.template head<3>() += desired_.velocity;
     // A = J J^T + lambda^2 I, factored once; used for J* v and the null-space term.
     TaskMatrix A = gram<M>();
@@ -978,6 +981,7 @@ class ClikSolver {
   TipJacobian<S, N> J_x_, J_w_;
   TaskJacobian J_;
   TaskMatrix gain_;
+  bool gain_is_scalar_ = false;  ///< gain_ = k I: Kp e is a scaling
   detail::SpdSolver<S, kRows> llt_;
   TaskVector error_ = TaskVector::Zero();
   PathPoint<S> desired_{};

@@ -186,6 +186,7 @@ CCR_ALWAYS_INLINE void tip_jacobians_in(const Model<S, N>& model, const Kinemati
   Vec3<S> theta_sum_x = Vec3<S>::Zero();  // suffix sums of the absolute-theta columns (relative angles)
   Vec3<S> theta_sum_w = Vec3<S>::Zero();
   SectionColumns<S> cols;
+  CCR_UNROLL_SECTIONS
   for (int i = n - 1; i >= 0; --i) {
     const Vec3<S> lever = data.op_tip - data.ops[i];
     const Vec3<S> chord = data.ops[i] - section_base_position(model, data, i);

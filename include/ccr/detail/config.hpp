@@ -1,6 +1,6 @@
 #pragma once
 /// \file detail/config.hpp
-/// Inlining hints for the per-step kernels.
+/// Inlining and unrolling hints for the per-step kernels.
 
 /// Forces inlining of a small per-section kernel into its loop, so that its values stay in
 /// registers instead of being spilled around a call.
@@ -20,4 +20,12 @@
 #define CCR_NOINLINE __declspec(noinline)
 #else
 #define CCR_NOINLINE
+#endif
+
+/// Unrolls the following loop over sections by 4 (GCC; ignored elsewhere). For a fixed
+/// N <= 4 the loop disappears, so the section index and its base-frame choice are constants.
+#if defined(__GNUC__) && !defined(__clang__)
+#define CCR_UNROLL_SECTIONS _Pragma("GCC unroll 4")
+#else
+#define CCR_UNROLL_SECTIONS
 #endif
