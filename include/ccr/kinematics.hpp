@@ -14,6 +14,19 @@
 
 namespace ccr {
 
+namespace detail {
+/// World-frame vectors of one section of a theta chart (paper, inextensible), kept by the
+/// forward kinematics for the Jacobian, padded to 4 (fourth component 0): the bending axis
+/// a = d(omega)/d(beta), the turn d(omega)/d(theta), the end's velocity per unit beta rate
+/// other than a x lever, the chord (section start to end) [m], the end position [m], and
+/// s g beta [m], the end's speed about the base z axis per unit theta rate.
+template <typename S>
+struct ThetaVectors {
+  Vec4<S> axis, turn, beta_velocity, chord, end;
+  S arc_gain;
+};
+}  // namespace detail
+
 /// Workspace of the chain kinematics: one per thread, built once from a model.
 /// Holds the result of the last forward_kinematics call.
 template <typename S, int N>
@@ -23,6 +36,7 @@ struct KinematicsData {
     detail::resize(sections, model.n);
     detail::resize(oRs, model.n);
     detail::resize(ops, model.n);
+    detail::resize(theta_vectors, model.n);
     n = model.n;
   }
 
@@ -33,6 +47,8 @@ struct KinematicsData {
   Mat3<S> oR_tip = Mat3<S>::Identity();     ///< world from tool, rotation
   Vec3<S> op_tip = Vec3<S>::Zero();         ///< world position of the tool point [m]
   Status status = Status::invalid_input;    ///< status of the last forward_kinematics (invalid_input before the first)
+  /// The theta charts' per-section vectors for the Jacobian (internal; unused in the exponential charts).
+  SectionArray<detail::ThetaVectors<S>, N> theta_vectors;
 
   /// Tip (tool point) position in the world frame [m].
   const Vec3<S>& tip_position() const { return op_tip; }
@@ -59,6 +75,51 @@ const Vec3<S>& section_base_position(const Model<S, N>& model, const KinematicsD
 /// within near_straight_angle() of straight in the theta charts; ok otherwise.
 namespace detail {
 
+/// v padded with a fourth component 0.
+template <typename Derived>
+CCR_ALWAYS_INLINE Vec4<typename Derived::Scalar> pad(const Eigen::MatrixBase<Derived>& v) {
+  using S = typename Derived::Scalar;
+  return Vec4<S>(v[0], v[1], v[2], S(0));
+}
+
+/// Chains section i of a theta chart (st evaluated, beta its signed bending angle) onto the start frame (b0, b1, b2) at
+/// `base`, all world and padded: the end frame is Rb Rz(theta) Ry(beta) Rz(-theta), taken as
+/// plane rotations of Rb's columns (e = Rb Rz(theta) e_x is the bending direction and
+/// a = Rb Rz(theta) e_y the bending axis), the chord is s (g beta e + f b2). Writes
+/// data.oRs[i], data.ops[i], data.theta_vectors[i] and leaves the end frame in b0, b1, b2, base.
+template <Chart C, typename S, int N>
+CCR_ALWAYS_INLINE void chain_theta_section(const SectionState<S>& st, S beta, int i, Vec4<S>& b0, Vec4<S>& b1, Vec4<S>& b2,
+                                           Vec4<S>& base, KinematicsData<S, N>& data) {
+  constexpr int c = C == Chart::paper ? 1 : 0;  // the beta column of dxi_dq
+  const S ct = st.dxi_dq(1, c), sn = st.dxi_dq(2, c);
+  const S sin_b = st.fn.f * beta, g_beta = st.fn.g * beta, cos_b = st.fn.cos_b;
+  const Vec4<S> e = ct * b0 + sn * b1;
+  const Vec4<S> a = ct * b1 - sn * b0;
+  const Vec4<S> e_bent = cos_b * e - sin_b * b2;
+  const Vec4<S> z_end = sin_b * e + cos_b * b2;
+  detail::ThetaVectors<S>& tv = data.theta_vectors[i];
+  tv.axis = a;
+  tv.turn = (g_beta * beta) * b2 - sin_b * e;  // Rb (z - R z) = Rb (-f u, -f v, g beta^2)
+  tv.chord = (st.s * g_beta) * e + (st.s * st.fn.f) * b2;
+  tv.arc_gain = st.s * g_beta;
+  if constexpr (C == Chart::paper) {
+    tv.beta_velocity = st.dxi_dq(0, 1) * z_end;  // beta at fixed kappa: along the end tangent by dbeta / kappa
+  } else {
+    // beta at fixed s: Rb s ((f - g) cos theta, (f - g) sin theta, beta (c2 - g)).
+    tv.beta_velocity = (st.s * (st.fn.f - st.fn.g)) * e + (st.s * beta * (arc_c2(st.beta, st.fn) - st.fn.g)) * b2;
+  }
+  base += tv.chord;
+  tv.end = base;
+  b0 = ct * e_bent - sn * a;
+  b1 = sn * e_bent + ct * a;
+  b2 = z_end;
+  Mat3<S>& R = data.oRs[i];
+  R.col(0) = b0.template head<3>();
+  R.col(1) = b1.template head<3>();
+  R.col(2) = b2.template head<3>();
+  data.ops[i] = base.template head<3>();
+}
+
 /// forward_kinematics for a chart known at compile time (and, for fixed N, a
 /// compile-time section count).
 template <Chart C, typename S, int N, typename Derived>
@@ -69,6 +130,14 @@ Status forward_kinematics_in(const Model<S, N>& model, KinematicsData<S, N>& dat
   S theta_abs = S(0);
   const bool relative = model.angles == AngleConvention::relative;
   S q_i[d];
+  // Theta charts: the start frame of the current section (columns, position), padded.
+  Vec4<S> b0, b1, b2, base;
+  if constexpr (has_theta(C)) {
+    b0 = pad(model.base_rotation.col(0));
+    b1 = pad(model.base_rotation.col(1));
+    b2 = pad(model.base_rotation.col(2));
+    base = pad(model.base_position);
+  }
   for (int i = 0; i < n; ++i) {
     for (int c = 0; c < d; ++c) q_i[c] = q(i * d + c);
     if constexpr (has_theta(C)) theta_abs = relative ? theta_abs + q_i[d - 1] : q_i[d - 1];
@@ -76,14 +145,19 @@ Status forward_kinematics_in(const Model<S, N>& model, KinematicsData<S, N>& dat
     const Status si = set_section_from_chart<C>(q_i, theta_abs, model.lengths[i], st);
     if (si == Status::invalid_input) return Status::invalid_input;
     status = worst(status, si);
-    data.ops[i] = section_base_position(model, data, i);
-    if (i == 0 && model.base_rotation_is_identity) {
-      data.ops[i] += st.p;
-      data.oRs[i] = st.R;
+    if constexpr (has_theta(C)) {
+      chain_theta_section<C>(st, q_i[C == Chart::paper ? 1 : 0], i, b0, b1, b2, base, data);
     } else {
-      const Mat3<S>& Rb = section_base_rotation(model, data, i);
-      data.ops[i].noalias() += Rb * st.p;
-      data.oRs[i].noalias() = Rb * st.R;
+      const SectionShape<S> shape = section_shape(st);
+      data.ops[i] = section_base_position(model, data, i);
+      if (i == 0 && model.base_rotation_is_identity) {
+        data.ops[i] += shape.p;
+        data.oRs[i] = shape.R;
+      } else {
+        const Mat3<S>& Rb = section_base_rotation(model, data, i);
+        data.ops[i].noalias() += Rb * shape.p;
+        data.oRs[i].noalias() = Rb * shape.R;
+      }
     }
   }
   if (model.tool_is_trivial) {
@@ -123,56 +197,37 @@ Status forward_kinematics(const Model<S, N>& model, KinematicsData<S, N>& data, 
 
 namespace detail {
 
+/// a x b of padded vectors (fourth component 0).
+template <typename S>
+CCR_ALWAYS_INLINE Vec4<S> cross(const Vec4<S>& a, const Vec4<S>& b) {
+  return Vec4<S>(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0], S(0));
+}
+
 /// World-frame tool velocity (dx) and angular velocity (dw) per unit rate of each of
-/// one section's chart variables (theta absolute), in the chart's column order.
+/// one section's chart variables, in the chart's column order (exponential charts).
 template <typename S>
 struct SectionColumns {
   Vec3<S> dx[3];
   Vec3<S> dw[3];
 };
 
-/// SectionColumns of section st with base frame Rb and end frame Re (world), chord the
-/// vector from its start to its end and lever from its end to the tool point (world).
-/// The theta charts use the geometry of the torsion-free frames directly: turning theta
-/// turns the section about its base z axis and untwists it about its end tangent, so in
-/// the base frame its end moves by z x p and its frame turns by z - R z = (-f u, -f v,
-/// g beta^2) (exact near straight); bending at fixed theta turns it about
-/// a = Rb (-sin theta, cos theta, 0). Neither needs the derivative arc functions.
+/// SectionColumns of section st of an exponential chart with base frame Rb (world), chord
+/// the vector from its start to its end and lever from its end to the tool point (world),
+/// from the derivatives in natural coordinates. (The theta charts use the geometry of
+/// their frames instead: ThetaVectors, chain_theta_section.)
 template <Chart C, typename S>
-CCR_ALWAYS_INLINE void section_columns(const SectionState<S>& st, const Mat3<S>& Rb, const Mat3<S>& Re,
-                                       const Vec3<S>& chord, const Vec3<S>& lever, SectionColumns<S>& out) {
-  if constexpr (has_theta(C)) {
-    constexpr int b = C == Chart::paper ? 1 : 0;  // the beta column; theta follows it
-    const S ct = st.dxi_dq(1, b), sn = st.dxi_dq(2, b);
-    // Rb (-f u, -f v, g beta^2) and Rb (z x p), written without their zero terms (R(2, 0) = -f u).
-    out.dw[b + 1] = st.R(2, 0) * Rb.col(0) + st.R(2, 1) * Rb.col(1) + (st.fn.g * st.beta * st.beta) * Rb.col(2);
-    out.dx[b + 1] = st.p.x() * Rb.col(1) - st.p.y() * Rb.col(0) + out.dw[b + 1].cross(lever);
-    out.dw[b] = ct * Rb.col(1) - sn * Rb.col(0);
-    if constexpr (C == Chart::paper) {
-      // beta at fixed kappa moves the end along its tangent by ds = dbeta / kappa; kappa at
-      // fixed beta scales the chord: d/dkappa = -chord / kappa.
-      const S inv_kappa = st.dxi_dq(0, 1);
-      out.dx[1] = inv_kappa * Re.col(2) + out.dw[1].cross(lever);
-      out.dx[0] = -inv_kappa * chord;
-      out.dw[0].setZero();
-    } else {
-      // beta (signed) at fixed s: dp/dbeta = s ((f - g) cos theta, (f - g) sin theta, beta f'(beta)/beta).
-      const S fg = st.fn.f - st.fn.g;
-      const S beta_df = (st.u * ct + st.v * sn) * (detail::arc_c2(st.beta, st.fn) - st.fn.g);
-      const Vec3<S> dp(st.s * fg * ct, st.s * fg * sn, st.s * beta_df);
-      out.dx[0] = Rb * dp + out.dw[0].cross(lever);
-    }
-  } else {
-    Mat3<S> dp, dw;
-    section_derivatives(st, dp, dw);
-    for (int c = 0; c < 2; ++c) {  // u, v
-      out.dw[c] = Rb * dw.col(c + 1);
-      out.dx[c] = Rb * dp.col(c + 1) + out.dw[c].cross(lever);
-    }
-    if constexpr (C == Chart::exponential_extensible) {  // s: the chord grows, no turn
-      out.dx[2] = chord / st.s;
-      out.dw[2].setZero();
-    }
+CCR_ALWAYS_INLINE void section_columns(const SectionState<S>& st, const Mat3<S>& Rb, const Vec3<S>& chord,
+                                       const Vec3<S>& lever, SectionColumns<S>& out) {
+  static_assert(!has_theta(C), "the theta charts take their columns from ThetaVectors");
+  Mat3<S> dp, dw;
+  section_derivatives(st, dp, dw);
+  for (int c = 0; c < 2; ++c) {  // u, v
+    out.dw[c] = Rb * dw.col(c + 1);
+    out.dx[c] = Rb * dp.col(c + 1) + out.dw[c].cross(lever);
+  }
+  if constexpr (C == Chart::exponential_extensible) {  // s: the chord grows, no turn
+    out.dx[2] = chord / st.s;
+    out.dw[2].setZero();
   }
 }
 
@@ -182,25 +237,48 @@ CCR_ALWAYS_INLINE void tip_jacobians_in(const Model<S, N>& model, const Kinemati
                                         JW* J_w_q) {
   constexpr int d = dof_per_section(C);
   const int n = N == Dynamic ? model.n : N;
-  const bool relative_theta = has_theta(C) && model.angles == AngleConvention::relative;
-  Vec3<S> theta_sum_x = Vec3<S>::Zero();  // suffix sums of the absolute-theta columns (relative angles)
-  Vec3<S> theta_sum_w = Vec3<S>::Zero();
-  SectionColumns<S> cols;
-  CCR_UNROLL_SECTIONS
-  for (int i = n - 1; i >= 0; --i) {
-    const Vec3<S> lever = data.op_tip - data.ops[i];
-    const Vec3<S> chord = data.ops[i] - section_base_position(model, data, i);
-    section_columns<C>(data.sections[i], section_base_rotation(model, data, i), data.oRs[i], chord, lever, cols);
-    if (relative_theta) {
-      // d/d(theta_rel_i) = sum over sections k >= i of d/d(theta_abs_k).
-      theta_sum_x += cols.dx[d - 1];
-      cols.dx[d - 1] = theta_sum_x;
-      theta_sum_w += cols.dw[d - 1];
-      cols.dw[d - 1] = theta_sum_w;
+  if constexpr (has_theta(C)) {
+    const bool relative_theta = model.angles == AngleConvention::relative;
+    Vec3<S> theta_sum_x = Vec3<S>::Zero();  // suffix sums of the absolute-theta columns (relative angles)
+    Vec3<S> theta_sum_w = Vec3<S>::Zero();
+    const Vec4<S> tip = pad(data.op_tip);
+    CCR_UNROLL_SECTIONS
+    for (int i = n - 1; i >= 0; --i) {
+      const detail::ThetaVectors<S>& tv = data.theta_vectors[i];
+      const Vec4<S> lever = tip - tv.end;
+      constexpr int b = C == Chart::paper ? 1 : 0;  // the beta column; theta follows it
+      Vec4<S> dx[3], dw[3];
+      dw[b] = tv.axis;
+      dx[b] = tv.beta_velocity + cross(tv.axis, lever);
+      dw[b + 1] = tv.turn;
+      dx[b + 1] = tv.arc_gain * tv.axis + cross(tv.turn, lever);
+      if constexpr (C == Chart::paper) {
+        dx[0] = -data.sections[i].dxi_dq(0, 1) * tv.chord;  // kappa at fixed beta scales the chord
+        dw[0].setZero();
+      }
+      if (relative_theta) {
+        // d/d(theta_rel_i) = sum over sections k >= i of d/d(theta_abs_k).
+        theta_sum_x += dx[d - 1].template head<3>();
+        dx[d - 1].template head<3>() = theta_sum_x;
+        theta_sum_w += dw[d - 1].template head<3>();
+        dw[d - 1].template head<3>() = theta_sum_w;
+      }
+      for (int k = 0; k < d; ++k) {
+        J_x_q.col(i * d + k) = dx[k].template head<3>();
+        if (J_w_q) J_w_q->col(i * d + k) = dw[k].template head<3>();
+      }
     }
-    for (int c = 0; c < d; ++c) {
-      J_x_q.col(i * d + c) = cols.dx[c];
-      if (J_w_q) J_w_q->col(i * d + c) = cols.dw[c];
+  } else {
+    SectionColumns<S> cols;
+    CCR_UNROLL_SECTIONS
+    for (int i = n - 1; i >= 0; --i) {
+      const Vec3<S> lever = data.op_tip - data.ops[i];
+      const Vec3<S> chord = data.ops[i] - section_base_position(model, data, i);
+      section_columns<C>(data.sections[i], section_base_rotation(model, data, i), chord, lever, cols);
+      for (int c = 0; c < d; ++c) {
+        J_x_q.col(i * d + c) = cols.dx[c];
+        if (J_w_q) J_w_q->col(i * d + c) = cols.dw[c];
+      }
     }
   }
 }
@@ -279,7 +357,8 @@ std::vector<Mat4<S>> sample_backbone(const Model<S, N>& model, const KinematicsD
     for (int k = 1; k <= per_section; ++k) {
       const S tau = S(k) / S(per_section);
       evaluate_section(tau * st.s, tau * st.u, tau * st.v, part);
-      push(oR * part.R, op + oR * part.p);
+      const SectionShape<S> shape = section_shape(part);
+      push(oR * shape.R, op + oR * shape.p);
     }
   }
   return frames;

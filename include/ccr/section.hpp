@@ -24,7 +24,8 @@ constexpr S near_straight_angle() {
   return S(1e-6);
 }
 
-/// Everything known about one section at one configuration.
+/// What the chain needs of one section at one configuration: its natural coordinates,
+/// arc values and chart derivatives (its shape, R and p, is section_shape()).
 template <typename S>
 struct SectionState {
   S s = S(0);      ///< arc length [m]
@@ -33,12 +34,17 @@ struct SectionState {
   S beta = S(0);   ///< bending angle |(u, v)| >= 0 [rad]
   S theta = S(0);  ///< absolute orientation angle [rad] (theta charts; 0 in the exponential charts)
   detail::ArcValues<S> fn{};             ///< sin, cos, f, g of beta
-  Mat3<S> R = Mat3<S>::Identity();       ///< end frame in the section's base frame (torsion-free)
-  Vec3<S> p = Vec3<S>::Zero();           ///< tip in the section's base frame [m]
   Mat3<S> dxi_dq = Mat3<S>::Zero();      ///< d(s, u, v) / d(this section's chart variables, absolute theta); dof columns used
 };
 
-/// Sets the natural coordinates and evaluates p and R (no chart data); beta = |(u, v)|.
+/// A section's end frame R (torsion-free) and tip p [m], both in its base frame.
+template <typename S>
+struct SectionShape {
+  Mat3<S> R;
+  Vec3<S> p;
+};
+
+/// Sets the natural coordinates and the arc values (no chart data); beta = |(u, v)|.
 template <typename S>
 CCR_ALWAYS_INLINE void evaluate_section(S s, S u, S v, S beta, SectionState<S>& st) {
   st.s = s;
@@ -46,19 +52,6 @@ CCR_ALWAYS_INLINE void evaluate_section(S s, S u, S v, S beta, SectionState<S>& 
   st.v = v;
   st.beta = beta;
   st.fn = detail::arc_values(beta);
-  const S f = st.fn.f;
-  const S gu = st.fn.g * u, gv = st.fn.g * v;
-  Mat3<S>& R = st.R;
-  R(0, 0) = S(1) - gu * u;
-  R(1, 0) = -gu * v;
-  R(2, 0) = -f * u;
-  R(0, 1) = R(1, 0);
-  R(1, 1) = S(1) - gv * v;
-  R(2, 1) = -f * v;
-  R(0, 2) = -R(2, 0);
-  R(1, 2) = -R(2, 1);
-  R(2, 2) = st.fn.cos_b;
-  st.p = Vec3<S>(s * gu, s * gv, s * f);
 }
 
 /// The same, beta computed from (u, v).
@@ -66,6 +59,26 @@ template <typename S>
 void evaluate_section(S s, S u, S v, SectionState<S>& st) {
   using std::sqrt;
   evaluate_section(s, u, v, sqrt(u * u + v * v), st);
+}
+
+/// R = exp([w]x) and p = s (g u, g v, f) of an evaluated section (see the file comment).
+template <typename S>
+CCR_ALWAYS_INLINE SectionShape<S> section_shape(const SectionState<S>& st) {
+  const S f = st.fn.f;
+  const S gu = st.fn.g * st.u, gv = st.fn.g * st.v;
+  SectionShape<S> shape;
+  Mat3<S>& R = shape.R;
+  R(0, 0) = S(1) - gu * st.u;
+  R(1, 0) = -gu * st.v;
+  R(2, 0) = -f * st.u;
+  R(0, 1) = R(1, 0);
+  R(1, 1) = S(1) - gv * st.v;
+  R(2, 1) = -f * st.v;
+  R(0, 2) = -R(2, 0);
+  R(1, 2) = -R(2, 1);
+  R(2, 2) = st.fn.cos_b;
+  shape.p = Vec3<S>(st.s * gu, st.s * gv, st.s * f);
+  return shape;
 }
 
 /// Derivatives of the tip (dp_dxi) and the spatial angular velocity (dw_dxi) with

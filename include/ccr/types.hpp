@@ -32,6 +32,9 @@ template <typename S>
 using Mat3 = Eigen::Matrix<S, 3, 3>;
 template <typename S>
 using Mat4 = Eigen::Matrix<S, 4, 4>;
+/// A 3-vector padded with a fourth component 0, so that it fills whole SIMD registers.
+template <typename S>
+using Vec4 = Eigen::Matrix<S, 4, 1>;
 /// Dynamic column vector (inputs are taken as Eigen::Ref of this).
 template <typename S>
 using VecX = Eigen::Matrix<S, Eigen::Dynamic, 1>;
