@@ -65,21 +65,26 @@ bool run_case(const std::string& name, int n, ccr::Chart chart, const Config& cf
     solver.solve_to(ccr::evaluate_path(path, S(0)).position, q);
     const ccr::JointVector<S, N> q_start = q;
     S t = S(0);
-    auto call = [&](long k) {
-      if (k % 4096 == 0) {  // stay on a bounded stretch of the path
-        q = q_start;
-        t = S(0);
-      }
-      const ccr::Status s = std::visit([&](const auto& p) { return solver.step(p, t, q); }, path);
-      keep(s);
-      t += options.dt;
-    };
-    if (cfg.iters > 0) {
-      for (long k = 0; k < cfg.iters; ++k) call(k);
-      return true;
-    }
-    out = time_calls(call, cfg.samples, 1);
-    return true;
+    // The path's type is resolved once, outside the measured calls, as in a controller that
+    // knows its path: the step is measured, not a std::visit per call.
+    return std::visit(
+        [&](const auto& concrete_path) {
+          auto call = [&](long k) {
+            if (k % 4096 == 0) {  // stay on a bounded stretch of the path
+              q = q_start;
+              t = S(0);
+            }
+            keep(solver.step(concrete_path, t, q));
+            t += options.dt;
+          };
+          if (cfg.iters > 0) {
+            for (long k = 0; k < cfg.iters; ++k) call(k);
+            return true;
+          }
+          out = time_calls(call, cfg.samples, 1);
+          return true;
+        },
+        path);
   }
   if (name == "clik_run") {
     // The paper's robot (relative angles) and path, as pyccr.paper_robot() and pyccr.Solver.run.

@@ -427,7 +427,9 @@ class ClikSolver {
     else v.noalias() = gain_ * error_;
     v.template head<3>() += desired_.velocity;
     // A = J J^T + lambda^2 I, factored once; used for J* v and the null-space term.
-    TaskMatrix A = gram<M>();
+    TaskMatrix A;
+    if constexpr (T == Task::position) A = position_gram_;
+    else A = gram<M>();
     lambda_ = options_.damping;
     if (options_.damping_mode == DampingMode::adaptive) {
       const S sigma_min = smallest_singular_value(A);
@@ -456,7 +458,15 @@ class ClikSolver {
   void task_jacobian_and_error() {
     if constexpr (T == Task::position) {
       auto J = task_jacobian<joints_in(C)>();
-      detail::tip_jacobians_in<C>(*model_, kin_, J, static_cast<decltype(J)*>(nullptr));
+      // J J^T accumulated while each column is in registers: diagonal (xx, yy, zz) and the
+      // products with the column rotated, (xy, yz, zx).
+      Vec4<S> diagonal = Vec4<S>::Zero(), off_diagonal = Vec4<S>::Zero();
+      detail::tip_jacobians_in<C>(*model_, kin_, J, static_cast<decltype(J)*>(nullptr), [&](const Vec4<S>& c) {
+        diagonal += c.cwiseProduct(c);
+        off_diagonal += c.cwiseProduct(Vec4<S>(c[1], c[2], c[0], S(0)));
+      });
+      position_gram_ << diagonal[0], S(0), S(0), off_diagonal[0], diagonal[1], S(0), off_diagonal[2], off_diagonal[1],
+          diagonal[2];
     } else {
       detail::tip_jacobians_in<C>(*model_, kin_, J_x_, &J_w_);
       J_.template topRows<3>() = J_x_;
@@ -981,6 +991,7 @@ class ClikSolver {
   TipJacobian<S, N> J_x_, J_w_;
   TaskJacobian J_;
   TaskMatrix gain_;
+  TaskMatrix position_gram_ = TaskMatrix::Zero();  ///< position task: J J^T (lower triangle) from task_jacobian_and_error
   bool gain_is_scalar_ = false;  ///< gain_ = k I: Kp e is a scaling
   detail::SpdSolver<S, kRows> llt_;
   TaskVector error_ = TaskVector::Zero();

@@ -231,10 +231,17 @@ CCR_ALWAYS_INLINE void section_columns(const SectionState<S>& st, const Mat3<S>&
   }
 }
 
-/// tip_jacobians for a chart known at compile time; J_w_q may be null.
-template <Chart C, typename S, int N, typename JX, typename JW>
+/// Does nothing with a Jacobian column (tip_jacobians_in's default visitor).
+struct IgnoreColumn {
+  template <typename S>
+  void operator()(const Vec4<S>&) const {}
+};
+
+/// tip_jacobians for a chart known at compile time; J_w_q may be null. visit(dx) sees every
+/// column of J_x_q, padded to 4, as it is written (the solver accumulates J J^T from them).
+template <Chart C, typename S, int N, typename JX, typename JW, typename Visit = IgnoreColumn>
 CCR_ALWAYS_INLINE void tip_jacobians_in(const Model<S, N>& model, const KinematicsData<S, N>& data, JX& J_x_q,
-                                        JW* J_w_q) {
+                                        JW* J_w_q, Visit&& visit = Visit{}) {
   constexpr int d = dof_per_section(C);
   const int n = N == Dynamic ? model.n : N;
   if constexpr (has_theta(C)) {
@@ -266,6 +273,7 @@ CCR_ALWAYS_INLINE void tip_jacobians_in(const Model<S, N>& model, const Kinemati
       for (int k = 0; k < d; ++k) {
         J_x_q.col(i * d + k) = dx[k].template head<3>();
         if (J_w_q) J_w_q->col(i * d + k) = dw[k].template head<3>();
+        visit(dx[k]);
       }
     }
   } else {
@@ -278,6 +286,7 @@ CCR_ALWAYS_INLINE void tip_jacobians_in(const Model<S, N>& model, const Kinemati
       for (int c = 0; c < d; ++c) {
         J_x_q.col(i * d + c) = cols.dx[c];
         if (J_w_q) J_w_q->col(i * d + c) = cols.dw[c];
+        visit(pad(cols.dx[c]));
       }
     }
   }
