@@ -427,9 +427,8 @@ class ClikSolver {
     else v.noalias() = gain_ * error_;
     v.template head<3>() += desired_.velocity;
     // A = J J^T + lambda^2 I, factored once; used for J* v and the null-space term.
-    TaskMatrix A;
-    if constexpr (T == Task::position) A = position_gram_;
-    else A = gram<M>();
+    if constexpr (T != Task::position) task_gram_ = gram<M>();
+    const TaskMatrix& A = task_gram_;
     lambda_ = options_.damping;
     if (options_.damping_mode == DampingMode::adaptive) {
       const S sigma_min = smallest_singular_value(A);
@@ -463,10 +462,15 @@ class ClikSolver {
       Vec4<S> diagonal = Vec4<S>::Zero(), off_diagonal = Vec4<S>::Zero();
       detail::tip_jacobians_in<C>(*model_, kin_, J, static_cast<decltype(J)*>(nullptr), [&](const Vec4<S>& c) {
         diagonal += c.cwiseProduct(c);
-        off_diagonal += c.cwiseProduct(Vec4<S>(c[1], c[2], c[0], S(0)));
+        off_diagonal += c.cwiseProduct(Vec4<S>(c[1], c[2], c[0], c[3]));  // c[3] = 0: a lane permutation
       });
-      position_gram_ << diagonal[0], S(0), S(0), off_diagonal[0], diagonal[1], S(0), off_diagonal[2], off_diagonal[1],
-          diagonal[2];
+      TaskMatrix& A = task_gram_;  // lower triangle only
+      A(0, 0) = diagonal[0];
+      A(1, 0) = off_diagonal[0];
+      A(2, 0) = off_diagonal[2];
+      A(1, 1) = diagonal[1];
+      A(2, 1) = off_diagonal[1];
+      A(2, 2) = diagonal[2];
     } else {
       detail::tip_jacobians_in<C>(*model_, kin_, J_x_, &J_w_);
       J_.template topRows<3>() = J_x_;
@@ -488,9 +492,8 @@ class ClikSolver {
 
   /// One IK iteration's step dq = J* e (error_), limits clamped; J_ and error_ current.
   bool ik_step(S lambda, Joints& dq) {
-    TaskMatrix A = gram<Dynamic>();
     bool limited = false;
-    return clamped_damped_solve<Dynamic>(A, lambda, error_, dq, limited) && dq.allFinite();
+    return clamped_damped_solve<Dynamic>(gram<Dynamic>(), lambda, error_, dq, limited) && dq.allFinite();
   }
 
   /// Adds the step dq (at most ik_max_step long) to q and projects q onto the hard limits.
@@ -590,15 +593,14 @@ class ClikSolver {
     return any;
   }
 
-  /// qdot = J* v + (I - J* J) q0dot_ with A = J J^T (undamped on entry) + lambda^2 I,
+  /// qdot = J* v + (I - J* J) q0dot_ with A = J J^T (lower triangle, undamped) + lambda^2 I,
   /// factored once. Limits at their bound that qdot pushes beyond are clamped: solved
   /// again with J P and P q0dot, P the block-diagonal per-section projector off their
   /// gradients (sets limited). Modifies J_ and q0dot_ then. False if A is not SPD.
   template <int M>
-  bool clamped_damped_solve(TaskMatrix A, S lambda, const TaskVector& v, Joints& qdot, bool& limited) {
+  bool clamped_damped_solve(const TaskMatrix& A, S lambda, const TaskVector& v, Joints& qdot, bool& limited) {
     lambda_sq_ = lambda * lambda;
-    A.diagonal().array() += lambda_sq_;
-    if (!llt_.compute(A)) return false;
+    if (!llt_.compute(A, lambda_sq_)) return false;
     damped_solve<M>(v, qdot);
     if (!options_.enforce_limits || !find_blocking_limits(qdot, false)) return true;
     // Active set: the clamped qdot may push other limits at their bound; add them and solve
@@ -616,9 +618,7 @@ class ClikSolver {
         q0dot_ = q0dot_free_;
         apply_limit_projector(q0dot_);
       }
-      A = gram<M>();
-      A.diagonal().array() += lambda_sq_;
-      if (!llt_.compute(A)) return false;
+      if (!llt_.compute(gram<M>(), lambda_sq_)) return false;
       damped_solve<M>(v, qdot);
       apply_limit_projector(qdot);  // removes round-off along the clamped directions
     } while (find_blocking_limits(qdot, true));
@@ -991,7 +991,7 @@ class ClikSolver {
   TipJacobian<S, N> J_x_, J_w_;
   TaskJacobian J_;
   TaskMatrix gain_;
-  TaskMatrix position_gram_ = TaskMatrix::Zero();  ///< position task: J J^T (lower triangle) from task_jacobian_and_error
+  TaskMatrix task_gram_ = TaskMatrix::Zero();  ///< J J^T (lower triangle) of the last evaluation
   bool gain_is_scalar_ = false;  ///< gain_ = k I: Kp e is a scaling
   detail::SpdSolver<S, kRows> llt_;
   TaskVector error_ = TaskVector::Zero();

@@ -19,9 +19,12 @@ class SpdSolver {
  public:
   using Matrix = Eigen::Matrix<S, R, R>;
   using Vector = Eigen::Matrix<S, R, 1>;
-  /// Factors A (lower triangle read). False if A is not (numerically) positive definite.
-  bool compute(const Matrix& A) {
-    llt_.compute(A);
+  /// Factors A + shift I (A's lower triangle read). False if it is not (numerically)
+  /// positive definite.
+  bool compute(const Matrix& A, S shift) {
+    Matrix shifted = A;
+    shifted.diagonal().array() += shift;
+    llt_.compute(shifted);
     return llt_.info() == Eigen::Success;
   }
   /// A^-1 b with the last factorisation.
@@ -36,18 +39,18 @@ class SpdSolver<S, 3> {
  public:
   using Matrix = Eigen::Matrix<S, 3, 3>;
   using Vector = Eigen::Matrix<S, 3, 1>;
-  CCR_ALWAYS_INLINE bool compute(const Matrix& A) {
+  CCR_ALWAYS_INLINE bool compute(const Matrix& A, S shift) {
     using std::sqrt;
-    const S d0 = A(0, 0);
+    const S d0 = A(0, 0) + shift;
     if (!(d0 > S(0))) return false;
     l00_ = sqrt(d0);
     l10_ = A(1, 0) / l00_;
     l20_ = A(2, 0) / l00_;
-    const S d1 = A(1, 1) - l10_ * l10_;
+    const S d1 = (A(1, 1) + shift) - l10_ * l10_;
     if (!(d1 > S(0))) return false;
     l11_ = sqrt(d1);
     l21_ = (A(2, 1) - l20_ * l10_) / l11_;
-    const S d2 = A(2, 2) - l20_ * l20_ - l21_ * l21_;
+    const S d2 = (A(2, 2) + shift) - l20_ * l20_ - l21_ * l21_;
     if (!(d2 > S(0))) return false;
     l22_ = sqrt(d2);
     return true;
