@@ -68,11 +68,6 @@ const Vec3<S>& section_base_position(const Model<S, N>& model, const KinematicsD
   return i == 0 ? model.base_position : data.ops[i - 1];
 }
 
-/// Forward kinematics at q (model.dof() values in the model's chart and angle
-/// convention). Fills data; allocates nothing; never throws.
-/// Returns invalid_input (data.status too, other fields unspecified) for a wrong
-/// size, a non-finite entry or a configuration outside the chart; near_singular
-/// within near_straight_angle() of straight in the theta charts; ok otherwise.
 namespace detail {
 
 /// v padded with a fourth component 0.
@@ -82,14 +77,15 @@ CCR_ALWAYS_INLINE Vec4<typename Derived::Scalar> pad(const Eigen::MatrixBase<Der
   return Vec4<S>(v[0], v[1], v[2], S(0));
 }
 
-/// Chains section i of a theta chart (st evaluated, beta its signed bending angle) onto the start frame (b0, b1, b2) at
-/// `base`, all world and padded: the end frame is Rb Rz(theta) Ry(beta) Rz(-theta), taken as
-/// plane rotations of Rb's columns (e = Rb Rz(theta) e_x is the bending direction and
-/// a = Rb Rz(theta) e_y the bending axis), the chord is s (g beta e + f b2). Writes
-/// data.oRs[i], data.ops[i], data.theta_vectors[i] and leaves the end frame in b0, b1, b2, base.
+/// Chains section i of a theta chart (st evaluated, beta its signed bending angle) onto
+/// its start frame, columns b0, b1, b2 at `base` (world, padded): the end frame
+/// Rb Rz(theta) Ry(beta) Rz(-theta) is taken as plane rotations of Rb's columns
+/// (e = Rb Rz(theta) e_x is the bending direction, a = Rb Rz(theta) e_y the bending axis),
+/// the chord is s (g beta e + f b2). Writes data.oRs[i], data.ops[i] and
+/// data.theta_vectors[i], and leaves the end frame in b0, b1, b2, base.
 template <Chart C, typename S, int N>
-CCR_ALWAYS_INLINE void chain_theta_section(const SectionState<S>& st, S beta, int i, Vec4<S>& b0, Vec4<S>& b1, Vec4<S>& b2,
-                                           Vec4<S>& base, KinematicsData<S, N>& data) {
+CCR_ALWAYS_INLINE void chain_theta_section(const SectionState<S>& st, S beta, int i, Vec4<S>& b0, Vec4<S>& b1,
+                                           Vec4<S>& b2, Vec4<S>& base, KinematicsData<S, N>& data) {
   constexpr int c = C == Chart::paper ? 1 : 0;  // the beta column of dxi_dq
   const S ct = st.dxi_dq(1, c), sn = st.dxi_dq(2, c);
   const S sin_b = st.fn.f * beta, g_beta = st.fn.g * beta, cos_b = st.fn.cos_b;
