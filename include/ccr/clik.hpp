@@ -454,7 +454,7 @@ class ClikSolver {
     });
   }
   template <Chart C>
-  void task_jacobian_and_error() {
+  CCR_FLATTEN void task_jacobian_and_error() {
     if constexpr (T == Task::position) {
       auto J = task_jacobian<joints_in(C)>();
       // J J^T accumulated while each column is in registers: diagonal (xx, yy, zz) and the
@@ -629,7 +629,7 @@ class ClikSolver {
   /// qdot = J* v + (I - J* J) q0dot with the factored A = J J^T + lambda^2 I; also the
   /// task-velocity residual |v - J qdot| = lambda^2 |A^-1 (v - J q0dot)| and |v| (update_stall()).
   template <int M>
-  void damped_solve(const TaskVector& v, Joints& qdot) {
+  CCR_FLATTEN void damped_solve(const TaskVector& v, Joints& qdot) {
     const auto J = task_jacobian<M>();
     auto x = fixed<M>(qdot);
     task_command_sq_ = v.squaredNorm();

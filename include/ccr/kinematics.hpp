@@ -77,6 +77,16 @@ CCR_ALWAYS_INLINE Vec4<typename Derived::Scalar> pad(const Eigen::MatrixBase<Der
   return Vec4<S>(v[0], v[1], v[2], S(0));
 }
 
+/// R = [b0 b1 b2] and p = base, from padded vectors.
+template <typename S>
+CCR_ALWAYS_INLINE void store_frame(const Vec4<S>& b0, const Vec4<S>& b1, const Vec4<S>& b2, const Vec4<S>& base,
+                                   Mat3<S>& R, Vec3<S>& p) {
+  R.col(0) = b0.template head<3>();
+  R.col(1) = b1.template head<3>();
+  R.col(2) = b2.template head<3>();
+  p = base.template head<3>();
+}
+
 /// Chains section i of a theta chart (st evaluated, beta its signed bending angle) onto
 /// its start frame, columns b0, b1, b2 at `base` (world, padded): the end frame
 /// Rb Rz(theta) Ry(beta) Rz(-theta) is taken as plane rotations of Rb's columns
@@ -109,17 +119,14 @@ CCR_ALWAYS_INLINE void chain_theta_section(const SectionState<S>& st, S beta, in
   b0 = ct * e_bent - sn * a;
   b1 = sn * e_bent + ct * a;
   b2 = z_end;
-  Mat3<S>& R = data.oRs[i];
-  R.col(0) = b0.template head<3>();
-  R.col(1) = b1.template head<3>();
-  R.col(2) = b2.template head<3>();
-  data.ops[i] = base.template head<3>();
+  store_frame(b0, b1, b2, base, data.oRs[i], data.ops[i]);
 }
 
 /// forward_kinematics for a chart known at compile time (and, for fixed N, a
 /// compile-time section count).
 template <Chart C, typename S, int N, typename Derived>
-Status forward_kinematics_in(const Model<S, N>& model, KinematicsData<S, N>& data, const Eigen::MatrixBase<Derived>& q) {
+CCR_FLATTEN Status forward_kinematics_in(const Model<S, N>& model, KinematicsData<S, N>& data,
+                                         const Eigen::MatrixBase<Derived>& q) {
   constexpr int d = dof_per_section(C);
   const int n = N == Dynamic ? model.n : N;
   Status status = Status::ok;
@@ -157,8 +164,14 @@ Status forward_kinematics_in(const Model<S, N>& model, KinematicsData<S, N>& dat
     }
   }
   if (model.tool_is_trivial) {
-    data.oR_tip = data.oRs[n - 1];
-    data.op_tip = data.ops[n - 1];
+    if constexpr (has_theta(C)) {
+      // From the registers, not by copying what was just stored: a copy of a matrix written
+      // column by column as 2 + 1 values reads across those stores, which stalls.
+      store_frame(b0, b1, b2, base, data.oR_tip, data.op_tip);
+    } else {
+      data.oR_tip = data.oRs[n - 1];
+      data.op_tip = data.ops[n - 1];
+    }
   } else {
     data.oR_tip.noalias() = data.oRs[n - 1] * model.tool_rotation;
     data.op_tip = data.ops[n - 1];
@@ -290,7 +303,8 @@ CCR_ALWAYS_INLINE void tip_jacobians_in(const Model<S, N>& model, const Kinemati
 
 /// Checks sizes and dispatches on the chart; J_w_q may be null.
 template <typename S, int N, typename JX, typename JW>
-Status tip_jacobians_impl(const Model<S, N>& model, const KinematicsData<S, N>& data, JX& J_x_q, JW* J_w_q) {
+CCR_FLATTEN Status tip_jacobians_impl(const Model<S, N>& model, const KinematicsData<S, N>& data, JX& J_x_q,
+                                      JW* J_w_q) {
   if (data.status == Status::invalid_input || J_x_q.rows() != 3 || J_x_q.cols() != model.dof() ||
       (J_w_q && (J_w_q->rows() != 3 || J_w_q->cols() != model.dof())))
     return Status::invalid_input;

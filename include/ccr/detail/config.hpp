@@ -29,3 +29,13 @@
 #else
 #define CCR_UNROLL_SECTIONS
 #endif
+
+/// Inlines every call inside the function (GCC, Clang): the per-step kernels are made of
+/// many small Eigen operations, and in a translation unit with many instantiations (a
+/// binding module, a benchmark) GCC's unit-growth limits otherwise leave some of them as
+/// calls, which costs far more than their arithmetic.
+#if defined(__GNUC__) || defined(__clang__)
+#define CCR_FLATTEN __attribute__((flatten))
+#else
+#define CCR_FLATTEN
+#endif
