@@ -9,6 +9,18 @@
 
 namespace ccr_bench {
 
+/// Runs call(k) for k < cfg.iters when cfg.iters > 0 (untimed, for callgrind), else times it
+/// in `samples` batches of `batch` calls into out. True (the case is built).
+template <typename Call>
+bool run_or_time(Call&& call, const Config& cfg, int samples, int batch, Result& out) {
+  if (cfg.iters > 0) {
+    for (long k = 0; k < cfg.iters; ++k) call(k);
+    return true;
+  }
+  out = time_calls(call, samples, batch);
+  return true;
+}
+
 /// Runs (iters > 0) or times one case for one instantiation.
 template <typename S, int N>
 bool run_case(const std::string& name, int n, ccr::Chart chart, const Config& cfg, Result& out) {
@@ -28,12 +40,7 @@ bool run_case(const std::string& name, int n, ccr::Chart chart, const Config& cf
       keep(s);
       keep(kin.op_tip);
     };
-    if (cfg.iters > 0) {
-      for (long k = 0; k < cfg.iters; ++k) call(k);
-      return true;
-    }
-    out = time_calls(call, cfg.samples, batch);
-    return true;
+    return run_or_time(call, cfg, cfg.samples, batch, out);
   }
   if (name == "cables") {
     // From computed kinematics workspaces: the cable router reuses their trigonometry.
@@ -43,12 +50,7 @@ bool run_case(const std::string& name, int n, ccr::Chart chart, const Config& cf
       keep(ccr::cable_lengths(m, computed[static_cast<std::size_t>(k % count)], cables));
       keep(cables.delta);
     };
-    if (cfg.iters > 0) {
-      for (long k = 0; k < cfg.iters; ++k) call(k);
-      return true;
-    }
-    out = time_calls(call, cfg.samples, batch);
-    return true;
+    return run_or_time(call, cfg, cfg.samples, batch, out);
   }
   if (name == "clik_step") {
     ccr::SolverOptions<S> options;
@@ -77,12 +79,7 @@ bool run_case(const std::string& name, int n, ccr::Chart chart, const Config& cf
             keep(solver.step(concrete_path, t, q));
             t += options.dt;
           };
-          if (cfg.iters > 0) {
-            for (long k = 0; k < cfg.iters; ++k) call(k);
-            return true;
-          }
-          out = time_calls(call, cfg.samples, 1);
-          return true;
+          return run_or_time(call, cfg, cfg.samples, 1, out);
         },
         path);
   }
@@ -103,11 +100,8 @@ bool run_case(const std::string& name, int n, ccr::Chart chart, const Config& cf
       keep(solver.run(ccr::PaperPath<S>{}, q, S(0), S(steps) * options.dt, [&](const auto&) { ++records; }, int(steps)));
       keep(q);
     };
-    if (cfg.iters > 0) {
-      for (long k = 0; k < cfg.iters; ++k) call(k);
-      return true;
-    }
-    out = time_calls(call, std::max(10, cfg.samples / 100), 1);
+    if (cfg.iters > 0) return run_or_time(call, cfg, 0, 1, out);
+    run_or_time(call, cfg, std::max(10, cfg.samples / 100), 1, out);
     for (double* v : {&out.mean_ns, &out.p50_ns, &out.p99_ns, &out.max_ns}) *v /= double(steps);
     return true;
   }
@@ -134,12 +128,7 @@ bool run_case(const std::string& name, int n, ccr::Chart chart, const Config& cf
       keep(q);
       t += 1e-3;
     };
-    if (cfg.iters > 0) {
-      for (long k = 0; k < cfg.iters; ++k) call(k);
-      return true;
-    }
-    out = time_calls(call, cfg.samples, 1);
-    return true;
+    return run_or_time(call, cfg, cfg.samples, 1, out);
   }
   return false;
 }
