@@ -427,7 +427,6 @@ class ClikSolver {
     else v.noalias() = gain_ * error_;
     v.template head<3>() += desired_.velocity;
     // A = J J^T + lambda^2 I, factored once; used for J* v and the null-space term.
-    if constexpr (T != Task::position) task_gram_ = gram<M>();
     const TaskMatrix& A = task_gram_;
     lambda_ = options_.damping;
     if (options_.damping_mode == DampingMode::adaptive) {
@@ -488,12 +487,13 @@ class ClikSolver {
       error_.template tail<3>() =
           S(0.5) * (R.col(0).cross(Rd.col(0)) + R.col(1).cross(Rd.col(1)) + R.col(2).cross(Rd.col(2)));
     }
+    if constexpr (T != Task::position) task_gram_ = gram<joints_in(C)>();
   }
 
-  /// One IK iteration's step dq = J* e (error_), limits clamped; J_ and error_ current.
+  /// One IK iteration's step dq = J* e (error_), limits clamped; J_, its Gram and error_ current.
   bool ik_step(S lambda, Joints& dq) {
     bool limited = false;
-    return clamped_damped_solve<Dynamic>(gram<Dynamic>(), lambda, error_, dq, limited) && dq.allFinite();
+    return clamped_damped_solve<Dynamic>(task_gram_, lambda, error_, dq, limited) && dq.allFinite();
   }
 
   /// Adds the step dq (at most ik_max_step long) to q and projects q onto the hard limits.
@@ -991,7 +991,7 @@ class ClikSolver {
   TipJacobian<S, N> J_x_, J_w_;
   TaskJacobian J_;
   TaskMatrix gain_;
-  TaskMatrix task_gram_ = TaskMatrix::Zero();  ///< J J^T (lower triangle) of the last evaluation
+  TaskMatrix task_gram_ = TaskMatrix::Zero();  ///< J J^T (lower triangle) of task_jacobian_and_error()
   bool gain_is_scalar_ = false;  ///< gain_ = k I: Kp e is a scaling
   detail::SpdSolver<S, kRows> llt_;
   TaskVector error_ = TaskVector::Zero();

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "ccr/model.hpp"
 #include "ccr/section.hpp"
 
@@ -206,12 +208,6 @@ Status forward_kinematics(const Model<S, N>& model, KinematicsData<S, N>& data, 
 
 namespace detail {
 
-/// a x b of padded vectors (fourth component 0).
-template <typename S>
-CCR_ALWAYS_INLINE Vec4<S> cross(const Vec4<S>& a, const Vec4<S>& b) {
-  return Vec4<S>(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0], S(0));
-}
-
 /// World-frame tool velocity (dx) and angular velocity (dw) per unit rate of each of
 /// one section's chart variables, in the chart's column order (exponential charts).
 template <typename S>
@@ -265,9 +261,9 @@ CCR_ALWAYS_INLINE void tip_jacobians_in(const Model<S, N>& model, const Kinemati
       constexpr int b = C == Chart::paper ? 1 : 0;  // the beta column; theta follows it
       Vec4<S> dx[3], dw[3];
       dw[b] = tv.axis;
-      dx[b] = tv.beta_velocity + cross(tv.axis, lever);
+      dx[b] = tv.beta_velocity + tv.axis.cross3(lever);  // cross3: of x, y, z; 0 in the fourth lane
       dw[b + 1] = tv.turn;
-      dx[b + 1] = tv.arc_gain * tv.axis + cross(tv.turn, lever);
+      dx[b + 1] = tv.arc_gain * tv.axis + tv.turn.cross3(lever);
       if constexpr (C == Chart::paper) {
         dx[0] = -data.sections[i].dxi_dq(0, 1) * tv.chord;  // kappa at fixed beta scales the chord
         dw[0].setZero();
