@@ -1,7 +1,10 @@
 #pragma once
 /// \file bench_cases.hpp
-/// The body of every ccr_bench case (fk, fk_jac, cables, clik_step, clik_run, baseline_step).
+/// The body of every ccr_bench case (fk, fk_jac, cables, clik_step, clik_step_paper,
+/// clik_step_limits, clik_step_travel, clik_run, baseline_step).
 
+#include <algorithm>
+#include <limits>
 #include <type_traits>
 
 #include "baseline.hpp"
@@ -19,6 +22,56 @@ bool run_or_time(Call&& call, const Config& cfg, int samples, int batch, Result&
   }
   out = time_calls(call, samples, batch);
   return true;
+}
+
+/// The paper robot with the paper scenario's options (scenarios/paper.toml): Kp = 10 I,
+/// constant damping 1e-3, s in [0.2, 3] L0, limit push 30 /s within a 0.2 margin, limits
+/// enforced; `limits` false turns the limits and the push off, a finite `travel` [m] adds a
+/// cable travel. Steps start on the path and restart every `span` steps. Records the
+/// largest evaluation and solve counts of any step and the solver's bounds in out.
+template <typename S, int N>
+bool run_paper_steps(bool limits, S travel, long span, const Config& cfg, Result& out) {
+  ccr::RobotSpec<S> spec = ccr::paper_robot<S>();
+  spec.limits.clear();
+  for (const S L : spec.lengths) {
+    ccr::SectionLimits<S> l;
+    l.s_min = S(0.2) * L;
+    l.s_max = S(3) * L;
+    spec.limits.push_back(l);
+  }
+  spec.cable_travel = travel;
+  ccr::Model<S, N> model;
+  if (ccr::make_model(spec, model).status != ccr::Status::ok) return false;
+  ccr::SolverOptions<S> options;
+  options.gain = S(10) * Eigen::Matrix<S, 6, 6>::Identity();
+  options.damping = S(1e-3);
+  options.enforce_limits = limits;
+  options.limit_gain = limits ? S(30) : S(0);
+  options.limit_margin = S(0.2);
+  ccr::ClikSolver<S, N> solver(model, options);
+  ccr::JointVector<S, N> q(9);
+  q << S(1.0), S(0.3), S(0.0), S(1.0), S(0.5), S(0.5), S(1.0), S(0.7), S(0.5);
+  const ccr::PaperPath<S> path;
+  ccr::solve_to(solver, path(S(0)).position, q);
+  const ccr::JointVector<S, N> q_start = q;
+  S t = S(0);
+  out.bound_evaluations = solver.max_evaluations_per_step();
+  out.bound_solves = solver.max_solves_per_step();
+  auto call = [&](long k) {
+    if (k % span == 0) {
+      q = q_start;
+      t = S(0);
+      solver.reset();
+    }
+    keep(solver.step(path, t, q));
+    const ccr::StepCounts& c = solver.last_step();
+    out.max_evaluations = std::max(out.max_evaluations, c.evaluations);
+    out.max_solves = std::max(out.max_solves, c.solves);
+    out.capped_steps += c.cap_reached ? 1 : 0;
+    t += options.dt;
+  };
+  // Timed: whole spans, so that the statistics cover the stretch of path named.
+  return run_or_time(call, cfg, static_cast<int>(std::max<long>(span, cfg.samples)), 1, out);
 }
 
 /// Runs (iters > 0) or times one case for one instantiation.
@@ -64,7 +117,7 @@ bool run_case(const std::string& name, int n, ccr::Chart chart, const Config& cf
     circle.radius = S(0.05);
     const bool paper = n == 3 && chart == ccr::Chart::paper;
     ccr::AnyPath<S> path = paper ? ccr::AnyPath<S>(ccr::PaperPath<S>{}) : ccr::AnyPath<S>(circle);
-    solver.solve_to(ccr::evaluate_path(path, S(0)).position, q);
+    ccr::solve_to(solver, ccr::evaluate_path(path, S(0)).position, q);
     const ccr::JointVector<S, N> q_start = q;
     S t = S(0);
     // The path's type is resolved once, outside the measured calls, as in a controller that
@@ -83,6 +136,15 @@ bool run_case(const std::string& name, int n, ccr::Chart chart, const Config& cf
         },
         path);
   }
+  if (name == "clik_step_paper" || name == "clik_step_limits" || name == "clik_step_travel") {
+    // The paper robot and scenario (relative angles), double, n = 3: the step as it runs.
+    if (!(n == 3 && N == 3 && chart == ccr::Chart::paper && std::is_same<S, double>::value)) return false;
+    if (name == "clik_step_paper")  // limits off, where the path stays in the chart (about 3 s)
+      return run_paper_steps<S, N>(false, std::numeric_limits<S>::infinity(), 3000, cfg, out);
+    if (name == "clik_step_limits")  // the paper scenario's options, the whole path
+      return run_paper_steps<S, N>(true, std::numeric_limits<S>::infinity(), 6283, cfg, out);
+    return run_paper_steps<S, N>(true, S(0.2), 6283, cfg, out);  // and a cable travel that binds
+  }
   if (name == "clik_run") {
     // The paper's robot (relative angles) and path, as pyccr.paper_robot() and pyccr.Solver.run.
     if (!(n == 3 && N == 3 && chart == ccr::Chart::paper)) return false;
@@ -97,7 +159,7 @@ bool run_case(const std::string& name, int n, ccr::Chart chart, const Config& cf
     long records = 0;
     auto call = [&](long) {
       q = q0;
-      keep(solver.run(ccr::PaperPath<S>{}, q, S(0), S(steps) * options.dt, [&](const auto&) { ++records; }, int(steps)));
+      keep(ccr::run(solver, ccr::PaperPath<S>{}, q, S(0), S(steps) * options.dt, [&](const auto&) { ++records; }, int(steps)));
       keep(q);
     };
     if (cfg.iters > 0) return run_or_time(call, cfg, 0, 1, out);
@@ -115,7 +177,7 @@ bool run_case(const std::string& name, int n, ccr::Chart chart, const Config& cf
     ccr::ClikSolver<double, 3> on_path(relative, options);
     ccr::JointVector<double, 3> q0(9);
     q0 << 1.0, 0.3, 0.0, 1.0, 0.5, 0.5, 1.0, 0.7, 0.5;
-    on_path.solve_to(ccr::PaperPath<double>{}(0).position, q0);
+    ccr::solve_to(on_path, ccr::PaperPath<double>{}(0).position, q0);
     const PlainClik::Q q_start = q0;
     PlainClik::Q q = q_start;
     double t = 0;

@@ -34,6 +34,10 @@ struct Result {
   int sections = 0;
   double mean_ns = 0, p50_ns = 0, p99_ns = 0, max_ns = 0;
   int batch = 1;
+  // Solver cases: the largest evaluation and solve counts of any step, the solver's bounds
+  // (max_evaluations_per_step, max_solves_per_step) and the steps that reached a cap.
+  int max_evaluations = 0, max_solves = 0, bound_evaluations = 0, bound_solves = 0;
+  long capped_steps = 0;
 };
 
 /// Keeps a value alive so the optimiser cannot drop the computation.

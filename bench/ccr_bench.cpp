@@ -8,11 +8,16 @@
 ///                                    instructions per call = difference of two K / their difference)
 ///
 /// Cases: fk (forward kinematics), fk_jac (and the tip position Jacobian), cables (9 cable
-/// lengths from computed kinematics), clik_step (one RK4 step, paper path for n = 3),
-/// baseline_step (baseline.hpp's step, n = 3), clik_run (ClikSolver::run over 1 s of the
-/// paper's robot and path, reported per step: the C++ side of pyccr's Solver.run).
+/// lengths from computed kinematics), clik_step (one RK4 step, paper path for n = 3, limits
+/// off, a fixture robot), clik_step_paper / clik_step_limits / clik_step_travel (one step of
+/// the paper robot with the paper scenario's gains: limits off over the first 3 s; the
+/// scenario's limits over the whole path; and a binding 0.2 m cable travel; with the largest
+/// evaluation and solve counts of any step), baseline_step (baseline.hpp's step, n = 3),
+/// clik_run (ccr::run over 1 s of the paper's robot and path, reported per step: the C++
+/// side of pyccr's Solver.run).
 ///
-/// Options: --case {fk, fk_jac, cables, clik_step, baseline_step, clik_run}, --sections N,
+/// Options: --case {fk, fk_jac, cables, clik_step, clik_step_paper, clik_step_limits,
+/// clik_step_travel, baseline_step, clik_run}, --sections N,
 /// --scalar {double, float}, --size {fixed, dynamic}, --chart {paper, inextensible,
 /// exponential}, --iters K, --format {table, csv, json}, --samples S (timed batches).
 
@@ -58,10 +63,13 @@ bool dispatch(const std::string& name, int n, const std::string& scalar, const s
 
 void print(const std::vector<Result>& results, const std::string& format) {
   if (format == "csv") {
-    std::printf("case,sections,scalar,size,chart,mean_ns,p50_ns,p99_ns,max_ns,batch\n");
+    std::printf(
+        "case,sections,scalar,size,chart,mean_ns,p50_ns,p99_ns,max_ns,batch,max_evaluations,max_solves,"
+        "bound_evaluations,bound_solves,capped_steps\n");
     for (const Result& r : results)
-      std::printf("%s,%d,%s,%s,%s,%.1f,%.1f,%.1f,%.1f,%d\n", r.case_name.c_str(), r.sections, r.scalar.c_str(),
-                  r.size.c_str(), r.chart.c_str(), r.mean_ns, r.p50_ns, r.p99_ns, r.max_ns, r.batch);
+      std::printf("%s,%d,%s,%s,%s,%.1f,%.1f,%.1f,%.1f,%d,%d,%d,%d,%d,%ld\n", r.case_name.c_str(), r.sections,
+                  r.scalar.c_str(), r.size.c_str(), r.chart.c_str(), r.mean_ns, r.p50_ns, r.p99_ns, r.max_ns, r.batch,
+                  r.max_evaluations, r.max_solves, r.bound_evaluations, r.bound_solves, r.capped_steps);
     return;
   }
   if (format == "json") {
@@ -77,16 +85,21 @@ void print(const std::vector<Result>& results, const std::string& format) {
     std::printf("]\n");
     return;
   }
-  std::printf("%-14s %4s %-6s %-7s %-12s %10s %10s %10s %10s\n", "case", "n", "scalar", "size", "chart", "mean ns",
-              "p50 ns", "p99 ns", "worst ns");
-  for (const Result& r : results)
-    std::printf("%-14s %4d %-6s %-7s %-12s %10.1f %10.1f %10.1f %10.1f\n", r.case_name.c_str(), r.sections,
+  std::printf("%-16s %4s %-6s %-7s %-12s %10s %10s %10s %10s %14s\n", "case", "n", "scalar", "size", "chart",
+              "mean ns", "p50 ns", "p99 ns", "worst ns", "evals/solves");
+  for (const Result& r : results) {
+    std::printf("%-16s %4d %-6s %-7s %-12s %10.1f %10.1f %10.1f %10.1f", r.case_name.c_str(), r.sections,
                 r.scalar.c_str(), r.size.c_str(), r.chart.c_str(), r.mean_ns, r.p50_ns, r.p99_ns, r.max_ns);
+    if (r.bound_evaluations > 0)
+      std::printf("  %d/%d of %d/%d", r.max_evaluations, r.max_solves, r.bound_evaluations, r.bound_solves);
+    std::printf("\n");
+  }
 }
 
 int usage(const char* message) {
   std::fprintf(stderr,
-               "ccr_bench: %s\nusage: ccr_bench [--case fk|fk_jac|cables|clik_step|baseline_step|clik_run] [--sections N]\n"
+               "ccr_bench: %s\nusage: ccr_bench [--case fk|fk_jac|cables|clik_step|clik_step_paper|clik_step_limits|\n"
+               "                         clik_step_travel|baseline_step|clik_run] [--sections N]\n"
                "                 [--scalar double|float] [--size fixed|dynamic] [--chart paper|inextensible|exponential]\n"
                "                 [--iters K] [--format table|csv|json] [--samples S]\n",
                message);
@@ -115,7 +128,9 @@ int main(int argc, char** argv) {
     else if (key == "--samples") cfg.samples = std::max(10, std::atoi(value.c_str()));
     else return usage(("unknown option " + key).c_str());
   }
-  const std::vector<std::string> cases = {"fk", "fk_jac", "cables", "clik_step", "baseline_step", "clik_run"};
+  const std::vector<std::string> cases = {"fk",         "fk_jac",           "cables",        "clik_step",
+                                          "clik_step_paper", "clik_step_limits", "clik_step_travel", "baseline_step",
+                                          "clik_run"};
   const std::vector<int> counts = {1, 2, 3, 4, 8, 16, 32};
   const std::vector<std::string> scalars = {"double", "float"};
   const std::vector<std::string> sizes = {"fixed", "dynamic"};
@@ -133,6 +148,9 @@ int main(int argc, char** argv) {
     const std::string chart = cfg.chart.empty() ? "paper" : cfg.chart;
     if (!dispatch(cfg.case_name, cfg.sections, scalar, size, chart, cfg, r))
       return usage("that combination is not built (fixed sizes: 1, 2, 3, 4, 8)");
+    if (r.bound_evaluations > 0)
+      std::fprintf(stderr, "counts: largest per step %d evaluations, %d solves; bounds %d, %d; %ld steps capped\n",
+                   r.max_evaluations, r.max_solves, r.bound_evaluations, r.bound_solves, r.capped_steps);
     return 0;
   }
   std::vector<Result> results;

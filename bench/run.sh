@@ -7,8 +7,13 @@
 #   2. instructions per call from callgrind, the difference of two runs of K1 and K2 calls
 #      divided by K2 - K1 (so set-up cost cancels), for fk_jac, cables, clik_step and
 #      baseline_step, baseline x86-64 and native, against the budget of DESIGN section 7;
-#   3. the timing table (mean, p50, p99, worst per call; n = 1..32, fixed and Dynamic);
-#   4. the baselines side by side from this run, with ratios: the plain-Eigen C++ step
+#   3. the step as the paper robot runs it: clik_step_paper (limits off), clik_step_limits (the
+#      paper scenario's options), clik_step_travel (and a binding cable travel): instructions per
+#      step over whole spans of the path, the largest evaluation and solve counts of any step
+#      against the solver's bounds;
+#   4. the timing table (mean, p50, p99, worst per call; n = 1..32, fixed and Dynamic; the
+#      clik_step_* cases with their largest counts);
+#   5. the baselines side by side from this run, with ratios: the plain-Eigen C++ step
 #      (bench/baseline.hpp), a plain NumPy step (bench/numpy_clik.py) and, when pyccr is
 #      importable from .venv, pyccr's whole trajectory and batch FK (bench/pyccr_bench.py).
 #
@@ -106,6 +111,38 @@ else
   echo "valgrind is not available: no instruction counts"
 fi
 
+say "The step as the paper robot runs it (double, n = 3, the paper scenario's gains; callgrind over whole spans of the path)"
+# clik_step_paper: limits off, the first 3 s (3000 steps, where the path stays in the chart);
+# clik_step_limits: the paper scenario's options (limits enforced, limit push), the whole path
+# (6283 steps); clik_step_travel: the same with a cable travel of 0.2 m that binds. Instructions
+# per step = (I(2 span) - I(span)) / span, so the mean covers one whole span.
+if command -v valgrind >/dev/null 2>&1; then
+  printf '%-18s %6s %16s %16s   %s\n' case span "baseline x86-64" native "largest step (baseline build): evaluations, solves of the bounds"
+  for c in clik_step_paper clik_step_limits clik_step_travel; do
+    span=6283
+    [ "$c" = clik_step_paper ] && span=3000
+    row=""
+    for bin in "$BENCH" "$NATIVE_CG"; do
+      a=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null "$bin" --case "$c" --sections 3 --iters "$span" 2>&1 | awk '/Collected/ {print $4}')
+      b=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null "$bin" --case "$c" --sections 3 --iters $((2 * span)) 2>&1 | awk '/Collected/ {print $4}')
+      row="$row $(((b - a) / span))"
+    done
+    counts=$("$BENCH" --case "$c" --sections 3 --iters $((2 * span)) 2>&1 | sed -n 's/^counts: //p')
+    printf '%-18s %6s %16s %16s   %s\n' "$c" "$span" $row "$counts"
+    echo "$c$row" >>"$TMP/instr_paper.txt"
+  done
+  python3 - "$TMP/instr_paper.txt" <<'PYEOF'
+import sys
+rows = {l.split()[0]: [int(x) for x in l.split()[1:]] for l in open(sys.argv[1])}
+p, l = rows["clik_step_paper"], rows["clik_step_limits"]
+for k, name in enumerate(("baseline x86-64", "native")):
+    print(f"  clik_step_limits / clik_step_paper, {name}: {l[k] / p[k]:.2f} (budget 2.00); "
+          f"clik_step_travel / clik_step_paper: {rows['clik_step_travel'][k] / p[k]:.2f}")
+PYEOF
+else
+  echo "valgrind is not available: no instruction counts"
+fi
+
 say "Timings [ns per call] (double, paper chart; fk_jac, cables budget 250 / 50 ns; clik_step budget 1 us median)"
 for v in baseline native; do
   bin=$BENCH
@@ -116,14 +153,15 @@ python3 - "$TMP" <<'EOF'
 import csv, sys
 tmp = sys.argv[1]
 rows = {v: list(csv.DictReader(open(f"{tmp}/{v}.csv"))) for v in ("baseline", "native")}
-print(f"{'case':<14} {'n':>3} {'size':<8}" + "".join(f"{v + ' ' + s:>15}" for v in ("baseline", "native") for s in ("mean", "p50", "p99", "worst")))
+print(f"{'case':<16} {'n':>3} {'size':<8}" + "".join(f"{v + ' ' + s:>15}" for v in ("baseline", "native") for s in ("mean", "p50", "p99", "worst")) + "  evals/solves (largest of bounds)")
 native = {(r["case"], r["sections"], r["size"]): r for r in rows["native"]}
 for r in rows["baseline"]:
     k = (r["case"], r["sections"], r["size"])
     cols = [r[c] for c in ("mean_ns", "p50_ns", "p99_ns", "max_ns")]
     n = native.get(k)
     cols += [n[c] for c in ("mean_ns", "p50_ns", "p99_ns", "max_ns")] if n else ["-"] * 4
-    print(f"{r['case']:<14} {r['sections']:>3} {r['size']:<8}" + "".join(f"{c:>15}" for c in cols))
+    counts = f"  {r['max_evaluations']}/{r['max_solves']} of {r['bound_evaluations']}/{r['bound_solves']}" if int(r.get("bound_evaluations", 0) or 0) > 0 else ""
+    print(f"{r['case']:<16} {r['sections']:>3} {r['size']:<8}" + "".join(f"{c:>15}" for c in cols) + counts)
 # Linear in n: ns per section of clik_step (Dynamic: every n).
 print("\nclik_step median per section [ns / n], baseline x86-64:", ", ".join(
     f"n={r['sections']} {r['size']}: {float(r['p50_ns']) / int(r['sections']):.0f}"

@@ -247,7 +247,7 @@ Every stage is projected onto the hard limits when enforce_limits.)doc");
           ccr::IkResult<double> r;
           {
             py::gil_scoped_release release;
-            r = s.solve_to(x, qj);
+            r = ccr::solve_to(s, x, qj);
           }
           if (r.status == ccr::Status::invalid_input) fail_invalid(s, "solve_to", qa.data());
           IkResultPy out{r.status, r.iterations, r.error};
@@ -268,20 +268,37 @@ decreasing above the tolerance.)doc");
         if (!std::isfinite(t0) || !std::isfinite(t_end) || !(t_end >= t0))
           fail("run: need finite t0 <= t_end, got t0 = " + std::to_string(t0) + ", t_end = " + std::to_string(t_end));
         if (record_every < 1) fail("record_every: must be >= 1, got " + std::to_string(record_every));
-        // Rows recorded by ccr::ClikSolver::run: k = 0..steps with k % record_every == 0, and the last.
+        // The rows ccr::ClikRun records: k = 0..steps with k % record_every == 0, and the last.
         const double dt = self.options().dt;
-        const long steps = static_cast<long>(std::ceil((t_end - t0) / dt - 1e-9));
+        const long steps = ccr::run_step_count(t0, t_end, dt);
+        if (steps < 0)
+          fail("run: the span t_end - t0 = " + std::to_string(t_end - t0) + " s needs " +
+               std::to_string((t_end - t0) / dt) + " steps of dt = " + std::to_string(dt) + " s; at most " +
+               std::to_string(ccr::kMaxRunSteps) + " are allowed, and dt must exceed the time resolution at t0 and t_end");
         const long rows = steps / record_every + 1 + (steps % record_every != 0 ? 1 : 0);
         Trajectory trajectory(self.robot().spec(), self.task(), static_cast<std::size_t>(rows));
         with_path(path, [&](const auto& p) {
           return self.visit([&](auto& s) {
+            using SolverT = std::decay_t<decltype(s)>;
             auto qj = joints_from(s, qa);
             auto sink = [&trajectory](const auto& rec) { trajectory.add(rec); };
-            ccr::Status result;
+            ccr::ClikRun<double, SolverT::kSections, SolverT::kTask, std::decay_t<decltype(p)>> run(s, p, t0, t_end,
+                                                                                                  record_every);
             {
               py::gil_scoped_release release;
-              result = s.run(p, qj, t0, t_end, sink, record_every, start_on_path);
+              run.start(qj, sink, start_on_path);
             }
+            // Chunks of steps with the GIL released; between them the GIL is taken back to
+            // let Python handle Ctrl-C (PyErr_CheckSignals raises KeyboardInterrupt).
+            constexpr long kChunk = 2000;
+            while (!run.finished()) {
+              {
+                py::gil_scoped_release release;
+                run.advance(qj, sink, kChunk);
+              }
+              if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+            }
+            const ccr::Status result = run.status();
             if (result == ccr::Status::invalid_input) {
               if (trajectory.rows() == 0) fail_invalid(s, "run", qa.data());
               fail("run: stopped with invalid_input after t = " + std::to_string(trajectory.last_time()) +

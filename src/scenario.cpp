@@ -3,6 +3,9 @@
 
 #include "ccr/io/scenario.hpp"
 
+#include "ccr/kinematics.hpp"
+#include "ccr/run.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -223,7 +226,7 @@ class Parser {
     fail(key, &node, "must be " + expected + " (got " + describe(node) + ")");
   }
   /// A message of make_model / check_solver_options / check_path, located in the file.
-  [[noreturn]] void fail_library(const std::string& message) const;
+  [[noreturn]] void fail_library(const BuildResult& result) const;
 
   // ---- tables and keys
   const toml::table* table_at(const toml::table& parent, const std::string& prefix, const std::string& name) const {
@@ -416,55 +419,46 @@ class Parser {
   std::string base_rotation_key_, tool_rotation_key_, target_rotation_key_;
 };
 
-void Parser::fail_library(const std::string& message) const {
-  // The library's messages start with the key they are about ("solver.dt: ...",
-  // "limits[2].beta_max: ...", "cables[3].radius = ...", "path (circle): ...").
-  std::size_t end = 0;
-  while (end < message.size() && (std::isalnum(static_cast<unsigned char>(message[end])) || message[end] == '_' ||
-                                  message[end] == '.' || message[end] == '[' || message[end] == ']'))
-    ++end;
-  const std::string lead = message.substr(0, end);
-  std::string key = lead;
-  int index = 0;  // 1-based element index, when the message names one
-  const std::size_t br = lead.find('[');
-  if (br != std::string::npos) {
-    const std::size_t close = lead.find(']', br);
-    index = std::atoi(lead.substr(br + 1, close - br - 1).c_str());
-    const std::string head = lead.substr(0, br);
-    const std::string tail = close + 1 < lead.size() ? lead.substr(close + 1) : "";  // ".beta_max"
-    if (head == "limits") {
-      key = "limits" + tail;
-      const std::string field = tail.empty() ? "" : tail.substr(1);
-      if (field == "s_min" || field == "s_max") {
-        if (find(key + "_ratio")) key += "_ratio";
-      } else if (field == "beta_max" && !find(key) && find(key + "_deg")) {
-        key += "_deg";
-      }
-    } else if (head == "cables") {
-      if (!cable_order_.empty() && index >= 1) {
-        key = "cables.list";
-      } else {
-        key = find("cables.radii") ? "cables.radii" : "cables.radius";
-        if (!find(key)) key = "cables.layout";
-        index = 0;
-      }
-    } else {
-      key = head;
+void Parser::fail_library(const BuildResult& result) const {
+  // The library names the field it checked (ccr::FieldPath: head, 1-based index, tail);
+  // map it to the scenario key that set it.
+  const std::string& message = result.message;
+  const FieldPath& field = result.field;
+  const std::string lead = field.text();
+  std::string key = field.key();
+  int index = field.index;
+  if (field.head == "limits" && index > 0) {
+    key = "limits" + field.tail;
+    const std::string member = field.tail.empty() ? "" : field.tail.substr(1);
+    if (member == "s_min" || member == "s_max") {
+      if (find(key + "_ratio")) key += "_ratio";
+    } else if (member == "beta_max" && !find(key) && find(key + "_deg")) {
+      key += "_deg";
     }
-  } else if (lead == "robot.base_rotation" && !base_rotation_key_.empty()) {
+  } else if (field.head == "cables" && index > 0) {
+    if (!cable_order_.empty()) {
+      key = "cables.list";
+    } else {
+      key = find("cables.radii") ? "cables.radii" : "cables.radius";
+      if (!find(key)) key = "cables.layout";
+      index = 0;
+    }
+  } else if (index > 0) {
+    key = field.head;
+  } else if (key == "robot.base_rotation" && !base_rotation_key_.empty()) {
     key = base_rotation_key_;
-  } else if (lead == "robot.tool_rotation" && !tool_rotation_key_.empty()) {
+  } else if (key == "robot.tool_rotation" && !tool_rotation_key_.empty()) {
     key = tool_rotation_key_;
-  } else if (lead == "solver.target_rotation" && !target_rotation_key_.empty()) {
+  } else if (key == "solver.target_rotation" && !target_rotation_key_.empty()) {
     key = target_rotation_key_;
-  } else if (lead == "path" || lead == "cables" || lead == "limits") {
-    if (lead == "cables" && find("cables.layout")) key = "cables.layout";
+  } else if (key == "cables" && find("cables.layout")) {
+    key = "cables.layout";
   }
   const toml::node* node = find(key);
   if (!node && key.rfind("path", 0) == 0) node = find("path.type");
   if (!node && key.rfind("path", 0) == 0) node = path_;
   std::string got;
-  if (node && message.find(" = ") == std::string::npos && message.find("(got") == std::string::npos) {
+  if (node && result.value.empty() && message.find("(got") == std::string::npos) {
     if (node->is_array() && index >= 1 && static_cast<std::size_t>(index) <= node->as_array()->size()) {
       const toml::node& e = (*node->as_array())[static_cast<std::size_t>(index - 1)];
       if (!e.is_table() && !e.is_array()) got = " (got " + repr(e) + ")";
@@ -473,7 +467,7 @@ void Parser::fail_library(const std::string& message) const {
     }
   }
   std::string msg = message;
-  if (lead.rfind("cables[", 0) == 0) {
+  if (field.head == "cables" && field.index > 0) {
     if (key == "cables.list") {
       // Explicit list (still in the user's order when make_model ran): cables[k] is cables.list[k].
       for (std::size_t at = msg.find("cables["); at != std::string::npos; at = msg.find("cables[", at + 12))
@@ -766,7 +760,7 @@ void Parser::parse_path(Scenario& sc) {
     sc.path = s;
   }
   const BuildResult checked = check_path(sc.path);
-  if (checked.status != Status::ok) fail_library(checked.message);
+  if (checked.status != Status::ok) fail_library(checked);
 }
 
 void Parser::parse_times(Scenario& sc) {
@@ -846,7 +840,7 @@ void Parser::parse_solver_options(Scenario& sc, const Model<double, Dynamic>& mo
   if (const toml::node* n = node_at(solver_, "start_on_path")) sc.start_on_path = boolean("solver.start_on_path", *n);
 
   const BuildResult checked = check_solver_options(model, o, sc.task);
-  if (checked.status != Status::ok) fail_library(checked.message);
+  if (checked.status != Status::ok) fail_library(checked);
 }
 
 void Parser::parse_q0(Scenario& sc, const Model<double, Dynamic>& model) {
@@ -931,7 +925,7 @@ Scenario Parser::parse() {
   Model<double, Dynamic> model;
   {
     const BuildResult built = make_model(sc.robot, model);
-    if (built.status != Status::ok) fail_library(built.message);
+    if (built.status != Status::ok) fail_library(built);
   }
   // Cables numbered within their section in list order: sort the model's list by section.
   if (!cable_order_.empty()) {
@@ -1029,9 +1023,7 @@ toml::table parse_toml(std::string_view text, const std::string& source) {
 // ---------------------------------------------------------------------------
 // Public functions
 
-long Scenario::steps() const {
-  return static_cast<long>(std::ceil((t_end - t0) / solver.dt - 1e-9));
-}
+long Scenario::steps() const { return ccr::run_step_count(t0, t_end, solver.dt); }
 
 Scenario scenario_from_table(const toml::table& table, const std::string& source, const std::string& base_dir) {
   return from_table(table, source, base_dir, nullptr);

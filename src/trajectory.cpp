@@ -287,7 +287,7 @@ void run_task(const Scenario& sc, const Model<double, Dynamic>& model, RunSummar
   Status worst_status = Status::ok;
   if (sc.start_on_path) {
     const Vec3<double> start = evaluate_path(sc.path, sc.t0).position;
-    const IkResult<double> ik = solver.solve_to(start, q);
+    const IkResult<double> ik = ccr::solve_to(solver, start, q);
     sum.start_status = ik.status;
     sum.start_iterations = ik.iterations;
     sum.start_error = ik.error;
@@ -318,7 +318,7 @@ void run_task(const Scenario& sc, const Model<double, Dynamic>& model, RunSummar
     }
     ++calls;
   };
-  const Status status = solver.run(sc.path, q, sc.t0, sc.t_end, wrapper, 1, false);
+  const Status status = ccr::run(solver, sc.path, q, sc.t0, sc.t_end, wrapper, 1, false);
   sum.steps = calls > 0 ? calls - 1 : 0;
   if (status == Status::invalid_input) {
     std::string why = "a configuration left the \"" + std::string(to_string(model.chart)) + "\" chart or became non-finite";
@@ -444,7 +444,7 @@ std::string sidecar_json(const Scenario& sc, const RunSummary& sum) {
   for (const std::string& c : columns) w.value(column_unit(c));
   w.end_array();
   w.key("status_codes").begin_object();
-  for (int s = 0; s <= static_cast<int>(Status::invalid_input); ++s)
+  for (int s = 0; s < ccr::kStatusCount; ++s)
     w.key(std::to_string(s)).value(to_string(static_cast<Status>(s)));
   w.end_object();
 
@@ -497,7 +497,7 @@ std::string sidecar_json(const Scenario& sc, const RunSummary& sum) {
   w.key("error_m").value(sum.start_error);
   w.end_object();
   w.key("status_counts").begin_object();
-  for (int s = 0; s <= static_cast<int>(Status::invalid_input); ++s)
+  for (int s = 0; s < ccr::kStatusCount; ++s)
     w.key(to_string(static_cast<Status>(s))).value(sum.status_counts[static_cast<std::size_t>(s)]);
   w.end_object();
   w.key("sections").begin_array();

@@ -168,7 +168,7 @@ TEST_CASE("the paper run: tracking floor, positive arc lengths, finite rows", "[
   CHECK(static_cast<long>(rows.size()) == sum.rows);
   CHECK(rows.size() == 6284 / 10 + 1 + 1);
   CHECK(rows.front()[0] == 0.0);
-  CHECK(rows.back()[0] == Approx(6.284));
+  CHECK(rows.back()[0] == sc.t_end);  // the last step is shorter: the run ends exactly at t_end = 2 pi
   // The documented floor: after the first second the tracking error stays below 1e-5 m.
   CHECK(sum.tracking_error_max_after_1s < 1e-5);
   CHECK(sum.start_error < 1e-9);

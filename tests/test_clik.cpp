@@ -18,6 +18,7 @@
 #include <catch2/catch.hpp>
 
 #include "ccr/ccr.hpp"
+#include "support/build_model.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/test_seed.hpp"
 
@@ -67,14 +68,7 @@ ccr::RobotSpec<double> paper_spec(double smin_frac = 0.0, double smax_frac = 0.0
   return spec;
 }
 
-template <int N>
-ccr::Model<double, N> build(const ccr::RobotSpec<double>& spec) {
-  ccr::Model<double, N> model;
-  const ccr::BuildResult r = ccr::make_model(spec, model);
-  INFO(r.message);
-  REQUIRE(r.status == Status::ok);
-  return model;
-}
+using ccr_test::build;
 
 /// The brief's start configuration (kappa, beta, theta) x 3 in the paper chart.
 template <int N = 3>
@@ -204,7 +198,7 @@ PaperRun run_paper(const Model3& model, double lambda, double h, double limit_ga
   Joints<3> q = paper_q0();
   PaperRun out;
   out.records.reserve(static_cast<std::size_t>(2 * kPi / h) + 2);
-  out.status = solver.run(
+  out.status = ccr::run(solver, 
       ccr::PaperPath<double>{}, q, 0.0, 2 * kPi, [&out](const ccr::StepRecord<double, 3>& r) { out.records.push_back(keep(r)); });
   return out;
 }
@@ -382,7 +376,7 @@ TEST_CASE("RK4: fourth order against a much finer step of the same ODE", "[clik]
     REQUIRE(solver.setup().status == Status::ok);
     Joints<3> q = paper_q0();
     not_ok = 0;
-    const Status st = solver.run(
+    const Status st = ccr::run(solver, 
         ccr::PaperPath<double>{}, q, 0.0, T,
         [&not_ok](const ccr::StepRecord<double, 3>& r) { not_ok += r.status != Status::ok; }, 1, false);
     CHECK(st == Status::ok);  // no limit active, nothing near singular, on every stage
@@ -516,7 +510,7 @@ TEST_CASE("unreachable targets: solve_to and run report them, q stays finite and
                             {Eigen::Vector3d(0.0, 0.0, -5.0), 5.0, "5 m below the base"}};
   for (const Target& target : targets) {
     Joints<3> q = paper_q0();
-    const ccr::IkResult<double> r = solver.solve_to(target.p, q);
+    const ccr::IkResult<double> r = ccr::solve_to(solver, target.p, q);
     std::printf("[test_clik] solve_to %s: %s after %d iterations, error %.4f m (lower bound %.2f), tip (%.3f, %.3f, %.3f)\n",
                 target.name, ccr::to_string(r.status), r.iterations, r.error, target.lower_bound, tip(model, q)[0],
                 tip(model, q)[1], tip(model, q)[2]);
@@ -538,7 +532,7 @@ TEST_CASE("unreachable targets: solve_to and run report them, q stays finite and
   int unreachable = 0, limited = 0, ok_after = 0, records = 0;
   bool finite = true, inside = true;
   double final_error = 0;
-  const Status st = solver.run(
+  const Status st = ccr::run(solver, 
       line, q, 0.0, 4.0,
       [&](const ccr::StepRecord<double, 3>& r) {
         ++records;
@@ -601,7 +595,7 @@ TEST_CASE("straight start: the exponential chart converges, the inextensible cha
     for (int c = 0; c < 6; ++c) target_q[c] = uniform(rng, -0.8, 0.8);
     const Eigen::Vector3d target = tip(expo, target_q);
     Joints<3> q = Joints<3>::Zero(6);
-    const ccr::IkResult<double> r = se.solve_to(target, q);
+    const ccr::IkResult<double> r = ccr::solve_to(se, target, q);
     CAPTURE(trial, target.transpose());
     CHECK(r.status == Status::ok);
     CHECK(r.error < 1e-9);
@@ -610,7 +604,7 @@ TEST_CASE("straight start: the exponential chart converges, the inextensible cha
     expo_max_it = std::max(expo_max_it, r.iterations);
     // The same target from exact straight in the inextensible chart: record what happens.
     Joints<3> qi = Joints<3>::Zero(6);
-    const ccr::IkResult<double> ri = si.solve_to(target, qi);
+    const ccr::IkResult<double> ri = ccr::solve_to(si, target, qi);
     CHECK(ri.status != Status::invalid_input);
     CHECK(qi.allFinite());
     if (ri.status == Status::ok) {
@@ -629,7 +623,7 @@ TEST_CASE("straight start: the exponential chart converges, the inextensible cha
 
   // The paper chart has no straight configuration: kappa = 0 is outside it, reported, never NaN.
   Joints<3> qp = Joints<3>::Zero(9);
-  const ccr::IkResult<double> rp = sp.solve_to(Eigen::Vector3d(0.1, 0.1, 1.2), qp);
+  const ccr::IkResult<double> rp = ccr::solve_to(sp, Eigen::Vector3d(0.1, 0.1, 1.2), qp);
   CHECK(rp.status == Status::invalid_input);
   CHECK(qp.allFinite());
 }
@@ -779,7 +773,7 @@ TEST_CASE("direction and pose tasks: solve_to reaches a reachable position and o
   // Solves from q0 to the target with solver, checks position and angle(tool frame) errors.
   auto attempt = [&](auto& solver, const Frame& target, auto angle, Tally& tally) {
     Joints<3> q = paper_q0();
-    const ccr::IkResult<double> r = solver.solve_to(target.p, q);
+    const ccr::IkResult<double> r = ccr::solve_to(solver, target.p, q);
     const Frame f = tool_frame(model, q);
     const double pos = (f.p - target.p).norm();
     const double ang = angle(f);
@@ -821,19 +815,32 @@ TEST_CASE("direction and pose tasks: solve_to reaches a reachable position and o
 
 namespace {
 
-/// Calls rate, step, solve_to and run of one solver inside an AllocationGuard; returns the count.
+/// Starts a run and advances it to its end (a run in chunks of 7 steps); returns its status.
+template <typename Run, typename Joints, typename Sink>
+Status run_in_chunks(Run& run, Joints& q, Sink& sink, bool start_on_path) {
+  run.start(q, sink, start_on_path);
+  while (run.advance(q, sink, 7)) {
+  }
+  return run.status();
+}
+
+/// Calls rate, step, solve_to and two runs (set up before: a Dynamic-size run sizes its
+/// recorder when it is made) of one solver inside an AllocationGuard; returns the count.
+/// For fixed N, ccr::run (which makes its run itself) is counted too.
 template <typename S, int N, Task T, typename Path>
 std::size_t allocations(ccr::ClikSolver<S, N, T>& solver, const Path& path, ccr::JointVector<S, N>& q,
                         ccr::JointVector<S, N>& qdot, const ccr::Vec3<S>& reachable, const ccr::Vec3<S>& far,
                         int& records, Status (&st)[6]) {
+  ccr::ClikRun<S, N, T, Path> first(solver, path, S(0), S(0.05)), second(solver, path, S(0.05), S(0.1), 3);
   ccr_test::AllocationGuard guard;
   st[0] = solver.rate(path, S(0.1), q, qdot);
   st[1] = solver.step(path, S(0.1), q);
-  st[2] = solver.solve_to(reachable, q).status;
-  st[3] = solver.solve_to(far, q).status;
+  st[2] = ccr::solve_to(solver, reachable, q).status;
+  st[3] = ccr::solve_to(solver, far, q).status;
   auto sink = [&records](const ccr::StepRecord<S, N>& r) { records += r.status != Status::invalid_input; };
-  st[4] = solver.run(path, q, S(0), S(0.05), sink);
-  st[5] = solver.run(path, q, S(0.05), S(0.1), sink, 3, false);
+  st[4] = run_in_chunks(first, q, sink, true);
+  st[5] = run_in_chunks(second, q, sink, false);
+  if constexpr (N != ccr::Dynamic) st[5] = ccr::worst(st[5], ccr::run(solver, path, q, S(0.05), S(0.1), sink, 3, false));
   return guard.count();
 }
 
@@ -875,7 +882,7 @@ void check_no_allocation(const char* name, ccr::DampingMode mode) {
 
 }  // namespace
 
-TEST_CASE("real time: rate, step, solve_to and run allocate nothing", "[clik][realtime]") {
+TEST_CASE("real time: rate, step, solve_to and a run allocate nothing", "[clik][realtime]") {
   std::printf("[test_clik] allocations counted: operator new%s\n",
               ccr_test::malloc_is_counted() ? " and malloc" : " only (malloc not interposed here)");
   check_no_allocation<3, Task::position>("N = 3, position, constant damping", ccr::DampingMode::constant);
@@ -911,14 +918,17 @@ TEST_CASE("float: the solver compiles and tracks the paper path", "[clik][float]
     std::size_t n = 0;
     std::size_t allocated = 0;
     Status st;
+    auto sink = [&](const ccr::StepRecord<float, N>& r) {
+      ++n;
+      finite = finite && r.q.allFinite() && r.e.allFinite() && r.delta.allFinite() && r.speed.allFinite();
+      for (int i = 0; i < 3; ++i) inside = inside && r.s[i] >= model.s_min[i] * (1 - 1e-6f) && r.s[i] <= model.s_max[i];
+      if (r.t > 0.5f) worst = std::max(worst, r.e.norm());
+    };
+    const ccr::PaperPath<float> path;
+    ccr::ClikRun<float, N, Task::position, ccr::PaperPath<float>> run(solver, path, 0.0f, float(2 * kPi));
     {
       ccr_test::AllocationGuard guard;
-      st = solver.run(ccr::PaperPath<float>{}, q, 0.0f, float(2 * kPi), [&](const ccr::StepRecord<float, N>& r) {
-        ++n;
-        finite = finite && r.q.allFinite() && r.e.allFinite() && r.delta.allFinite() && r.speed.allFinite();
-        for (int i = 0; i < 3; ++i) inside = inside && r.s[i] >= model.s_min[i] * (1 - 1e-6f) && r.s[i] <= model.s_max[i];
-        if (r.t > 0.5f) worst = std::max(worst, r.e.norm());
-      });
+      st = run_in_chunks(run, q, sink, true);
       allocated = guard.count();
     }
     std::printf("[test_clik] float, N = %s: run %s, %zu records, max |e| after 0.5 s %.3e m, %zu allocations\n",
@@ -1071,7 +1081,7 @@ TEST_CASE("limits: the hard limits hold after every step, and clamping is report
       const ccr::CirclePath<double> circle{Eigen::Vector3d(0.6, 0.1, 0.4), Eigen::Vector3d(0, 1, 0),
                                            Eigen::Vector3d(0.6, 0, 0.8), 0.6, 1.0, 0.0};
       Joints<3> q = paper_q0();
-      const ccr::IkResult<double> ik = solver.solve_to(circle(0).position, q);
+      const ccr::IkResult<double> ik = ccr::solve_to(solver, circle(0).position, q);
       CHECK(ik.status != Status::invalid_input);
       CHECK(check_limits(model, q).inside);  // solve_to returns a q inside the limits, even from q0 outside them
       int steps = 0, limited = 0, on_bound = 0, unreported = 0, kappa_hits = 0, worse = 0;
@@ -1119,7 +1129,7 @@ TEST_CASE("limits: the cable travel holds after every step, and the cables stop 
     REQUIRE(solver.setup().status == Status::ok);
     Joints<3> q = paper_q0();
     PaperRun out;
-    out.status = solver.run(ccr::PaperPath<double>{}, q, 0.0, 2 * kPi,
+    out.status = ccr::run(solver, ccr::PaperPath<double>{}, q, 0.0, 2 * kPi,
                             [&out](const ccr::StepRecord<double, 3>& r) { out.records.push_back(keep(r)); });
     return out;
   };
@@ -1183,7 +1193,7 @@ TEST_CASE("limits: run records report the clamping of the step that produced the
   Joints<3> q = paper_q0();
   ccr::project_to_limits(model, q);
   int records = 0, on_bound = 0, unreported = 0, outside = 0, count[5] = {0, 0, 0, 0, 0};
-  solver.run(
+  ccr::run(solver, 
       circle, q, 0.0, 2 * kPi,
       [&](const ccr::StepRecord<double, 3>& r) {
         ++records;
@@ -1209,7 +1219,7 @@ TEST_CASE("limits: run records report the clamping of the step that produced the
   REQUIRE_FALSE(check_limits(model, q).inside);
   bool first_inside = false;
   records = 0;
-  const Status st = solver.run(
+  const Status st = ccr::run(solver, 
       circle, q, 0.0, 0.01,
       [&](const ccr::StepRecord<double, 3>& r) {
         if (records++ == 0) first_inside = check_limits(model, r.q).inside;
@@ -1272,7 +1282,7 @@ TEST_CASE("check_solver_options rejects bad options with a message naming the op
     Joints<3> q = paper_q0(), qdot(9);
     CHECK(solver.rate(ccr::PaperPath<double>{}, 0.0, q, qdot) == Status::invalid_input);
     CHECK(solver.step(ccr::PaperPath<double>{}, 0.0, q) == Status::invalid_input);
-    CHECK(solver.solve_to(Eigen::Vector3d(0.5, 0.1, 0.5), q).status == Status::invalid_input);
+    CHECK(ccr::solve_to(solver, Eigen::Vector3d(0.5, 0.1, 0.5), q).status == Status::invalid_input);
     CHECK(q == paper_q0());
   }
   // The orientation rows of Kp count only for the orientation tasks.
@@ -1287,7 +1297,7 @@ TEST_CASE("check_solver_options rejects bad options with a message naming the op
   CHECK(solver.rate(ccr::PaperPath<double>{}, 0.0, short_q, qdot) == Status::invalid_input);
   Joints<3> nan_q = paper_q0();
   nan_q[2] = nan;
-  CHECK(solver.solve_to(Eigen::Vector3d(0.5, 0.1, 0.5), nan_q).status == Status::invalid_input);
+  CHECK(ccr::solve_to(solver, Eigen::Vector3d(0.5, 0.1, 0.5), nan_q).status == Status::invalid_input);
   CHECK(solver.rate(ccr::PaperPath<double>{}, 0.0, nan_q, qdot) == Status::invalid_input);
 }
 
@@ -1309,7 +1319,7 @@ TEST_CASE("run records: cable speed and acceleration are the time derivatives of
     ccr::ClikSolver<double, 3> solver(model, o);
     Joints<3> q = paper_q0();
     std::vector<Rec> rec;
-    const Status st = solver.run(ccr::PaperPath<double>{}, q, 0.0, 1.5,
+    const Status st = ccr::run(solver, ccr::PaperPath<double>{}, q, 0.0, 1.5,
                                  [&rec](const ccr::StepRecord<double, 3>& r) { rec.push_back(keep(r)); });
     CHECK(st == Status::ok);
     REQUIRE(rec.size() > 10);

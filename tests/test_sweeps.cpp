@@ -196,7 +196,7 @@ TEST_CASE("sweep: random targets through the one-shot IK and the solver stay fin
     if (dir.norm() < 1e-3) dir = ccr::Vec3<double>::UnitZ();
     const ccr::Vec3<double> target = radius * dir.normalized();
     ccr::JointVector<double, 3> q = q_start;
-    const ccr::IkResult<double> ik = solver.solve_to(target, q);
+    const ccr::IkResult<double> ik = ccr::solve_to(solver, target, q);
     const bool finite = q.allFinite() && std::isfinite(ik.error);
     const bool bounded = q.cwiseAbs().maxCoeff() < 1e3;
     if (!finite || !bounded || ik.status == ccr::Status::invalid_input) ++bad;
@@ -209,7 +209,7 @@ TEST_CASE("sweep: random targets through the one-shot IK and the solver stay fin
       ccr::forward_kinematics(model, kin, q);
       const ccr::LinePath<double> line{kin.op_tip, target, 0.0, 0.2};
       bool records_ok = true;
-      const ccr::Status run = solver.run(
+      const ccr::Status run = ccr::run(solver, 
           line, q, 0.0, 0.3,
           [&](const ccr::StepRecord<double, 3>& r) {
             records_ok = records_ok && r.q.allFinite() && r.x.allFinite() && r.delta.allFinite() &&

@@ -37,8 +37,7 @@ struct CableData {
         delta_bend(model.cable_count),
         a(model.n), b(model.n), c(model.n),
         D(model.n), T(model.n), k(model.n),
-        prefix_a(model.n), prefix_b(model.n), prefix_c(model.n), prefix_s(model.n),
-        scratch0(model.n), scratch1(model.n), scratch2(model.n) {}
+        prefix_a(model.n), prefix_b(model.n), prefix_c(model.n), prefix_s(model.n) {}
 
   CableVector<S, N> length;      ///< current cable length L_now [m]
   CableVector<S, N> delta;       ///< Delta L = L_rest - L_now [m]
@@ -48,8 +47,6 @@ struct CableData {
   SectionVector<S, N> D, T, k;   ///< gradient terms: sinc'(phi)/(4 m^2 phi), t sinc(phi)/(4m), sinc(phi)
   SectionVector<S, N> prefix_a, prefix_b, prefix_c, prefix_s;  ///< sums of a, b, c, s over sections 1..i
   Status status = Status::invalid_input;  ///< status of the last cable_lengths
-  /// Per-section scratch of the O(n) products (not part of the results).
-  mutable SectionVector<S, N> scratch0, scratch1, scratch2;
 };
 
 namespace detail {
@@ -68,7 +65,7 @@ void cable_section_terms(const Model<S, N>& model, const SectionState<S>& st, S&
   }
   const S m = S(model.disk_gaps);
   const S phi = st.beta / (S(2) * m);
-  const ArcFunctions<S> fn = arc_functions(phi, phi * phi);
+  const ArcFunctions<S> fn = arc_functions(phi);
   k = fn.f;
   a = k * st.s + m * model.disk_thickness * phi * phi * fn.g;
   b = k * st.u;
@@ -185,13 +182,14 @@ Status cable_length_rates(const Model<S, N>& model, const KinematicsData<S, N>& 
     }
     const S D = cd.D[i], T = cd.T[i], k = cd.k[i];
     const S u = st.u, v = st.v, s = st.s;
-    cd.scratch0[i] = P0 += xi_dot[0] * k + xi_dot[1] * (D * u * s + T * u) + xi_dot[2] * (D * v * s + T * v);
-    cd.scratch1[i] = P1 += xi_dot[1] * (-D * u * u - k) + xi_dot[2] * (-D * u * v);
-    cd.scratch2[i] = P2 += xi_dot[1] * (-D * u * v) + xi_dot[2] * (-D * v * v - k);
-  }
-  for (int j = 0; j < model.cable_count; ++j) {
-    const int sec = model.cable_section[j];
-    rates[j] = cd.scratch0[sec] + model.cable_rc[j] * cd.scratch1[sec] + model.cable_rs[j] * cd.scratch2[sec];
+    P0 += xi_dot[0] * k + xi_dot[1] * (D * u * s + T * u) + xi_dot[2] * (D * v * s + T * v);
+    P1 += xi_dot[1] * (-D * u * u - k) + xi_dot[2] * (-D * u * v);
+    P2 += xi_dot[1] * (-D * u * v) + xi_dot[2] * (-D * v * v - k);
+    // The cables ending on section i see the prefix sums through it.
+    for (int o = i == 0 ? 0 : model.cables_through[i - 1]; o < model.cables_through[i]; ++o) {
+      const int j = model.cable_order[o];
+      rates[j] = P0 + model.cable_rc[j] * P1 + model.cable_rs[j] * P2;
+    }
   }
   return cd.status;
 }
@@ -207,22 +205,15 @@ Status cable_jacobian_transpose_times(const Model<S, N>& model, const Kinematics
     return Status::invalid_input;
   const int d = model.dof_per_section();
   const bool relative_theta = has_theta(model.chart) && model.angles == AngleConvention::relative;
-  // Y0, Y1, Y2: suffix sums over cables ending at or beyond section i of y, y rc, y rs;
-  // first collected per ending section, in one pass over the cables.
-  cd.scratch0.setZero();
-  cd.scratch1.setZero();
-  cd.scratch2.setZero();
-  for (int j = 0; j < model.cable_count; ++j) {
-    const int sec = model.cable_section[j];
-    cd.scratch0[sec] += y[j];
-    cd.scratch1[sec] += y[j] * model.cable_rc[j];
-    cd.scratch2[sec] += y[j] * model.cable_rs[j];
-  }
+  // Y0, Y1, Y2: suffix sums over the cables ending at or beyond section i of y, y rc, y rs.
   S Y0 = S(0), Y1 = S(0), Y2 = S(0), theta_sum = S(0);
   for (int i = model.n - 1; i >= 0; --i) {
-    Y0 += cd.scratch0[i];
-    Y1 += cd.scratch1[i];
-    Y2 += cd.scratch2[i];
+    for (int o = i == 0 ? 0 : model.cables_through[i - 1]; o < model.cables_through[i]; ++o) {
+      const int j = model.cable_order[o];
+      Y0 += y[j];
+      Y1 += y[j] * model.cable_rc[j];
+      Y2 += y[j] * model.cable_rs[j];
+    }
     const SectionState<S>& st = kin.sections[i];
     const S D = cd.D[i], T = cd.T[i], k = cd.k[i];
     const S u = st.u, v = st.v, s = st.s;
@@ -289,7 +280,7 @@ Status configuration_from_cables(const Model<S, N>& model, const Eigen::MatrixBa
       const S chord = sqrt(u * u + v * v) / (S(2) * m);  // = sin(phi)
       if (!(chord <= S(1))) return Status::invalid_input;
       const S phi = asin(chord);
-      const detail::ArcFunctions<S> fn = detail::arc_functions(phi, phi * phi);
+      const detail::ArcFunctions<S> fn = detail::arc_functions(phi);
       u /= fn.f;
       v /= fn.f;
       s = (terms[0] - m * model.disk_thickness * phi * phi * fn.g) / fn.f;

@@ -16,6 +16,7 @@
 #include "ccr/chart.hpp"
 #include "ccr/status.hpp"
 #include "ccr/types.hpp"
+#include "ccr/validation.hpp"
 
 namespace ccr {
 
@@ -116,12 +117,6 @@ RobotSpec<S> paper_robot() {
   return spec;
 }
 
-/// Outcome of make_model: a status and, when not ok, a message naming the field and the rule.
-struct BuildResult {
-  Status status = Status::ok;
-  std::string message;
-};
-
 /// The immutable robot model read by every algorithm. Filled by make_model only.
 template <typename S, int N>
 struct Model {
@@ -148,6 +143,11 @@ struct Model {
   CableVector<S, N> cable_angle;                    ///< sigma [rad]
   CableVector<S, N> cable_rest_length;              ///< L_rest: length with every section straight at L0 [m]
   CableVector<S, N> cable_rc, cable_rs;             ///< hole position r cos(sigma), r sin(sigma) in the disk frame [m]
+  /// The cables ordered by the section they end on (stable), and per section i the end of
+  /// its run in that order: the cables ending on section i are cable_order[k] for k in
+  /// [i == 0 ? 0 : cables_through[i - 1], cables_through[i]).
+  Eigen::Matrix<int, Eigen::Dynamic, 1, Eigen::ColMajor, times(kMaxCablesPerSection, N), 1> cable_order;
+  Eigen::Matrix<int, N, 1> cables_through;
   CableModel cable_model = CableModel::continuous;
   int disk_gaps = 10;
   S disk_thickness = S(0);
@@ -167,23 +167,11 @@ struct Model {
 namespace detail {
 
 template <typename S>
-bool finite(const Mat3<S>& m) {
-  return m.allFinite();
-}
-
-template <typename S>
 bool is_rotation(const Mat3<S>& R) {
   using std::abs;
   const S tol = std::is_same<S, float>::value ? S(1e-5) : S(1e-9);
   return R.allFinite() && (R.transpose() * R - Mat3<S>::Identity()).cwiseAbs().maxCoeff() < tol &&
          abs(R.determinant() - S(1)) < tol;
-}
-
-inline BuildResult fail(std::string message) { return {Status::invalid_input, std::move(message)}; }
-
-template <typename S>
-std::string num(S x) {
-  return std::to_string(static_cast<double>(x));
 }
 
 /// Smallest angular distance between two angles [rad].
@@ -206,39 +194,37 @@ S angle_distance(S a, S b) {
 /// (s_min = 0 means 1 % of L0); cable_travel > 0. On failure model is left unchanged.
 template <typename S, int N>
 BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
-  using detail::fail;
   using detail::num;
+  using detail::violation;
   using std::isfinite;
+  using std::to_string;
   const int n = static_cast<int>(spec.lengths.size());
-  if (n < 1) return fail("robot.lengths: at least one section is required");
+  if (n < 1) return violation({"robot.lengths"}, "at least one section is required");
   if (N != Dynamic && n != N)
-    return fail("robot.lengths: this model has " + std::to_string(N) + " sections, the spec gives " +
-                std::to_string(n));
+    return violation({"robot.lengths"}, "this model has " + to_string(N) + " sections, the spec gives " + to_string(n));
   for (int i = 0; i < n; ++i)
     if (!isfinite(spec.lengths[i]) || !(spec.lengths[i] > S(0)))
-      return fail("robot.lengths[" + std::to_string(i + 1) + "] = " + num(spec.lengths[i]) +
-                  ": a section length must be finite and > 0 m");
+      return violation({"robot.lengths", i + 1}, "a section length must be finite and > 0 m", num(spec.lengths[i]));
   if ((spec.chart == Chart::exponential || spec.chart == Chart::exponential_extensible) &&
       spec.angles == AngleConvention::relative)
-    return fail("robot.angles: the exponential charts are defined in absolute angles; 'relative' applies to the "
-                "paper and inextensible charts only");
-  if (!detail::is_rotation(spec.base_rotation)) return fail("robot.base_rotation: must be a proper rotation matrix");
-  if (!spec.base_position.allFinite()) return fail("robot.base_position: must be finite");
-  if (!detail::is_rotation(spec.tool_rotation)) return fail("robot.tool_rotation: must be a proper rotation matrix");
-  if (!spec.tool_offset.allFinite()) return fail("robot.tool_offset: must be finite");
+    return violation({"robot.angles"}, "the exponential charts are defined in absolute angles; 'relative' applies to "
+                                       "the paper and inextensible charts only");
+  if (!detail::is_rotation(spec.base_rotation)) return violation({"robot.base_rotation"}, "must be a proper rotation matrix");
+  if (!spec.base_position.allFinite()) return violation({"robot.base_position"}, "must be finite");
+  if (!detail::is_rotation(spec.tool_rotation)) return violation({"robot.tool_rotation"}, "must be a proper rotation matrix");
+  if (!spec.tool_offset.allFinite()) return violation({"robot.tool_offset"}, "must be finite");
 
   const int cables = static_cast<int>(spec.cables.size());
   if (N != Dynamic && cables > kMaxCablesPerSection * N)
-    return fail("cables: a model of " + std::to_string(N) + " fixed sections holds at most " +
-                std::to_string(kMaxCablesPerSection * N) + " cables (use ccr::Dynamic for more)");
+    return violation({"cables"}, "a model of " + to_string(N) + " fixed sections holds at most " +
+                                     to_string(kMaxCablesPerSection * N) + " cables (use ccr::Dynamic for more)");
   for (int k = 0; k < cables; ++k) {
     const CableSpec<S>& c = spec.cables[k];
-    const std::string where = "cables[" + std::to_string(k + 1) + "]";
     if (c.section < 1 || c.section > n)
-      return fail(where + ".section = " + std::to_string(c.section) + ": must be in 1.." + std::to_string(n));
+      return violation({"cables", k + 1, ".section"}, "must be in 1.." + to_string(n), to_string(c.section));
     if (!isfinite(c.radius) || !(c.radius > S(0)))
-      return fail(where + ".radius = " + num(c.radius) + ": must be finite and > 0 m");
-    if (!isfinite(c.angle)) return fail(where + ".angle: must be finite");
+      return violation({"cables", k + 1, ".radius"}, "must be finite and > 0 m", num(c.radius));
+    if (!isfinite(c.angle)) return violation({"cables", k + 1, ".angle"}, "must be finite");
   }
   if (!spec.shared_holes) {
     // Every cable passes through the disks of section 1, so no two may share (r, sigma).
@@ -248,34 +234,41 @@ BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
         const CableSpec<S>& ca = spec.cables[a];
         const CableSpec<S>& cb = spec.cables[b];
         if (std::abs(ca.radius - cb.radius) <= tol * ca.radius &&
-            ca.radius * detail::angle_distance(ca.angle, cb.angle) <= tol * ca.radius)
-          return fail("cables[" + std::to_string(a + 1) + "] and cables[" + std::to_string(b + 1) +
-                      "] share a hole (r = " + num(ca.radius) + " m, angle = " + num(ca.angle) +
-                      " rad) in the disks of section 1; only the idealised paper layout may share holes");
+            ca.radius * detail::angle_distance(ca.angle, cb.angle) <= tol * ca.radius) {
+          const std::string rule = "no two cables may share a hole; only the idealised paper layout may";
+          return detail::violation_worded(
+              {"cables", a + 1, ""}, rule,
+              "cables[" + to_string(a + 1) + "] and cables[" + to_string(b + 1) + "] share a hole (r = " +
+                  num(ca.radius) + " m, angle = " + num(ca.angle) +
+                  " rad) in the disks of section 1; only the idealised paper layout may share holes");
+        }
       }
   }
   if (spec.cable_model == CableModel::discrete) {
-    if (spec.disk_gaps < 1) return fail("cables.disk_gaps = " + std::to_string(spec.disk_gaps) + ": must be >= 1");
+    if (spec.disk_gaps < 1) return violation({"cables.disk_gaps"}, "must be >= 1", to_string(spec.disk_gaps));
     if (!isfinite(spec.disk_thickness) || spec.disk_thickness < S(0))
-      return fail("cables.disk_thickness = " + num(spec.disk_thickness) + ": must be finite and >= 0 m");
+      return violation({"cables.disk_thickness"}, "must be finite and >= 0 m", num(spec.disk_thickness));
     for (int i = 0; i < n; ++i)
       if (!(spec.disk_thickness < spec.lengths[i] / S(spec.disk_gaps)))
-        return fail("cables.disk_thickness = " + num(spec.disk_thickness) + ": must be below the gap L0/disk_gaps = " +
-                    num(spec.lengths[i] / S(spec.disk_gaps)) + " m of section " + std::to_string(i + 1));
+        return violation({"cables.disk_thickness"},
+                         "must be below the gap L0/disk_gaps = " + num(spec.lengths[i] / S(spec.disk_gaps)) +
+                             " m of section " + to_string(i + 1),
+                         num(spec.disk_thickness));
   }
   if (!spec.limits.empty() && static_cast<int>(spec.limits.size()) != n)
-    return fail("limits: give one entry per section (" + std::to_string(n) + ") or none");
+    return violation({"limits"}, "give one entry per section (" + to_string(n) + ") or none");
   for (std::size_t i = 0; i < spec.limits.size(); ++i) {
     const SectionLimits<S>& l = spec.limits[i];
-    const std::string where = "limits[" + std::to_string(i + 1) + "]";
-    if (std::isnan(l.beta_max) || !(l.beta_max > S(0))) return fail(where + ".beta_max: must be > 0 rad");
-    if (std::isnan(l.kappa_max) || !(l.kappa_max > S(0))) return fail(where + ".kappa_max: must be > 0 1/m");
-    if (!isfinite(l.s_min) || l.s_min < S(0)) return fail(where + ".s_min: must be finite and >= 0 m");
+    const int at = static_cast<int>(i) + 1;
+    if (std::isnan(l.beta_max) || !(l.beta_max > S(0))) return violation({"limits", at, ".beta_max"}, "must be > 0 rad");
+    if (std::isnan(l.kappa_max) || !(l.kappa_max > S(0)))
+      return violation({"limits", at, ".kappa_max"}, "must be > 0 1/m");
+    if (!isfinite(l.s_min) || l.s_min < S(0)) return violation({"limits", at, ".s_min"}, "must be finite and >= 0 m");
     if (std::isnan(l.s_max) || !(l.s_max > l.s_min) || !(l.s_max > S(0)))
-      return fail(where + ".s_max: must exceed s_min");
+      return violation({"limits", at, ".s_max"}, "must exceed s_min");
   }
   if (std::isnan(spec.cable_travel) || !(spec.cable_travel > S(0)))
-    return fail("limits.cable_travel: must be > 0 m");
+    return violation({"limits.cable_travel"}, "must be > 0 m");
 
   Model<S, N> m;
   m.n = n;
@@ -307,6 +300,13 @@ BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
     m.cable_rs[k] = c.radius * std::sin(c.angle);
     for (int i = 0; i < c.section; ++i) m.hole_radius_max[i] = std::max(m.hole_radius_max[i], c.radius);
   }
+  m.cable_order.resize(cables);
+  m.cables_through.resize(n);
+  for (int i = 0, k = 0; i < n; ++i) {
+    for (int j = 0; j < cables; ++j)
+      if (m.cable_section[j] == i) m.cable_order[k++] = j;
+    m.cables_through[i] = k;
+  }
   m.cable_model = spec.cable_model;
   m.disk_gaps = spec.disk_gaps;
   m.disk_thickness = spec.cable_model == CableModel::discrete ? spec.disk_thickness : S(0);
@@ -322,8 +322,7 @@ BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
     m.s_min[i] = l.s_min > S(0) ? l.s_min : S(0.01) * m.lengths[i];
     m.s_max[i] = l.s_max;
     if (!(m.s_max[i] > m.s_min[i]))
-      return fail("limits[" + std::to_string(i + 1) + "].s_max = " + num(l.s_max) +
-                  ": must exceed s_min = " + num(m.s_min[i]) + " m");
+      return violation({"limits", i + 1, ".s_max"}, "must exceed s_min = " + num(m.s_min[i]) + " m", num(l.s_max));
   }
   m.cable_travel = spec.cable_travel;
   model = m;

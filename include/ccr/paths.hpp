@@ -143,16 +143,24 @@ PathPoint<S> evaluate_path(const AnyPath<S>& path, S t) {
 }
 
 namespace detail {
+/// A path rule broken: field path.<member> (element index from 1, or 0), the message
+/// "path (<kind>): <rule>".
+inline BuildResult path_violation(const char* kind, const char* member, int index, const std::string& rule) {
+  return violation_worded({std::string("path.") + member, index, ""}, rule,
+                          std::string("path (") + kind + "): " + rule);
+}
+
 template <typename S>
-BuildResult check_samples(const std::vector<S>& times, std::size_t points, const char* what) {
-  if (times.size() < 2) return fail(std::string(what) + ": at least 2 samples are required");
+BuildResult check_samples(const std::vector<S>& times, std::size_t points, const char* kind) {
+  if (times.size() < 2) return path_violation(kind, "times", 0, "at least 2 samples are required");
   if (times.size() != points)
-    return fail(std::string(what) + ": " + std::to_string(times.size()) + " times but " + std::to_string(points) +
-                " points");
+    return path_violation(kind, "points", 0,
+                          std::to_string(times.size()) + " times but " + std::to_string(points) + " points");
   for (std::size_t k = 0; k < times.size(); ++k) {
-    if (!std::isfinite(times[k])) return fail(std::string(what) + ": time " + std::to_string(k + 1) + " is not finite");
+    const int at = static_cast<int>(k) + 1;
+    if (!std::isfinite(times[k])) return path_violation(kind, "times", at, "time " + std::to_string(at) + " is not finite");
     if (k > 0 && !(times[k] > times[k - 1]))
-      return fail(std::string(what) + ": times must increase strictly (time " + std::to_string(k + 1) + ")");
+      return path_violation(kind, "times", at, "times must increase strictly (time " + std::to_string(at) + ")");
   }
   return {};
 }
@@ -162,34 +170,37 @@ BuildResult check_samples(const std::vector<S>& times, std::size_t points, const
 /// positive durations, strictly increasing sample times). Never throws.
 template <typename S>
 BuildResult check_path(const AnyPath<S>& path) {
-  using detail::fail;
+  using detail::path_violation;
   struct Visitor {
     BuildResult operator()(const PaperPath<S>&) const { return {}; }
     BuildResult operator()(const CirclePath<S>& c) const {
       if (!c.center.allFinite() || !std::isfinite(c.radius) || !std::isfinite(c.omega) || !std::isfinite(c.phase))
-        return fail("path (circle): center, radius, omega and phase must be finite");
-      if (!(c.radius > S(0))) return fail("path (circle): radius must be > 0 m");
+        return path_violation("circle", "center", 0, "center, radius, omega and phase must be finite");
+      if (!(c.radius > S(0))) return path_violation("circle", "radius", 0, "radius must be > 0 m");
       const S tol = S(1e-6);
       if (!c.e1.allFinite() || !c.e2.allFinite() || std::abs(c.e1.norm() - S(1)) > tol ||
           std::abs(c.e2.norm() - S(1)) > tol || std::abs(c.e1.dot(c.e2)) > tol)
-        return fail("path (circle): axes e1 and e2 must be orthonormal");
+        return path_violation("circle", "e1", 0, "axes e1 and e2 must be orthonormal");
       return {};
     }
     BuildResult operator()(const LinePath<S>& l) const {
       if (!l.start.allFinite() || !l.end.allFinite() || !std::isfinite(l.t0))
-        return fail("path (line): start, end and t0 must be finite");
-      if (!std::isfinite(l.duration) || !(l.duration > S(0))) return fail("path (line): duration must be > 0 s");
+        return path_violation("line", "start", 0, "start, end and t0 must be finite");
+      if (!std::isfinite(l.duration) || !(l.duration > S(0)))
+        return path_violation("line", "duration", 0, "duration must be > 0 s");
       return {};
     }
     BuildResult operator()(const WaypointPath<S>& w) const {
-      for (const Vec3<S>& p : w.points)
-        if (!p.allFinite()) return fail("path (waypoints): points must be finite");
-      return detail::check_samples(w.times, w.points.size(), "path (waypoints)");
+      for (std::size_t k = 0; k < w.points.size(); ++k)
+        if (!w.points[k].allFinite())
+          return path_violation("waypoints", "points", static_cast<int>(k) + 1, "points must be finite");
+      return detail::check_samples(w.times, w.points.size(), "waypoints");
     }
     BuildResult operator()(const SampledPath<S>& w) const {
-      for (const Vec3<S>& p : w.points)
-        if (!p.allFinite()) return fail("path (samples): points must be finite");
-      return detail::check_samples(w.times, w.points.size(), "path (samples)");
+      for (std::size_t k = 0; k < w.points.size(); ++k)
+        if (!w.points[k].allFinite())
+          return path_violation("samples", "points", static_cast<int>(k) + 1, "points must be finite");
+      return detail::check_samples(w.times, w.points.size(), "samples");
     }
   };
   return std::visit(Visitor{}, path);

@@ -18,7 +18,6 @@ namespace detail {
 /// Values at one bending angle b >= 0 (what positions and rotations need).
 template <typename S>
 struct ArcValues {
-  S sin_b;  ///< sin b
   S cos_b;  ///< cos b
   S f;      ///< sin(b) / b
   S g;      ///< (1 - cos b) / b^2
@@ -70,14 +69,14 @@ S series(S x) {
   return result;
 }
 
-/// sin b, cos b, f and g of b >= 0.
+/// cos b, f and g of b >= 0 (sin b = f b).
 template <typename S>
 CCR_ALWAYS_INLINE ArcValues<S> arc_values(S b) {
   const S half = b / S(2);
   S sh, ch;
   sincos(half, sh, ch);
   const S shb = half > S(0) ? sh / half : S(1);  // sin(b/2) / (b/2)
-  return {S(2) * sh * ch, S(1) - S(2) * sh * sh, shb * ch, S(0.5) * shb * shb};
+  return {S(1) - S(2) * sh * sh, shb * ch, S(0.5) * shb * shb};
 }
 
 /// c2 = (b - sin b) / b^3 from b and its ArcValues.
@@ -103,9 +102,9 @@ ArcFunctions<S> arc_functions(S b, const ArcValues<S>& values) {
   return a;
 }
 
-/// All arc functions of b (b >= 0; b2 = b * b, kept for the callers that have it).
+/// All arc functions of b >= 0.
 template <typename S>
-ArcFunctions<S> arc_functions(S b, S /*b2*/) {
+ArcFunctions<S> arc_functions(S b) {
   return arc_functions(b, arc_values(b));
 }
 

@@ -16,7 +16,7 @@
 #include <Eigen/Core>
 #include <toml++/toml.h>
 
-#include "ccr/clik.hpp"
+#include "ccr/solver_options.hpp"
 #include "ccr/error.hpp"
 #include "ccr/model.hpp"
 #include "ccr/paths.hpp"
@@ -61,7 +61,7 @@ struct Scenario {
   std::string output_file;                ///< CSV path ("-" = stdout), default "<name>.csv"
   int decimation = 1;                     ///< write every decimation-th step (and the last), >= 1
 
-  /// Number of RK4 steps of the run: ceil((t_end - t0) / dt) (as ClikSolver::run counts them).
+  /// Number of RK4 steps of the run (ccr::run_step_count: ceil((t_end - t0) / dt), the last shorter).
   long steps() const;
 };
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "ccr/clik.hpp"
+#include "ccr/run.hpp"
 #include "ccr/error.hpp"
 #include "ccr/io/scenario.hpp"
 

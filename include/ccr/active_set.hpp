@@ -1,0 +1,107 @@
+#pragma once
+/// \file active_set.hpp
+/// The active set of the solver's hard limits: the limits at their bound that a rate
+/// pushes further, as the orthonormal axes of a projector P. The solver clamps a rate by
+/// solving again with J P and P q0dot (clik.hpp); P x removes from x its components along
+/// the axes. Allocates nothing.
+
+#include "ccr/cable_travel.hpp"
+#include "ccr/limits.hpp"
+
+namespace ccr {
+
+/// The blocking-limit axes of one model (one per solver).
+template <typename S, int N>
+class ActiveSet {
+ public:
+  using Joints = JointVector<S, N>;
+
+  explicit ActiveSet(const Model<S, N>& model)
+      : dense_axes_(decltype(dense_axes_)::Zero(model.dof(), model.dof())), scratch_(Joints::Zero(model.dof())) {
+    detail::resize(sections_, model.n);
+  }
+
+  /// x <- P x: removes from each section's block its components along the blocking limits,
+  /// then the components along the dense axes.
+  template <typename Vector>
+  void apply(const Model<S, N>& model, Vector& x) const {
+    const int d = model.dof_per_section();
+    for (int i = 0; i < model.n; ++i) {
+      const SectionAxes& basis = sections_[i];
+      for (int j = 0; j < basis.count; ++j) {
+        S dot = S(0);
+        for (int c = 0; c < d; ++c) dot += basis.axes(c, j) * x[i * d + c];
+        for (int c = 0; c < d; ++c) x[i * d + c] -= dot * basis.axes(c, j);
+      }
+    }
+    for (int k = 0; k < dense_count_; ++k) x -= dense_axes_.col(k).dot(x) * dense_axes_.col(k);
+  }
+
+  /// Collects the unit gradients of the limits g >= 0 that sit at their bound (g <= 1e-7 of
+  /// the limit's size) while qdot decreases them. First pass (accumulate = false): the
+  /// section limits (arc length, bending angle, curvature; they do not depend on theta)
+  /// orthonormalised within their section, then the cable travels (dense gradients, when
+  /// the travel is limited) orthonormalised against all axes so far. Later passes add, as
+  /// dense axes, the limits that the clamped qdot still decreases. True if it added an axis.
+  bool find_blocking(const Model<S, N>& model, const KinematicsData<S, N>& kin, const CableData<S, N>& cables,
+                     CableTravel<S, N>& travel, const Joints& qdot, bool accumulate) {
+    const int d = model.dof_per_section();
+    bool added = false;
+    if (!accumulate) dense_count_ = 0;
+    // Appends a (m values) as a dense axis once orthogonal to every axis so far.
+    auto add_dense = [&](Joints& a) {
+      const S norm0 = a.norm();
+      apply(model, a);
+      const S norm = a.norm();
+      if (!(norm > S(1e-9) * norm0) || dense_count_ >= dense_axes_.cols()) return;
+      dense_axes_.col(dense_count_++) = a / norm;
+      added = true;
+    };
+    for (int i = 0; i < model.n; ++i) {
+      SectionAxes& basis = sections_[i];
+      if (!accumulate) basis.count = 0;
+      for_each_section_limit(model, kin, i, [&](S g, S scale, const Vec3<S>& grad_xi) {
+        if (!(g <= S(1e-7) * scale)) return;
+        Vec3<S> a = section_limit_gradient(kin.sections[i], grad_xi, d);
+        S rate_g = S(0);
+        for (int c = 0; c < d; ++c) rate_g += a[c] * qdot[i * d + c];
+        if (!(rate_g < S(0))) return;
+        if (accumulate) {
+          scratch_.setZero();
+          for (int c = 0; c < d; ++c) scratch_[i * d + c] = a[c];
+          add_dense(scratch_);
+          return;
+        }
+        for (int j = 0; j < basis.count; ++j) a -= basis.axes.col(j).dot(a) * basis.axes.col(j);
+        const S norm = a.norm();
+        if (!(norm > S(1e-12))) return;
+        basis.axes.col(basis.count++) = a / norm;
+        added = true;
+      });
+    }
+    if (!travel_limited(model)) return added;
+    // Cables at their travel that qdot pulls further: dg/dt = a . qdot < 0 with g = travel - |delta|.
+    const CableVector<S, N>& rates = travel.rates(model, kin, cables, qdot);
+    for_each_cable_limit(model, cables, [&](int j, S g, S sign) {
+      if (!(g <= S(1e-7) * model.cable_travel) || !(sign * rates[j] < S(0))) return;
+      travel.gradient(model, kin, cables, j, sign, scratch_);
+      add_dense(scratch_);
+    });
+    return added;
+  }
+
+ private:
+  /// Orthonormal gradients of the limits blocking one section (first `count` columns).
+  struct SectionAxes {
+    Mat3<S> axes = Mat3<S>::Zero();
+    int count = 0;
+  };
+  SectionArray<SectionAxes, N> sections_;
+  /// Axes beyond the per-section ones (cables, later passes): orthonormal, orthogonal to the
+  /// section axes; the first dense_count_ columns.
+  Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, times(3, N), times(3, N)> dense_axes_;
+  int dense_count_ = 0;
+  Joints scratch_;  ///< one limit's gradient (m values)
+};
+
+}  // namespace ccr

@@ -1,0 +1,180 @@
+#pragma once
+/// \file limits.hpp
+/// The hard limits of a model as the solver sees them: the closed-form projection onto
+/// the section limits, and visitors over every section and cable limit g >= 0 with its
+/// gradient, from which the active set (active_set.hpp), the cable-travel projection
+/// (cable_travel.hpp) and limit avoidance (objectives.hpp) are built. Allocates nothing.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "ccr/cables.hpp"
+#include "ccr/kinematics.hpp"
+
+namespace ccr {
+
+/// |kappa| limit of section i [1/m]: the model's kappa_max, and r kappa < 1 (with a 1e-6
+/// relative margin) for the largest hole radius r through its disks.
+template <typename S, int N>
+S curvature_limit(const Model<S, N>& model, int i) {
+  return model.hole_radius_max[i] > S(0) ? std::min(model.kappa_max[i], (S(1) - S(1e-6)) / model.hole_radius_max[i])
+                                         : model.kappa_max[i];
+}
+
+/// Projects q onto the model's hard limits: |beta| <= beta_max, |kappa| <= min(kappa_max,
+/// (1 - 1e-6) / r_max) (r kappa < 1), s in [s_min, s_max] in the extensible charts.
+/// Returns true when q was changed. Allocates nothing.
+template <typename S, int N, typename Derived>
+bool project_to_limits(const Model<S, N>& model, Eigen::MatrixBase<Derived>& q) {
+  using std::abs;
+  using std::copysign;
+  using std::sqrt;
+  const int d = model.dof_per_section();
+  bool changed = false;
+  auto clamp = [&changed](S& x, S lo, S hi) {
+    if (x < lo) {
+      x = lo;
+      changed = true;
+    } else if (x > hi) {
+      x = hi;
+      changed = true;
+    }
+  };
+  for (int i = 0; i < model.n; ++i) {
+    const S kappa_lim = curvature_limit(model, i);
+    const S L = model.lengths[i];
+    switch (model.chart) {
+      case Chart::paper: {
+        S& kappa = q(i * d);
+        S& beta = q(i * d + 1);
+        clamp(beta, -model.beta_max[i], model.beta_max[i]);
+        // Feasible |kappa| for this beta: [|beta| / s_max, min(kappa_lim, |beta| / s_min)], sign of beta.
+        if (beta == S(0)) break;  // outside the chart; forward_kinematics reports it
+        const S b = abs(beta);
+        if (b > kappa_lim * model.s_max[i]) {
+          beta = copysign(kappa_lim * model.s_max[i], beta);
+          changed = true;
+        }
+        const S lo = abs(beta) / model.s_max[i];
+        const S hi = std::min(kappa_lim, abs(beta) / model.s_min[i]);
+        S k = (kappa * beta > S(0)) ? abs(kappa) : S(0);  // opposite signs mean s < 0: push to s_min side
+        if (!(kappa * beta > S(0))) {
+          k = hi;
+          changed = true;
+        }
+        clamp(k, lo, hi);
+        if (k > S(0)) kappa = copysign(k, beta);
+        break;
+      }
+      case Chart::inextensible: {
+        const S b_lim = std::min(model.beta_max[i], kappa_lim * L);
+        clamp(q(i * d), -b_lim, b_lim);
+        break;
+      }
+      case Chart::exponential:
+      case Chart::exponential_extensible: {
+        if (model.chart == Chart::exponential_extensible) clamp(q(i * d + 2), model.s_min[i], model.s_max[i]);
+        const S s = model.chart == Chart::exponential_extensible ? q(i * d + 2) : L;
+        const S b_lim = std::min(model.beta_max[i], kappa_lim * s);
+        const S b = sqrt(q(i * d) * q(i * d) + q(i * d + 1) * q(i * d + 1));
+        if (b > b_lim) {
+          q(i * d) *= b_lim / b;
+          q(i * d + 1) *= b_lim / b;
+          changed = true;
+        }
+        break;
+      }
+    }
+  }
+  return changed;
+}
+
+/// Calls visit(g, scale, grad_xi) for each finite limit g >= 0 of section i at kin, with
+/// grad_xi = dg/d(s, u, v) and scale the limit's size: the arc length in the extensible
+/// charts (g = s - s_min and s_max - s, scale L0), the bending angle (g = beta_max - |beta|,
+/// scale beta_max) and the curvature (g = kappa_lim - |kappa|, scale kappa_lim). The last
+/// two are skipped at beta = 0, where they are at their widest.
+template <typename S, int N, typename Visit>
+void for_each_section_limit(const Model<S, N>& model, const KinematicsData<S, N>& kin, int i, Visit&& visit) {
+  const SectionState<S>& st = kin.sections[i];
+  if (is_extensible(model.chart)) {
+    visit(st.s - model.s_min[i], model.lengths[i], Vec3<S>(S(1), S(0), S(0)));
+    if (std::isfinite(model.s_max[i])) visit(model.s_max[i] - st.s, model.lengths[i], Vec3<S>(S(-1), S(0), S(0)));
+  }
+  if (!(st.beta > S(0))) return;
+  const Vec3<S> dbeta(S(0), st.u / st.beta, st.v / st.beta);
+  if (std::isfinite(model.beta_max[i])) visit(model.beta_max[i] - st.beta, model.beta_max[i], Vec3<S>(-dbeta));
+  const S kappa_lim = curvature_limit(model, i);
+  if (std::isfinite(kappa_lim)) {
+    const S kappa = st.beta / st.s;  // d kappa = d beta / s - kappa ds / s
+    visit(kappa_lim - kappa, kappa_lim, Vec3<S>(Vec3<S>(kappa / st.s, S(0), S(0)) - dbeta / st.s));
+  }
+}
+
+/// Gradient a = dg/dq_i of a section limit from its gradient in natural coordinates (the
+/// section's own d values; the other entries of dg/dq are 0).
+template <typename S>
+Vec3<S> section_limit_gradient(const SectionState<S>& st, const Vec3<S>& grad_xi, int d) {
+  Vec3<S> a = Vec3<S>::Zero();
+  for (int c = 0; c < d; ++c) a[c] = grad_xi.dot(st.dxi_dq.col(c));
+  return a;
+}
+
+/// True when the model has a finite cable travel and cables to keep within it.
+template <typename S, int N>
+bool travel_limited(const Model<S, N>& model) {
+  return std::isfinite(model.cable_travel) && model.cable_count > 0;
+}
+
+/// Calls visit(j, g, sign) for every cable j at cables (cable_lengths done) with
+/// g = cable_travel - |delta_j| [m] and sign = the sign of delta_j (+1 at 0).
+template <typename S, int N, typename Visit>
+void for_each_cable_limit(const Model<S, N>& model, const CableData<S, N>& cables, Visit&& visit) {
+  for (int j = 0; j < model.cable_count; ++j) {
+    const S delta = cables.delta[j];
+    visit(j, model.cable_travel - std::abs(delta), delta < S(0) ? S(-1) : S(1));
+  }
+}
+
+/// Largest |delta_j| - cable_travel [m] (<= 0: every cable within its travel).
+template <typename S, int N>
+S cable_excess(const Model<S, N>& model, const CableData<S, N>& cables) {
+  S excess = -std::numeric_limits<S>::infinity();
+  for_each_cable_limit(model, cables, [&](int, S g, S) { excess = std::max(excess, -g); });
+  return excess;
+}
+
+/// Calls visit(g, scale) for every limit of the model at kin (and cables, when the travel
+/// is limited): the section limits, then the cable travels (scale: the travel).
+template <typename S, int N, typename Visit>
+void for_each_limit_value(const Model<S, N>& model, const KinematicsData<S, N>& kin, const CableData<S, N>& cables,
+                          Visit&& visit) {
+  for (int i = 0; i < model.n; ++i)
+    for_each_section_limit(model, kin, i, [&](S g, S scale, const Vec3<S>&) { visit(g, scale); });
+  if (travel_limited(model))
+    for_each_cable_limit(model, cables, [&](int, S g, S) { visit(g, model.cable_travel); });
+}
+
+/// Sum over the limits inside their margin (g < margin_fraction x scale) of (m - g) / m
+/// (0: none inside).
+template <typename S, int N>
+S limit_intrusion(const Model<S, N>& model, const KinematicsData<S, N>& kin, const CableData<S, N>& cables,
+                  S margin_fraction) {
+  S total = S(0);
+  for_each_limit_value(model, kin, cables, [&](S g, S scale) {
+    const S margin = margin_fraction * scale;
+    if (g < margin) total += (margin - g) / margin;
+  });
+  return total;
+}
+
+/// True when a limit sits at its bound (within 1e-7 of its size).
+template <typename S, int N>
+bool at_a_limit(const Model<S, N>& model, const KinematicsData<S, N>& kin, const CableData<S, N>& cables) {
+  bool any = false;
+  for_each_limit_value(model, kin, cables, [&](S g, S scale) { any = any || g <= S(1e-7) * scale; });
+  return any;
+}
+
+}  // namespace ccr
