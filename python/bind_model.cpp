@@ -141,12 +141,18 @@ cables in one hole without shared_holes). Models with n <= 4 sections (and at mo
 
 void bind_model(py::module_& m) {
   py::native_enum<ccr::Status>(m, "Status", "enum.IntEnum",
-                               "Outcome of a call, ordered by severity (ccr::Status).")
+                               "Outcome of a call (ccr::Status); ccr::severity orders them: ok < limit_active < "
+                               "near_singular < cap_reached < unreachable < invalid_input.")
       .value("ok", ccr::Status::ok, "The call did what was asked.")
       .value("limit_active", ccr::Status::limit_active, "Result valid, but a limit is active.")
-      .value("near_singular", ccr::Status::near_singular, "Result valid, but close to a singular configuration.")
-      .value("unreachable", ccr::Status::unreachable, "The target lies beyond reach: the error stopped decreasing.")
+      .value("near_singular", ccr::Status::near_singular,
+             "Result valid, but the chart (straight in a theta chart) or the task (sigma_min below "
+             "singular_threshold) is close to singular.")
+      .value("unreachable", ccr::Status::unreachable,
+             "The target stays beyond reach: the error does not shrink while the robot cannot follow the command.")
       .value("invalid_input", ccr::Status::invalid_input, "NaN or Inf, a wrong size, a bad option, or outside the chart.")
+      .value("cap_reached", ccr::Status::cap_reached,
+             "Result valid and within the hard limits, but a loop of the step stopped at its cap.")
       .finalize();
   py::native_enum<ccr::Chart>(m, "Chart", "enum.Enum", "Joint variables of each section (ccr::Chart).")
       .value("paper", ccr::Chart::paper, "(kappa [1/m], beta [rad], theta [rad]), arc length beta/kappa free (eq. 12).")

@@ -24,6 +24,7 @@ class Status(enum.IntEnum):
     near_singular = 2
     unreachable = 3
     invalid_input = 4
+    cap_reached = 5
 
 class Chart(enum.Enum):
     paper = 0
