@@ -2,6 +2,9 @@
 // trajectory CSV and JSON sidecar, replacing them only once the run succeeded.
 // docs/ccr_sim.md describes the options, files, columns and exit codes.
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -32,14 +35,17 @@ const char* const kFooter = R"(Exit codes:
   2  bad scenario (file missing, TOML syntax, unknown key, wrong type, invalid value)
   3  run failed (unreachable start, invalid_input during the run)
   4  output cannot be written (missing folder, a directory in the way, not writable)
-On any error nothing is created or changed: outputs are written to <file>.tmp.<pid>
-and renamed over the targets only after the run succeeded.
+On any error nothing is created or changed: outputs are written to temporary files
+(.ccr-XXXXXXXX beside them; removed on failure, SIGINT, SIGTERM and SIGHUP) and renamed
+over the targets only after the run succeeded. An output replaces only a regular file
+(never a FIFO, a device or one of the run's inputs); -o - writes to stdout.
 
 Examples:
   ccr_sim                                   # the paper's run -> paper.csv, paper.json
   ccr_sim --set solver.dt=5e-4 -o fine.csv  # same, half the step -> fine.csv, fine.json
   ccr_sim --scenario scenarios/exponential_circle.toml --set solver.duration=1
   ccr_sim -o - --quiet > run.csv            # CSV on stdout, no sidecar
+  ccr_sim -o - --json run.json > run.csv    # CSV on stdout, sidecar in run.json
 Scenario keys: docs/scenarios.md. Files and columns: docs/ccr_sim.md.)";
 
 std::string version_text() {
@@ -60,7 +66,8 @@ void print_summary(const ccr::io::Scenario& sc, const ccr::io::RunSummary& s, co
   std::FILE* o = stderr;
   std::fprintf(o, "ccr_sim: %s (%s): %ld steps of dt = %g s, t = %g .. %g s, %ld rows, %.3f s wall time\n",
                sc.name.c_str(), sc.source.c_str(), s.steps, sc.solver.dt, sc.t0, sc.t_end, s.rows, s.wall_time_s);
-  if (csv == "-") std::fprintf(o, "  wrote the CSV to stdout (no sidecar)\n");
+  if (csv == "-") std::fprintf(o, "  wrote the CSV to stdout%s%s\n", json.empty() ? " (no sidecar)" : " and ",
+                               json.c_str());
   else std::fprintf(o, "  wrote %s and %s\n", csv.c_str(), json.c_str());
   if (sc.start_on_path)
     std::fprintf(o, "  start: one-shot IK to the path's start: %s after %d iterations, error %.3g m\n",
@@ -106,14 +113,16 @@ void print_summary(const ccr::io::Scenario& sc, const ccr::io::RunSummary& s, co
                ccr::to_string(s.worst_status));
 }
 
-int run(int argc, char** argv) {
+/// stdout_open: whether standard output was open at start (a closed one is replaced by
+/// /dev/null, so that no file opened later takes its descriptor).
+int run(int argc, char** argv, bool stdout_open) {
   CLI::App app{"ccr_sim: closed-loop inverse kinematics of a cable-driven continuum robot on a scenario file.\n"
                "Writes the trajectory as CSV (SI units) and a JSON sidecar with the same stem.\n"
                "With no arguments, runs the paper's simulation (compiled in) and writes paper.csv and paper.json.",
                "ccr_sim"};
   std::string scenario_file;
   std::vector<std::string> sets;
-  std::string output;
+  std::string output, json_option;
   bool quiet = false, check = false, print_paper = false;
   app.add_option("--scenario", scenario_file, "Scenario file (TOML); default: the paper's, compiled in")
       ->type_name("FILE");
@@ -125,6 +134,9 @@ int run(int argc, char** argv) {
   app.add_option("-o,--output", output,
                  "CSV file (default: output.file of the scenario); the sidecar is the same stem + .json; '-' writes "
                  "the CSV to stdout and no sidecar")
+      ->type_name("FILE");
+  app.add_option("--json", json_option,
+                 "JSON sidecar file (default: the CSV's stem + .json; with -o -, none unless given)")
       ->type_name("FILE");
   app.add_flag("-q,--quiet", quiet, "No summary on stderr");
   app.add_flag("--check", check, "Only parse and validate the scenario, write nothing");
@@ -142,6 +154,12 @@ int run(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return error(kBadCommandLine, std::string(e.what()) + " (see ccr_sim --help)");
   }
+
+  if (app.count("--output") > 0 && output.empty())
+    return error(kBadCommandLine, "-o: the output path is empty (give a file name, or - for stdout)");
+  if (app.count("--json") > 0 && json_option.empty())
+    return error(kBadCommandLine, "--json: the sidecar path is empty (give a file name)");
+  if (!stdout_open && print_paper) return error(kOutputFailed, "cannot write to stdout: standard output is closed");
 
   if (print_paper) {
     const std::string_view text = ccr::io::paper_scenario_toml();
@@ -172,7 +190,11 @@ int run(int argc, char** argv) {
   }
 
   const std::string csv = output.empty() ? sc.output_file : output;
-  const std::string json = csv == "-" ? std::string() : ccr::io::sidecar_path(csv);
+  const std::string json = !json_option.empty() ? json_option : csv == "-" ? std::string() : ccr::io::sidecar_path(csv);
+  if (!stdout_open && csv == "-")
+    return error(kOutputFailed, "cannot write to stdout: standard output is closed");
+  if (json.empty() && !quiet)
+    std::fprintf(stderr, "ccr_sim: note: the CSV goes to stdout: no JSON sidecar is written (--json FILE writes one)\n");
   ccr::io::RunSummary summary;
   try {
     summary = ccr::io::run_to_files(sc, csv, json);
@@ -190,8 +212,19 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
   // Writing to a closed pipe (ccr_sim -o - | head) reports an output error instead of killing the process.
   std::signal(SIGPIPE, SIG_IGN);
+  // SIGINT, SIGTERM, SIGHUP: remove the temporary files, then end with the signal's status.
+  ccr::io::remove_temporaries_on_signals();
+  const bool stdout_open = ::fcntl(STDOUT_FILENO, F_GETFD) != -1;
+  for (int fd : {STDIN_FILENO, STDOUT_FILENO, STDERR_FILENO})
+    if (::fcntl(fd, F_GETFD) == -1) {
+      const int null = ::open("/dev/null", O_RDWR);
+      if (null >= 0 && null != fd) {
+        ::dup2(null, fd);
+        ::close(null);
+      }
+    }
   try {
-    return run(argc, argv);
+    return run(argc, argv, stdout_open);
   } catch (const std::bad_alloc&) {
     return error(kRunFailed, "out of memory");
   } catch (const std::exception& e) {

@@ -23,7 +23,10 @@ add_custom_command(
   VERBATIM)
 
 add_library(ccr_io STATIC
+  input_file.cpp
   scenario.cpp
+  sha256.cpp
+  output_file.cpp
   trajectory.cpp
   "${CCR_PAPER_TOML_CPP}")
 add_library(ccr::io ALIAS ccr_io)

@@ -9,12 +9,13 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <optional>
 #include <sstream>
 
+#include "ccr/io/input_file.hpp"
 #include "json_writer.hpp"
+#include "utf8.hpp"
 
 namespace ccr::io {
 
@@ -26,6 +27,7 @@ using detail::short_double;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 constexpr long kMaxSteps = 100000000;  // refuse runs longer than this many RK4 steps
+constexpr double kMinStepSpacings = 1024;  // a step spans at least this many doubles at t0 and t_end
 
 // ---------------------------------------------------------------------------
 // Small helpers
@@ -304,8 +306,12 @@ class Parser {
     fail_type(key, n, "a boolean (true or false)");
   }
   std::string string(const std::string& key, const toml::node& n) const {
-    if (n.is_string()) return n.as_string()->get();
-    fail_type(key, n, "a string");
+    if (!n.is_string()) fail_type(key, n, "a string");
+    const std::string& s = n.as_string()->get();
+    const std::size_t bad = detail::invalid_utf8_at(s);
+    if (bad != std::string::npos)
+      fail(key, &n, "must be valid UTF-8 (byte " + std::to_string(bad + 1) + " of the string is not)");
+    return s;
   }
   std::string choice(const std::string& key, const toml::node& n, const std::vector<std::string>& options) const {
     const std::string s = string(key, n);
@@ -643,15 +649,18 @@ void Parser::read_samples_csv(const std::string& key, const toml::node& n, Sampl
   fs::path file(name);
   if (file.is_relative() && !base_dir_.empty()) file = fs::path(base_dir_) / file;
   sc.path_file = file.string();
-  std::error_code ec;
-  if (fs::is_directory(file, ec)) fail(key, &n, "'" + file.string() + "' is a directory, not a CSV file");
-  std::ifstream in(file);
-  if (!in) fail(key, &n, "cannot open '" + file.string() + "': " + std::strerror(errno));
+  const InputText input = read_input_file(file.string(), kMaxSamplesBytes, "samples CSV");
+  if (!input.error.empty()) fail(key, &n, "'" + file.string() + "' " + input.error);
+  std::istringstream in(input.text);
   std::string line;
   int line_no = 0;
+  std::vector<int> sample_lines;  // the file's line of each sample
   bool header_allowed = true;
   while (std::getline(in, line)) {
     ++line_no;
+    if (line.find('\0') != std::string::npos)
+      throw ScenarioError(file.string() + ": line " + std::to_string(line_no) + ": contains a NUL byte (at column " +
+                          std::to_string(line.find('\0') + 1) + "); a samples CSV is text");
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const std::size_t first = line.find_first_not_of(" \t");
     if (first == std::string::npos || line[first] == '#') continue;
@@ -695,14 +704,16 @@ void Parser::read_samples_csv(const std::string& key, const toml::node& n, Sampl
       if (!std::isfinite(x)) throw ScenarioError(loc + "values must be finite (got '" + line + "')");
     path.times.push_back(v[0]);
     path.points.emplace_back(v[1], v[2], v[3]);
+    sample_lines.push_back(line_no);
   }
   if (path.times.size() < 2)
     throw ScenarioError(file.string() + ": at least 2 samples (rows t, x, y, z) are required, found " +
                         std::to_string(path.times.size()));
   for (std::size_t k = 1; k < path.times.size(); ++k)
     if (!(path.times[k] > path.times[k - 1]))
-      throw ScenarioError(file.string() + ": sample times must increase strictly (sample " + std::to_string(k + 1) +
-                          ": t = " + short_double(path.times[k]) + " s after " + short_double(path.times[k - 1]) + " s)");
+      throw ScenarioError(file.string() + ": line " + std::to_string(sample_lines[k]) +
+                          ": sample times must increase strictly (t = " + short_double(path.times[k]) + " s after " +
+                          short_double(path.times[k - 1]) + " s on line " + std::to_string(sample_lines[k - 1]) + ")");
 }
 
 void Parser::parse_path(Scenario& sc) {
@@ -833,7 +844,7 @@ void Parser::parse_solver_options(Scenario& sc, const Model<double, Dynamic>& mo
   if (auto v = opt_number(solver_, "solver", "unreachable_error")) o.unreachable_error = *v;
   if (const toml::node* n = node_at(solver_, "unreachable_window")) {
     const long long w = integer("solver.unreachable_window", *n);
-    if (w < 1 || w > std::numeric_limits<int>::max()) fail("solver.unreachable_window", n, "must be an integer >= 1 (got " + repr(*n) + ")");
+    if (w < 1 || w > std::numeric_limits<int>::max()) fail("solver.unreachable_window", n, "must be an integer in 1.." + std::to_string(std::numeric_limits<int>::max()) + " (got " + repr(*n) + ")");
     o.unreachable_window = static_cast<int>(w);
   }
   if (auto v = opt_number(solver_, "solver", "ik_tolerance")) o.ik_tolerance = *v;
@@ -904,7 +915,8 @@ void Parser::parse_output(Scenario& sc) {
   if (const toml::node* d = node_at(output_, "decimation")) {
     const long long dec = integer("output.decimation", *d);
     if (dec < 1 || dec > std::numeric_limits<int>::max())
-      fail("output.decimation", d, "must be an integer >= 1 (got " + repr(*d) + ")");
+      fail("output.decimation", d, "must be an integer in 1.." + std::to_string(std::numeric_limits<int>::max()) +
+                                       " (got " + repr(*d) + ")");
     sc.decimation = static_cast<int>(dec);
   }
 }
@@ -988,6 +1000,15 @@ Scenario Parser::parse() {
       fail(dur ? "solver.duration" : (end ? "solver.t_end" : "solver.dt"), dur ? dur : (end ? end : node_at(solver_, "dt")),
            "the run would take " + short_double(steps) + " steps of dt = " + short_double(sc.solver.dt) +
                " s; at most " + std::to_string(kMaxSteps) + " are allowed");
+    // Each step must advance t by many representable doubles, at t0 and at t_end alike.
+    const double t_far = std::max(std::abs(sc.t0), std::abs(sc.t_end));
+    const double spacing = std::nextafter(t_far, std::numeric_limits<double>::infinity()) - t_far;
+    if (!(sc.solver.dt >= kMinStepSpacings * spacing))
+      fail("solver.dt", node_at(solver_, "dt"),
+           "the step dt = " + short_double(sc.solver.dt) + " s is below the time resolution of the run: at t = " +
+               short_double(t_far) + " s doubles are " + short_double(spacing) + " s apart, and a step must span at least " +
+               std::to_string(static_cast<long>(kMinStepSpacings)) + " of them (dt >= " +
+               short_double(kMinStepSpacings * spacing) + " s); move solver.t0 nearer 0 or take a larger step");
   }
   parse_q0(sc, model);
   parse_output(sc);
@@ -1033,6 +1054,13 @@ long Scenario::steps() const {
   return static_cast<long>(std::ceil((t_end - t0) / solver.dt - 1e-9));
 }
 
+std::vector<std::string> Scenario::input_files() const {
+  std::vector<std::string> out;
+  for (const std::string& f : {scenario_file, path_file})
+    if (!f.empty()) out.push_back(f);
+  return out;
+}
+
 Scenario scenario_from_table(const toml::table& table, const std::string& source, const std::string& base_dir) {
   return from_table(table, source, base_dir, nullptr);
 }
@@ -1065,6 +1093,10 @@ Override parse_override(const std::string& text) {
   }
   if (value.empty()) throw OverrideError(where + "the value after '=' is empty");
   if (value.find_first_of("\r\n") != std::string::npos) throw OverrideError(where + "the value must be on one line");
+  const std::size_t bad = detail::invalid_utf8_at(value);
+  if (bad != std::string::npos)
+    throw OverrideError("override of '" + key + "': the value must be valid UTF-8 (byte " + std::to_string(bad + 1) +
+                        " of the value is not)");
   try {
     const std::string doc = "value = " + value;
     toml::table t = toml::parse(std::string_view(doc), std::string_view("override"));
@@ -1116,15 +1148,12 @@ void apply_override(toml::table& table, const Override& ov) {
 
 Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
   const std::vector<Override> parsed = parse_overrides(overrides);
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw ScenarioError(path + ": is a directory, not a scenario file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(path + ": cannot open the scenario file: " + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ScenarioError(path + ": cannot read the scenario file");
+  const InputText input = read_input_file(path, kMaxScenarioBytes, "scenario file");
+  if (!input.error.empty()) throw ScenarioError(path + ": " + input.error);
   const std::string base = fs::path(path).parent_path().string();
-  return parse_with_overrides(parse_toml(text.str(), path), path, parsed, overrides, base);
+  Scenario sc = parse_with_overrides(parse_toml(input.text, path), path, parsed, overrides, base);
+  sc.scenario_file = path;
+  return sc;
 }
 
 Scenario parse_scenario_text(std::string_view toml_text, const std::string& source,

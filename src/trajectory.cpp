@@ -3,18 +3,16 @@
 
 #include "ccr/io/trajectory.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <memory>
 
+#include "ccr/io/input_file.hpp"
+#include "ccr/io/sha256.hpp"
 #include "ccr/version.hpp"
 #include "json_writer.hpp"
 
@@ -71,118 +69,12 @@ std::string column_unit(const std::string& name) {
 // ---------------------------------------------------------------------------
 // Output files
 
-/// A target written through a temporary file in its folder, renamed over it on commit.
-class StagedFile {
- public:
-  /// Creates the temporary file (or, for "-", an anonymous one for stdout). Throws OutputError.
-  explicit StagedFile(std::string target) : target_(std::move(target)) {
-    if (target_ == "-") {
-      file_ = std::tmpfile();
-      if (!file_) throw OutputError("cannot stage the CSV for stdout: " + std::string(std::strerror(errno)));
-    } else {
-      const fs::path p(target_);
-      std::error_code ec;
-      if (p.has_filename() == false || fs::is_directory(p, ec))
-        throw OutputError("cannot write '" + target_ + "': it is a directory (give a file name)");
-      const fs::path folder = p.parent_path().empty() ? fs::path(".") : p.parent_path();
-      if (!fs::exists(folder, ec))
-        throw OutputError("cannot write '" + target_ + "': the folder '" + folder.string() + "' does not exist");
-      if (!fs::is_directory(folder, ec))
-        throw OutputError("cannot write '" + target_ + "': '" + folder.string() + "' is not a folder");
-      temp_ = target_ + ".tmp." + std::to_string(static_cast<long>(::getpid()));
-      file_ = std::fopen(temp_.c_str(), "wb");
-      if (!file_)
-        throw OutputError("cannot write '" + target_ + "': cannot create '" + temp_ + "' in its folder: " +
-                          std::strerror(errno));
-    }
-    buffer_.reset(new char[1 << 20]);
-    std::setvbuf(file_, buffer_.get(), _IOFBF, 1 << 20);
-  }
-  StagedFile(const StagedFile&) = delete;
-  StagedFile& operator=(const StagedFile&) = delete;
-  ~StagedFile() { discard(); }
-
-  std::FILE* get() const { return file_; }
-  const std::string& target() const { return target_; }
-
-  /// Flushes and closes the temporary file; throws OutputError (and discards) on a write error.
-  void close() {
-    if (!file_ || closed_) return;
-    const bool bad = std::ferror(file_) != 0;
-    const int err = errno;
-    if (target_ == "-") {
-      if (bad || std::fflush(file_) != 0) fail_write(err);
-      closed_ = true;
-      return;
-    }
-    const int rc = std::fclose(file_);
-    file_ = nullptr;
-    closed_ = true;
-    if (bad || rc != 0) fail_write(bad ? err : errno);
-  }
-
-  /// Renames the temporary file over the target (or copies it to stdout). Throws OutputError.
-  void commit() {
-    close();
-    if (target_ == "-") {
-      std::rewind(file_);
-      char buf[1 << 16];
-      std::size_t n;
-      while ((n = std::fread(buf, 1, sizeof buf, file_)) > 0)
-        if (std::fwrite(buf, 1, n, stdout) != n) fail_stdout();
-      if (std::ferror(file_)) fail_stdout();
-      if (std::fflush(stdout) != 0) fail_stdout();
-      std::fclose(file_);
-      file_ = nullptr;
-      committed_ = true;
-      return;
-    }
-    if (std::rename(temp_.c_str(), target_.c_str()) != 0) {
-      const int err = errno;
-      discard();
-      throw OutputError("cannot write '" + target_ + "': renaming '" + temp_ + "' over it failed: " +
-                        std::strerror(err));
-    }
-    committed_ = true;
-  }
-
-  /// Removes the temporary file (no-op after commit).
-  void discard() {
-    if (committed_) return;
-    if (file_) {
-      std::fclose(file_);
-      file_ = nullptr;
-    }
-    if (!temp_.empty()) std::remove(temp_.c_str());
-    committed_ = true;  // nothing left to do
-  }
-
- private:
-  [[noreturn]] void fail_write(int err) {
-    discard();
-    throw OutputError("cannot write '" + target_ + "': " + std::strerror(err));
-  }
-  [[noreturn]] void fail_stdout() {
-    const int err = errno;
-    discard();
-    throw OutputError("cannot write the CSV to stdout: " + std::string(std::strerror(err)));
-  }
-
-  std::string target_, temp_;
-  std::FILE* file_ = nullptr;
-  std::unique_ptr<char[]> buffer_;
-  bool closed_ = false;
-  bool committed_ = false;
-};
-
-/// Writes rows of doubles at full precision (%.17g, locale-free), comma-separated.
+/// Writes rows of doubles at full precision (%.17g, locale-free), comma-separated, and
+/// hashes what it writes (SHA-256 of the whole file).
 class CsvWriter {
  public:
   explicit CsvWriter(std::FILE* f) : f_(f) { line_.reserve(4096); }
-  void header(const std::string& h) {
-    std::fputs(h.c_str(), f_);
-    std::fputc('\n', f_);
-  }
+  void header(const std::string& h) { write(h + "\n"); }
   void row(const std::vector<double>& values) {
     line_.clear();
     char buf[40];
@@ -192,12 +84,20 @@ class CsvWriter {
       line_.append(buf, r.ptr);
     }
     line_ += '\n';
-    std::fwrite(line_.data(), 1, line_.size(), f_);
+    write(line_);
   }
+  /// The SHA-256 of everything written (ends the hash).
+  std::string sha256() { return hash_.hex_digest(); }
 
  private:
+  void write(const std::string& text) {
+    std::fwrite(text.data(), 1, text.size(), f_);
+    hash_.update(text);
+  }
+
   std::FILE* f_;
   std::string line_;
+  Sha256 hash_;
 };
 
 // ---------------------------------------------------------------------------
@@ -424,7 +324,7 @@ std::string csv_header(const Scenario& sc) {
   return h;
 }
 
-std::string sidecar_json(const Scenario& sc, const RunSummary& sum) {
+std::string sidecar_json(const Scenario& sc, const RunSummary& sum, const std::string& csv_sha256) {
   detail::JsonWriter w;
   const RobotSpec<double>& r = sc.robot;
   const std::vector<std::string> columns = trajectory_columns(sc);
@@ -437,6 +337,8 @@ std::string sidecar_json(const Scenario& sc, const RunSummary& sum) {
   w.key("version").value(CCR_VERSION_STRING);
   w.end_object();
   w.key("csv").value(sc.output_file == "-" ? std::string("-") : fs::path(sc.output_file).filename().string());
+  if (csv_sha256.empty()) w.key("csv_sha256").null();
+  else w.key("csv_sha256").value(csv_sha256);
   w.key("columns").begin_array(true);
   for (const std::string& c : columns) w.value(c);
   w.end_array();
@@ -540,13 +442,15 @@ std::string sidecar_json(const Scenario& sc, const RunSummary& sum) {
 }
 
 RunSummary run_to_files(const Scenario& sc, const std::string& csv_path, const std::string& json_path) {
-  if (csv_path.empty()) throw OutputError("no CSV path given");
+  if (csv_path.empty()) throw OutputError("no CSV path given (an empty name)");
+  const std::vector<std::string> inputs = sc.input_files();
   // Create both temporary files first: an unwritable target fails before any work.
-  StagedFile csv(csv_path);
-  std::unique_ptr<StagedFile> json;
+  OutputFile csv(csv_path, inputs);
+  std::unique_ptr<OutputFile> json;
   if (!json_path.empty()) {
-    if (json_path == csv_path) throw OutputError("the sidecar path '" + json_path + "' is the CSV path");
-    json = std::make_unique<StagedFile>(json_path);
+    if (json_path == csv_path || same_file(json_path, csv_path))
+      throw OutputError("the sidecar path '" + json_path + "' is the CSV path");
+    json = std::make_unique<OutputFile>(json_path, inputs);
   }
   CsvWriter writer(csv.get());
   writer.header(csv_header(sc));
@@ -559,7 +463,7 @@ RunSummary run_to_files(const Scenario& sc, const std::string& csv_path, const s
   if (json) {
     Scenario named = sc;
     named.output_file = csv_path;
-    const std::string text = sidecar_json(named, sum);
+    const std::string text = sidecar_json(named, sum, writer.sha256());
     std::fwrite(text.data(), 1, text.size(), json->get());
     json->close();
   }

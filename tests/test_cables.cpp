@@ -709,6 +709,32 @@ TEST_CASE("configuration_from_cables: rejections and the straight paper section"
   }
 }
 
+TEST_CASE("configuration_from_cables: a common pull a fixed-length section cannot follow is unreachable",
+          "[cables][inverse]") {
+  // One section: pulling all three cables by the same extra amount c asks for s = L0 - c.
+  for (Chart chart : {Chart::inextensible, Chart::exponential, Chart::paper}) {
+    Robot<1> robot(make_spec(chart, AngleConvention::absolute, Layout::constant, kLengthModels[0], 1));
+    Eigen::VectorXd q(robot.model.dof());
+    if (chart == Chart::paper) q << 0.5 / 0.3, 0.5, 0.2;
+    else q << 0.5, 0.2;  // (beta, theta) or (u, v)
+    REQUIRE(robot.eval(q) == Status::ok);
+    const double L0 = robot.model.lengths[0];
+    const double tol = ccr::inverse_length_tolerance<double>() * L0;
+    for (double c : {0.0, 0.5 * tol, 2 * tol, 0.04 * L0, -0.04 * L0}) {
+      INFO(ccr::to_string(chart) << ", common pull " << c << " m");
+      const Eigen::VectorXd delta = robot.cd->delta + Eigen::VectorXd::Constant(3, c);
+      Eigen::VectorXd q2(robot.model.dof());
+      ccr::SectionVector<double, 1> arcs;
+      const Status st = ccr::configuration_from_cables(robot.model, delta, q2, &arcs);
+      CHECK(arcs[0] == Approx(L0 - c).margin(1e-12));
+      if (chart == Chart::paper || std::abs(c) <= tol)
+        CHECK(st == Status::ok);
+      else
+        CHECK(st == Status::unreachable);
+    }
+  }
+}
+
 // ===========================================================================
 TEST_CASE("limits in status: r kappa >= 1, cable travel, disk collision", "[cables][limits]") {
   SECTION("a hole crossing the bending axis (r kappa >= 1) in a section the cable passes") {

@@ -21,7 +21,9 @@
 ///   delta_bend = sum over its sections of (s_i - l_i), the paper's bending-only change
 ///                (eq. 23 for the continuous model); equal to delta when every s_i = L0.
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "ccr/kinematics.hpp"
 
@@ -243,13 +245,24 @@ CableVector<S, N> motor_angles(const CableVector<S, N>& delta, S spool_radius) {
   return delta / spool_radius;
 }
 
+/// Relative tolerance on |s - L0| / L0 of the inverse cable map in the fixed-length
+/// charts: 1e-6 (1 um per metre; 64 eps for float, whose rounding is larger).
+template <typename S>
+constexpr S inverse_length_tolerance() noexcept {
+  return std::max(S(1e-6), S(64) * std::numeric_limits<S>::epsilon());
+}
+
 /// Inverse cable map: the configuration q (model.dof(), in the model's chart and angle
 /// convention) that produces the rest-referenced changes delta (one per cable), for
 /// models with exactly three cables per section at non-collinear holes. Closed form,
 /// section by section from the base; in the extensible charts it recovers the arc
-/// lengths, in the fixed-length charts the recovered arc length is written to
-/// arc_lengths (if given) and otherwise ignored. A straight section has no paper-chart
-/// coordinates: it is returned at beta = near_straight_angle() with status near_singular.
+/// lengths, in the fixed-length charts (inextensible, exponential) the recovered arc
+/// length is written to arc_lengths (if given) and the bending is returned for s = L0.
+/// There a common pull that implies |s - L0| > inverse_length_tolerance<S>() L0 is one no
+/// configuration of the chart produces: the status is then unreachable (the result is
+/// the bending of the section at L0; arc_lengths shows the residual s - L0).
+/// A straight section has no paper-chart coordinates: it is returned at beta =
+/// near_straight_angle() with status near_singular.
 /// Returns invalid_input for a wrong size, non-finite delta, another cable layout, or
 /// changes no configuration produces (arc length <= 0, discrete chord beyond reach).
 template <typename S, int N, typename DD, typename DQ>
@@ -296,6 +309,9 @@ Status configuration_from_cables(const Model<S, N>& model, const Eigen::MatrixBa
     }
     if (!(s > S(0))) return Status::invalid_input;
     if (arc_lengths) (*arc_lengths)[i] = s;
+    if (!is_extensible(model.chart) &&
+        std::abs(s - model.lengths[i]) > inverse_length_tolerance<S>() * model.lengths[i])
+      status = worst(status, Status::unreachable);
     S beta = sqrt(u * u + v * v);
     S theta = atan2(v, u);
     if (has_theta(model.chart) && beta < near_straight_angle<S>()) {

@@ -104,7 +104,9 @@ std::vector<CableSpec<S>> varied_disk_cables(const std::vector<S>& radii) {
 }
 
 /// The robot of the paper's section 3.3: L0 = 0.3, 0.5, 0.7 m, the paper layout at
-/// r = 10 mm, the paper chart with relative angles (as the paper writes them).
+/// r = 10 mm, the paper chart with relative angles (as the paper writes them), and the
+/// limits of scenarios/paper.toml: every arc length s_i in [0.2, 3] L0_i (the paper's
+/// eq. (17) alone would drive some to zero, or stretch a section without bound).
 template <typename S>
 RobotSpec<S> paper_robot() {
   RobotSpec<S> spec;
@@ -113,6 +115,12 @@ RobotSpec<S> paper_robot() {
   spec.angles = AngleConvention::relative;
   spec.cables = paper_cables<S>(3, S(0.01));
   spec.shared_holes = true;
+  for (const S L0 : spec.lengths) {
+    SectionLimits<S> l;
+    l.s_min = S(0.2) * L0;
+    l.s_max = S(3) * L0;
+    spec.limits.push_back(l);
+  }
   return spec;
 }
 

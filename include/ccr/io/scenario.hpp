@@ -42,6 +42,7 @@ struct Scenario {
   std::string name;                       ///< `name`, default the source's stem ("paper")
   std::string description;                ///< `description`, default empty
   std::string source;                     ///< where it came from (file path or the name given), for messages
+  std::string scenario_file;              ///< the scenario file read (load_scenario_file), else empty
   std::vector<std::string> overrides;     ///< the `key.path=value` overrides applied, in order
 
   ccr::RobotSpec<double> robot;           ///< lengths, chart, angles, transforms, cables (sorted by section), limits
@@ -59,7 +60,10 @@ struct Scenario {
   bool start_on_path = true;              ///< solve the one-shot IK from q0 to the path's start first
 
   std::string output_file;                ///< CSV path ("-" = stdout), default "<name>.csv"
-  int decimation = 1;                     ///< write every decimation-th step (and the last), >= 1
+  int decimation = 1;                     ///< write every decimation-th step (and the last), in 1..INT_MAX
+
+  /// The files the run reads (scenario_file, path_file; those not empty): no output may replace them.
+  std::vector<std::string> input_files() const;
 
   /// Number of RK4 steps of the run: ceil((t_end - t0) / dt) (as ClikSolver::run counts them).
   long steps() const;
@@ -75,6 +79,8 @@ Scenario scenario_from_table(const toml::table& table, const std::string& source
 
 /// Reads a scenario file, applies the overrides (`key.path=value`, see apply_override)
 /// and validates it. Relative `path.file` entries are resolved against the file's folder.
+/// The file and a samples CSV must be regular files of at most kMaxScenarioBytes and
+/// kMaxSamplesBytes (ccr/io/input_file.hpp); a FIFO, a device or a directory is refused.
 /// Throws ScenarioError (OverrideError for a malformed override).
 Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides = {});
 

@@ -12,6 +12,7 @@
 
 #include "ccr/clik.hpp"
 #include "ccr/error.hpp"
+#include "ccr/io/output_file.hpp"
 #include "ccr/io/scenario.hpp"
 
 namespace ccr::io {
@@ -24,13 +25,6 @@ using Record = ccr::StepRecord<double, ccr::Dynamic>;
 class RunError : public ccr::Error {
  public:
   RunError(Status status, const std::string& message) : ccr::Error(status, message) {}
-};
-
-/// Output that cannot be written: a missing folder, a directory in the way, no
-/// permission, a full disk. Nothing was created or changed. Status invalid_input.
-class OutputError : public ccr::Error {
- public:
-  explicit OutputError(const std::string& message) : ccr::Error(Status::invalid_input, message) {}
 };
 
 /// Column names of a trajectory, in order (DESIGN section 6):
@@ -93,10 +87,11 @@ struct RunSummary {
 /// Throws RunError if the start is unreachable or the run hits invalid_input.
 RunSummary run_scenario(const Scenario& scenario, const std::function<void(const Record&)>& sink);
 
-/// The JSON sidecar: format, library version, the resolved scenario (scenario_json),
-/// chart, angle convention, cable geometry and disk model, the columns with their
-/// units and the summary. Valid JSON, numbers at full precision, non-finite as null.
-std::string sidecar_json(const Scenario& scenario, const RunSummary& summary);
+/// The JSON sidecar: format, library version, the CSV's name and SHA-256 (csv_sha256,
+/// 64 hex digits; empty: null), the resolved scenario (scenario_json), chart, angle
+/// convention, cable geometry and disk model, the columns with their units and the
+/// summary. Valid JSON, numbers at full precision, non-finite as null.
+std::string sidecar_json(const Scenario& scenario, const RunSummary& summary, const std::string& csv_sha256 = "");
 
 /// The sidecar path for a CSV path: the same stem with .json ("out/paper.csv" ->
 /// "out/paper.json"; a name without .csv gets .json appended).
@@ -106,11 +101,12 @@ std::string sidecar_path(const std::string& csv_path);
 std::string csv_header(const Scenario& scenario);
 
 /// Runs the scenario and writes its CSV (csv_path, "-" = stdout) and, when json_path is
-/// not empty, its sidecar. Atomic: both are written to "<file>.tmp.<pid>" in the target's
-/// folder (created before the run, so an unwritable target fails before any work) and
-/// renamed over the targets only after the run succeeded; on any failure the temporary
-/// files are removed and existing targets are left byte-for-byte unchanged. For stdout
-/// the CSV is staged in an anonymous temporary file and copied out after success.
+/// not empty, its sidecar (which records the CSV's SHA-256). Atomic: both are written
+/// through OutputFile (ccr/io/output_file.hpp: temporary files in the targets' folders,
+/// created before the run, so an unwritable target fails before any work) and renamed
+/// over the targets only after the run succeeded; on any failure the temporary files are
+/// removed and existing targets are left byte-for-byte unchanged. Neither output may be
+/// one of scenario.input_files() nor a special file, nor may the two be the same file.
 /// Throws OutputError (output) or RunError (run).
 RunSummary run_to_files(const Scenario& scenario, const std::string& csv_path, const std::string& json_path);
 
