@@ -650,7 +650,7 @@ void Parser::read_samples_csv(const std::string& key, const toml::node& n, Sampl
   if (file.is_relative() && !base_dir_.empty()) file = fs::path(base_dir_) / file;
   sc.path_file = file.string();
   const InputText input = read_input_file(file.string(), kMaxSamplesBytes, "samples CSV");
-  if (!input.error.empty()) fail(key, &n, "'" + file.string() + "' " + input.error);
+  if (!input.error.empty()) fail(key, &n, "'" + file.string() + "': " + input.error);
   std::istringstream in(input.text);
   std::string line;
   int line_no = 0;

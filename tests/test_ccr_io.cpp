@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -373,7 +374,11 @@ TEST_CASE("bad scenarios: one message naming the source, line, key and rule", "[
     has(load_text(std::string(kMinimal) + "dt = -1\n"), "line 14: solver.dt: must be finite and > 0 s (got -1)");
     has(load_text(std::string(kMinimal) + "dt = nan\n"), "solver.dt: must be finite and > 0 s (got nan)");
     has(load_text(std::string(kMinimal) + "[cables]\nradius = -0.01\n"), "cables.radius (cable 1)");
-    has(load_text(std::string(kMinimal) + "[output]\ndecimation = 0\n"), "output.decimation: must be an integer >= 1");
+    has(load_text(std::string(kMinimal) + "[output]\ndecimation = 0\n"), "output.decimation: must be an integer in 1..2147483647 (got 0)");
+    has(load_text(std::string(kMinimal) + "[output]\ndecimation = 2147483648\n"),
+        "output.decimation: must be an integer in 1..2147483647 (got 2147483648)");
+    has(error_of([] { ccr::io::paper_scenario({"solver.unreachable_window=4294967296"}); }),
+        "solver.unreachable_window: must be an integer in 1..2147483647 (got 4294967296)");
     has(load_text(std::string(kMinimal) + "gain = [1.0, 2.0]\n"), "solver.gain: must be a number");
     has(load_text("[robot]\nlengths = [0.3]\n[limits]\nbeta_max = [1.0, 2.0]\n"),
         "limits.beta_max: must be a number or an array of 1 numbers");
@@ -419,13 +424,88 @@ TEST_CASE("samples from a CSV file", "[io][paths]") {
     write_file(dir.file("s.csv"), "t,x,y,z\n0,0.6,0.6,0.3\n1,0.7,abc,0.35\n");
     CHECK(error_of([&] { ccr::io::load_scenario_file(dir.file("s.toml")); }).find("s.csv: line 3: expected 4 comma-separated numbers") !=
           std::string::npos);
-    write_file(dir.file("s.csv"), "t,x,y,z\n0,0.6,0.6,0.3\n0,0.7,0.5,0.35\n");
-    CHECK(error_of([&] { ccr::io::load_scenario_file(dir.file("s.toml")); }).find("must increase strictly") !=
+    // The file's line, comments and the header counted (not the sample's number).
+    write_file(dir.file("s.csv"), "# comment\nt,x,y,z\n0,0.6,0.6,0.3\n\n0,0.7,0.5,0.35\n");
+    CHECK(error_of([&] { ccr::io::load_scenario_file(dir.file("s.toml")); })
+              .find("s.csv: line 5: sample times must increase strictly (t = 0 s after 0 s on line 3)") !=
           std::string::npos);
+    // A NUL byte inside a number is not the end of the number.
+    write_file(dir.file("s.csv"), std::string("t,x,y,z\n0,0.6,0.6,0.3\n1,0.1\0 5,0.5,0.35\n", 40));
+    CHECK(error_of([&] { ccr::io::load_scenario_file(dir.file("s.toml")); })
+              .find("s.csv: line 3: contains a NUL byte (at column 6)") != std::string::npos);
     fs::remove(dir.file("s.csv"));
-    CHECK(error_of([&] { ccr::io::load_scenario_file(dir.file("s.toml")); }).find("path.file: cannot open") !=
+    CHECK(error_of([&] { ccr::io::load_scenario_file(dir.file("s.toml")); }).find("path.file: '" + dir.file("s.csv") + "': cannot open the samples CSV: No such file") !=
           std::string::npos);
   }
+}
+
+TEST_CASE("inputs: regular files only, size cap checked before reading", "[io][inputs]") {
+  TempDir dir;
+  auto has = [](const std::string& message, const std::string& part) {
+    INFO(message);
+    CHECK(message.find(part) != std::string::npos);
+  };
+  SECTION("a FIFO is refused at once, never waited on") {
+    REQUIRE(::mkfifo(dir.file("fifo").c_str(), 0600) == 0);
+    has(error_of([&] { ccr::io::load_scenario_file(dir.file("fifo")); }),
+        "fifo: is a FIFO (named pipe), not a scenario file (a scenario file must be a regular file)");
+    write_file(dir.file("s.toml"), std::string(kMinimal) + "[path]\ntype = \"samples\"\nfile = \"fifo\"\n");
+    has(error_of([&] { ccr::io::load_scenario_file(dir.file("s.toml")); }),
+        "line 16: path.file: '" + dir.file("fifo") + "': is a FIFO (named pipe), not a samples CSV");
+  }
+  SECTION("character devices: /dev/zero, /dev/urandom, /dev/null") {
+    for (const char* dev : {"/dev/zero", "/dev/urandom", "/dev/null"})
+      has(error_of([&] { ccr::io::load_scenario_file(dev); }), std::string(dev) + ": is a character device, not a scenario file");
+  }
+  SECTION("a file above the cap is refused before it is read") {
+    const std::string big = dir.file("big.toml");
+    {
+      std::ofstream out(big, std::ios::binary);
+      out.seekp(static_cast<std::streamoff>(ccr::io::kMaxScenarioBytes));  // a sparse file, one byte past the cap
+      out.put('\n');
+    }
+    has(error_of([&] { ccr::io::load_scenario_file(big); }),
+        "big.toml: holds 16777217 bytes; a scenario file may hold at most 16777216 bytes (16 MiB)");
+    const ccr::io::InputText t = ccr::io::read_input_file(big, 100, "test file");
+    CHECK(t.text.empty());
+    CHECK(t.error == "holds 16777217 bytes; a test file may hold at most 100 bytes (0 MiB)");
+  }
+  SECTION("same_file: by device and inode, links followed") {
+    write_file(dir.file("a"), "x");
+    fs::create_symlink(dir.file("a"), dir.file("link"));
+    CHECK(ccr::io::same_file(dir.file("a"), dir.file("link")));
+    CHECK(ccr::io::same_file(dir.file("a"), dir.path.string() + "/./a"));
+    write_file(dir.file("b"), "x");
+    CHECK_FALSE(ccr::io::same_file(dir.file("a"), dir.file("b")));
+    CHECK_FALSE(ccr::io::same_file(dir.file("a"), dir.file("missing")));
+  }
+}
+
+TEST_CASE("strings and overrides must be valid UTF-8", "[io][scenario]") {
+  const std::string bad = "\xff\xfe";
+  CHECK(error_of([&] { ccr::io::paper_scenario({"name=a" + bad}); }) ==
+        "override of 'name': the value must be valid UTF-8 (byte 2 of the value is not)");
+  CHECK_THROWS_AS(ccr::io::parse_override("name=\"a" + bad + "\""), ccr::io::OverrideError);
+  toml::table t = toml::parse(std::string(kMinimal));
+  t.insert_or_assign("name", "x\xc0\xaf");  // an overlong '/'
+  CHECK(error_of([&] { ccr::io::scenario_from_table(t, "<table>"); }) ==
+        "<table>: name: must be valid UTF-8 (byte 2 of the string is not)");
+  // Valid multi-byte text passes.
+  CHECK(ccr::io::paper_scenario({"description=\"\xc3\xa9t\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80\""}).description ==
+        "\xc3\xa9t\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80");
+}
+
+TEST_CASE("the step must exceed the time resolution at t0 and t_end", "[io][scenario]") {
+  const std::string m = error_of([] { ccr::io::paper_scenario({"solver.t0=1e17", "solver.duration=32"}); });
+  INFO(m);
+  CHECK(m.find("solver.dt: the step dt = 0.001 s is below the time resolution of the run: at t = 1e+17 s doubles are "
+               "16 s apart") != std::string::npos);
+  // t0 = 0 but a long run: t_end counts as well.
+  CHECK(error_of([] { ccr::io::paper_scenario({"solver.t0=0", "solver.dt=1e-9", "solver.t_end=1e7"}); }).find(
+            "at most 100000000") != std::string::npos);
+  CHECK(error_of([] { ccr::io::paper_scenario({"solver.t0=1e9", "solver.dt=1e-4", "solver.duration=1"}); })
+            .find("below the time resolution") != std::string::npos);
+  CHECK_NOTHROW(ccr::io::paper_scenario({"solver.t0=1e6", "solver.dt=1e-3", "solver.duration=1"}));
 }
 
 TEST_CASE("explicit cables: numbered within their section, list order kept", "[io][cables]") {
@@ -549,4 +629,83 @@ TEST_CASE("run_to_files: atomic CSV and sidecar", "[io][output]") {
     CHECK_THROWS_AS(ccr::io::run_to_files(sc, csv, json), ccr::io::OutputError);
     CHECK(read_file(csv) == "old csv\n");
   }
+  SECTION("the sidecar records the SHA-256 of the CSV it describes") {
+    ccr::io::run_to_files(sc, csv, json);
+    const std::string side = read_file(json);
+    CHECK(side.find("\"csv_sha256\": \"" + ccr::io::sha256_hex(read_file(csv)) + "\"") != std::string::npos);
+  }
+  SECTION("never one of the run's inputs, links followed") {
+    write_file(dir.file("s.csv"), "t,x,y,z\n0,0.6,0.6,0.3\n1,0.7,0.5,0.35\n");
+    write_file(dir.file("s.toml"), std::string(kMinimal) + "[path]\ntype = \"samples\"\nfile = \"s.csv\"\n");
+    fs::create_symlink(dir.file("s.toml"), dir.file("link.csv"));
+    const Scenario in = ccr::io::load_scenario_file(dir.file("s.toml"));
+    const std::string toml_before = read_file(dir.file("s.toml"));
+    for (const std::string& target : {dir.file("s.toml"), dir.file("s.csv"), dir.file("link.csv"),
+                                      dir.path.string() + "/./s.csv"}) {
+      const std::string m = error_of([&] { ccr::io::run_to_files(in, target, ""); });
+      INFO(target << ": " << m);
+      CHECK(m.find("an input of the run (an output never replaces an input)") != std::string::npos);
+    }
+    // The sidecar may not be an input either.
+    CHECK(error_of([&] { ccr::io::run_to_files(in, dir.file("out.csv"), dir.file("s.toml")); })
+              .find("an input of the run") != std::string::npos);
+    CHECK(read_file(dir.file("s.toml")) == toml_before);
+    CHECK(dir.entries() == 3);
+  }
+  SECTION("special files are refused; a link to a regular file replaces the file it names") {
+    REQUIRE(::mkfifo(dir.file("fifo").c_str(), 0600) == 0);
+    CHECK(error_of([&] { ccr::io::run_to_files(sc, dir.file("fifo"), ""); })
+              .find("it is a FIFO (named pipe); an output replaces only a regular file") != std::string::npos);
+    fs::create_symlink("/dev/null", dir.file("null.csv"));
+    CHECK(error_of([&] { ccr::io::run_to_files(sc, dir.file("null.csv"), ""); })
+              .find("it is a symbolic link to a character device") != std::string::npos);
+    fs::create_symlink(dir.file("nothing"), dir.file("dangling.csv"));
+    CHECK(error_of([&] { ccr::io::run_to_files(sc, dir.file("dangling.csv"), ""); })
+              .find("a symbolic link to a missing file") != std::string::npos);
+    CHECK(fs::is_fifo(dir.file("fifo")));
+    CHECK(fs::is_symlink(dir.file("null.csv")));
+    write_file(dir.file("real.csv"), "old\n");
+    fs::create_symlink(dir.file("real.csv"), dir.file("via.csv"));
+    ccr::io::run_to_files(sc, dir.file("via.csv"), "");
+    CHECK(fs::is_symlink(dir.file("via.csv")));
+    CHECK(read_file(dir.file("real.csv")).rfind("t_s,", 0) == 0);
+    CHECK(dir.entries() == 5);  // fifo, null.csv, dangling.csv, real.csv, via.csv: no temporary left
+  }
+  SECTION("temporary names are short: a 255-byte target name works") {
+    const std::string name = std::string(251, 'n') + ".csv";
+    ccr::io::run_to_files(sc, dir.file(name), dir.file(std::string(250, 'n') + ".json"));
+    CHECK(fs::is_regular_file(dir.file(name)));
+    CHECK(dir.entries() == 2);
+  }
+  SECTION("an empty CSV path") {
+    CHECK(error_of([&] { ccr::io::run_to_files(sc, "", ""); }) == "no CSV path given (an empty name)");
+  }
+}
+
+TEST_CASE("SHA-256: the FIPS 180-4 / NIST test vectors", "[io][sha256]") {
+  using ccr::io::sha256_hex;
+  CHECK(sha256_hex("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  CHECK(sha256_hex("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  CHECK(sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq") ==
+        "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  CHECK(sha256_hex("abcdefghbcdefghicdefghijdefghijkefghijklfghijklmghijklmnhijklmnoijklmnopjklmnopqklmnopqrlmnopqrsmnopqrstnopqrstu") ==
+        "cf5b16a778af8380036ce59e7b0492370b249b11e8f07a51afac45037afee9d1");
+  // One million 'a', fed in uneven pieces (the incremental interface).
+  ccr::io::Sha256 h;
+  const std::string piece(997, 'a');
+  std::size_t left = 1000000;
+  while (left > 0) {
+    const std::size_t n = std::min(left, piece.size());
+    h.update(piece.data(), n);
+    left -= n;
+  }
+  CHECK(h.hex_digest() == "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  // Lengths around the 55 / 56 / 64-byte padding boundaries, against a byte-at-a-time hash.
+  for (std::size_t n : {55u, 56u, 57u, 63u, 64u, 65u, 119u, 120u}) {
+    const std::string text(n, 'x');
+    ccr::io::Sha256 bytes;
+    for (char c : text) bytes.update(&c, 1);
+    CHECK(bytes.hex_digest() == sha256_hex(text));
+  }
+  CHECK(sha256_hex(std::string(56, 'a')) == "b35439a4ac6f0948b6d6f9e3c6af0f5f590ce20f1bde7090ef7970686ec6738a");
 }
