@@ -183,8 +183,8 @@ outside the chart.)doc");
 
   robot.def(
       "backbone",
-      [](const Robot& self, py::object q, int per_section) {
-        if (per_section < 1) fail("per_section: must be >= 1, got " + std::to_string(per_section));
+      [](const Robot& self, py::object q, py::object per_section_arg) {
+        const int per_section = int_arg(per_section_arg, "per_section", 1, kMaxFramesPerSection);
         const Array qa = joints_arg(self, q);
         return self.visit([&](const auto& model) {
           const auto data = checked_forward(model, qa.data(), "q");
@@ -194,8 +194,8 @@ outside the chart.)doc");
       py::arg("q"), py::arg("per_section") = 10,
       R"doc(World-from-disk transforms along the backbone at q (m,): the base, then per_section
 frames per section at arc fractions k / per_section (k = 1..per_section, so each end
-disk is included), all torsion-free. Returns shape (1 + n per_section, 4, 4),
-translations in metres.)doc");
+disk is included), all torsion-free; per_section in 1..100000. Returns shape
+(1 + n per_section, 4, 4), translations in metres.)doc");
 
   robot.def(
       "paper_frames",

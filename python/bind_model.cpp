@@ -75,17 +75,6 @@ double cable_travel_arg(py::handle obj) {
   return a.data()[0];
 }
 
-int int_index(py::handle obj, const std::string& name) {
-  if (!py::isinstance<py::bool_>(obj)) {
-    try {
-      return py::module_::import("operator").attr("index")(obj).cast<int>();
-    } catch (py::error_already_set&) {
-    } catch (py::cast_error&) {
-    }
-  }
-  fail(name + ": expected an integer, got " + py::repr(obj).cast<std::string>());
-}
-
 py::array_t<double> section_vector_numpy(const double* p, int n) {
   py::array_t<double> out({static_cast<py::ssize_t>(n)});
   std::copy(p, p + n, out.mutable_data());
@@ -175,9 +164,9 @@ void bind_model(py::module_& m) {
 
   py::class_<Robot> robot(m, "Robot", kRobotDoc);
   robot.def(py::init([](py::object lengths, py::object chart, py::object angles, py::object cables,
-                        py::object cable_model, py::object disk_gaps, py::object disk_thickness, bool shared_holes,
+                        py::object cable_model, py::object disk_gaps, py::object disk_thickness, py::object shared_holes,
                         py::object base_rotation, py::object base_position, py::object tool_rotation,
-                        py::object tool_offset, py::object limits, py::object cable_travel, bool dynamic) {
+                        py::object tool_offset, py::object limits, py::object cable_travel, py::object dynamic) {
               ccr::RobotSpec<double> spec;
               const Array l = to_array(lengths, "lengths");
               if (l.ndim() != 1) fail("lengths: expected shape (n,), got " + shape_string(l));
@@ -187,16 +176,16 @@ void bind_model(py::module_& m) {
               spec.angles = angles_arg(angles);
               spec.cables = cables_from_python(cables);
               spec.cable_model = cable_model_arg(cable_model);
-              spec.disk_gaps = int_index(disk_gaps, "disk_gaps");
+              spec.disk_gaps = int_arg(disk_gaps, "disk_gaps", 1, kMaxDiskGaps);
               spec.disk_thickness = scalar_arg(disk_thickness, "disk_thickness");
-              spec.shared_holes = shared_holes;
+              spec.shared_holes = bool_arg(shared_holes, "shared_holes");
               if (!base_rotation.is_none()) spec.base_rotation = mat3_arg(base_rotation, "base_rotation");
               if (!base_position.is_none()) spec.base_position = vec3_arg(base_position, "base_position");
               if (!tool_rotation.is_none()) spec.tool_rotation = mat3_arg(tool_rotation, "tool_rotation");
               if (!tool_offset.is_none()) spec.tool_offset = vec3_arg(tool_offset, "tool_offset");
               spec.limits = limits_from_python(limits, static_cast<int>(spec.lengths.size()));
               spec.cable_travel = cable_travel_arg(cable_travel);
-              return Robot(std::move(spec), dynamic);
+              return Robot(std::move(spec), bool_arg(dynamic, "dynamic"));
             }),
             py::arg("lengths"), py::arg("chart") = "paper", py::arg("angles") = "absolute",
             py::arg("cables") = py::none(), py::arg("cable_model") = "continuous", py::arg("disk_gaps") = 10,
@@ -273,21 +262,27 @@ void bind_model(py::module_& m) {
       });
 
   m.def(
-      "paper_robot", [](bool dynamic) { return Robot(ccr::paper_robot<double>(), dynamic); },
+      "paper_robot", [](py::object dynamic) { return Robot(ccr::paper_robot<double>(), bool_arg(dynamic, "dynamic")); },
       py::arg("dynamic") = false,
       R"doc(The robot of the paper's section 3.3: L0 = 0.3, 0.5, 0.7 m, the paper cable layout at
 r = 10 mm (3 cables per section at 0, +2pi/3, -2pi/3, shared holes: idealised), the
-paper chart with relative angles (as the paper writes them).)doc");
+paper chart with relative angles (as the paper writes them), and the limits of
+scenarios/paper.toml: every arc length s_i in [0.2, 3] L0_i.)doc");
   m.def(
       "paper_cables",
-      [](int sections, double radius) { return cables_to_numpy(ccr::paper_cables<double>(sections, radius)); },
+      [](py::object sections, double radius) {
+        return cables_to_numpy(ccr::paper_cables<double>(int_arg(sections, "sections", 1, kMaxSections), radius));
+      },
       py::arg("sections"), py::arg("radius"),
       R"doc(The paper layout (eqs. 19-23): 3 cables per section at 0, +2pi/3, -2pi/3, all at radius [m].
 Returns rows (section, radius, angle), shape (3 n, 3). Cables of different sections share
 holes: pass shared_holes=True to Robot.)doc");
   m.def(
       "constant_disk_cables",
-      [](int sections, double radius) { return cables_to_numpy(ccr::constant_disk_cables<double>(sections, radius)); },
+      [](py::object sections, double radius) {
+        return cables_to_numpy(
+            ccr::constant_disk_cables<double>(int_arg(sections, "sections", 1, kMaxSections), radius));
+      },
       py::arg("sections"), py::arg("radius"),
       R"doc(Constant disks (Fig. 3): all 3 n holes on one circle of radius [m], section j's three
 cables turned by (j - 1) 2 pi / (3 n). Rows (section, radius, angle), shape (3 n, 3).)doc");

@@ -30,13 +30,20 @@ struct ScenarioPy {
        " " + r);
 }
 
-toml::table table_from_dict(py::handle dict, const std::string& where);
+/// Deepest nesting of dicts and lists a scenario dict may have (a scenario needs 4; a dict
+/// or list that contains itself would otherwise recurse without end).
+constexpr int kMaxDictDepth = 64;
+
+toml::table table_from_dict(py::handle dict, const std::string& where, int depth);
 
 /// A TOML value converted from Python.
 using Value = std::variant<bool, std::int64_t, double, std::string, toml::array, toml::table>;
 
 /// A Python value as a TOML value (bool, int, float, str, list/tuple, dict; NumPy values via tolist()).
-Value value_from(py::handle value, const std::string& where) {
+Value value_from(py::handle value, const std::string& where, int depth) {
+  if (depth > kMaxDictDepth)
+    fail("scenario dict: " + where + ": nested deeper than " + std::to_string(kMaxDictDepth) +
+         " levels of dicts and lists (does it contain itself?)");
   py::object v = py::reinterpret_borrow<py::object>(value);
   if (!py::isinstance<py::bool_>(v) && !py::isinstance<py::int_>(v) && !py::isinstance<py::float_>(v) &&
       !py::isinstance<py::str>(v) && py::hasattr(v, "tolist"))
@@ -55,23 +62,23 @@ Value value_from(py::handle value, const std::string& where) {
     toml::array array;
     std::size_t k = 0;
     for (py::handle item : v) {
-      Value x = value_from(item, where + "[" + std::to_string(k++) + "]");
+      Value x = value_from(item, where + "[" + std::to_string(k++) + "]", depth + 1);
       std::visit([&array](auto&& e) { array.push_back(std::move(e)); }, std::move(x));
     }
     return array;
   }
-  if (py::isinstance<py::dict>(v)) return table_from_dict(v, where);
+  if (py::isinstance<py::dict>(v)) return table_from_dict(v, where, depth + 1);
   fail_value(where, v, "expected a bool, int, float, str, list or dict");
 }
 
-toml::table table_from_dict(py::handle dict, const std::string& where) {
+toml::table table_from_dict(py::handle dict, const std::string& where, int depth) {
   toml::table table;
   for (auto item : py::reinterpret_borrow<py::dict>(dict)) {
     if (!py::isinstance<py::str>(item.first))
       fail("scenario dict: " + (where.empty() ? std::string("top level") : where) + ": keys must be strings, got " +
            py::repr(item.first).cast<std::string>());
     const std::string key = item.first.cast<std::string>();
-    Value x = value_from(item.second, where.empty() ? key : where + "." + key);
+    Value x = value_from(item.second, where.empty() ? key : where + "." + key, depth);
     std::visit([&table, &key](auto&& e) { table.insert_or_assign(key, std::move(e)); }, std::move(x));
   }
   return table;
@@ -94,7 +101,7 @@ ccr::io::Scenario load(py::handle source, const std::vector<std::string>& overri
   const py::module_ os = py::module_::import("os");
   const auto named = [&](const char* fallback) { return name.is_none() ? std::string(fallback) : py::str(name).cast<std::string>(); };
   if (py::isinstance<py::dict>(source)) {
-    toml::table table = table_from_dict(source, "");
+    toml::table table = table_from_dict(source, "", 0);
     for (const std::string& text : overrides) ccr::io::apply_override(table, ccr::io::parse_override(text));
     ccr::io::Scenario sc = ccr::io::scenario_from_table(table, named("<dict>"), base_dir);
     sc.overrides = overrides;

@@ -153,6 +153,25 @@ double scalar_arg(py::handle obj, const std::string& name) {
   return x;
 }
 
+bool bool_arg(py::handle obj, const std::string& name) {
+  if (py::isinstance<py::bool_>(obj)) return obj.cast<bool>();
+  if (py::isinstance(obj, py::module_::import("numpy").attr("bool_"))) return py::bool_(obj).cast<bool>();
+  fail(name + ": expected True or False, got " + py::repr(obj).cast<std::string>());
+}
+
+int int_arg(py::handle obj, const std::string& name, int lo, int hi) {
+  const std::string rule = name + ": must be an integer in " + std::to_string(lo) + ".." + std::to_string(hi);
+  if (py::isinstance<py::bool_>(obj)) fail(rule + ", got " + py::repr(obj).cast<std::string>());
+  py::object index;
+  try {
+    index = py::module_::import("operator").attr("index")(obj);
+  } catch (py::error_already_set&) {
+    fail(rule + ", got " + py::repr(obj).cast<std::string>());
+  }
+  if (index < py::int_(lo) || index > py::int_(hi)) fail(rule + ", got " + py::repr(index).cast<std::string>());
+  return index.cast<int>();
+}
+
 Array joints_arg(const Robot& robot, py::handle obj, const std::string& name) {
   return vector_arg(obj, name, robot.dof(), "m=" + std::to_string(robot.dof()));
 }

@@ -27,6 +27,12 @@ namespace py = pybind11;
 
 /// Largest section count with a fixed-size instantiation; more sections use ccr::Dynamic.
 inline constexpr int kMaxFixedSections = 4;
+/// Bounds of pyccr's size arguments (each message states its bound): sections of a
+/// cable preset, disk gaps per section (as the scenario key cables.disk_gaps), backbone
+/// frames per section.
+inline constexpr int kMaxSections = 10000;
+inline constexpr int kMaxDiskGaps = 1000000;
+inline constexpr int kMaxFramesPerSection = 100000;
 
 /// Every model pyccr can hold: fixed N = 1..4, then Dynamic.
 using ModelVariant = std::variant<ccr::Model<double, 1>, ccr::Model<double, 2>, ccr::Model<double, 3>,
@@ -103,6 +109,10 @@ ccr::Vec3<double> vec3_arg(py::handle obj, const std::string& name);
 ccr::Mat3<double> mat3_arg(py::handle obj, const std::string& name);
 /// A finite real scalar.
 double scalar_arg(py::handle obj, const std::string& name);
+/// True or False (Python bool or numpy.bool_ only: NaN, numbers and None are refused).
+bool bool_arg(py::handle obj, const std::string& name);
+/// An integer (anything with __index__, not a bool) in lo..hi; the message states the bound.
+int int_arg(py::handle obj, const std::string& name, int lo, int hi);
 
 /// The joint vector q of a robot: shape (m,), finite.
 Array joints_arg(const Robot& robot, py::handle obj, const std::string& name = "q");

@@ -31,9 +31,14 @@ and prints the files written. Library use: :func:`plot_run`, :func:`read_run`,
 from __future__ import annotations
 
 import argparse
+import hashlib
+import io
 import json
 import math
+import os
 import re
+import secrets
+import stat
 import sys
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence, Tuple
@@ -45,6 +50,7 @@ import pyccr
 __all__ = [
     "read_run",
     "read_sidecar",
+    "sidecar_path_of",
     "robot_from_sidecar",
     "configurations",
     "draw_robot",
@@ -70,20 +76,64 @@ def _pyplot():
 # Reading
 
 
-def read_run(csv_path) -> Dict[str, np.ndarray]:
-    """The CSV as a dict {column: array (rows,)}, columns in file order."""
-    data = np.genfromtxt(csv_path, delimiter=",", names=True, deletechars="", dtype=float)
+def sidecar_path_of(csv_path) -> Path:
+    """The sidecar of a CSV, as ccr_sim names it: the stem + .json for a .csv name, else the name + .json."""
+    p = Path(csv_path)
+    return p.with_suffix(".json") if p.suffix == ".csv" else p.with_name(p.name + ".json")
+
+
+def _read_regular(path) -> bytes:
+    """The bytes of a regular file (a FIFO or a device would hang or never end); CcrError otherwise."""
+    try:
+        mode = os.stat(path).st_mode
+    except OSError as e:
+        raise pyccr.CcrError(f"{path}: cannot read: {e.strerror}") from None
+    if not stat.S_ISREG(mode):
+        raise pyccr.CcrError(f"{path}: not a regular file (a run is read from regular files only)")
+    with open(path, "rb") as f:
+        return f.read()
+
+
+def _check_pair(csv_path, csv_bytes: bytes, sidecar: dict, sidecar_path) -> None:
+    """Raises CcrError if the sidecar records a csv_sha256 that is not the CSV's."""
+    recorded = sidecar.get("csv_sha256")
+    if recorded is None:  # written before ccr recorded it
+        return
+    actual = hashlib.sha256(csv_bytes).hexdigest()
+    if recorded != actual:
+        raise pyccr.CcrError(
+            f"{sidecar_path} does not describe {csv_path}: the sidecar records the CSV's SHA-256 {recorded}, "
+            f"the CSV's is {actual} (the files come from different runs, or one of them was changed)")
+
+
+def _load_sidecar(path: Path) -> Optional[dict]:
+    if not path.is_file():
+        return None
+    return json.loads(_read_regular(path).decode("utf-8"))
+
+
+def read_run(csv_path, sidecar_path=None) -> Dict[str, np.ndarray]:
+    """The CSV as a dict {column: array (rows,)}, columns in file order. If its sidecar
+    (sidecar_path, default the CSV's stem + .json) exists and records the CSV's SHA-256,
+    the CSV must match it: CcrError says when the pair does not."""
+    data_bytes = _read_regular(csv_path)
+    side_path = Path(sidecar_path) if sidecar_path else sidecar_path_of(csv_path)
+    sidecar = _load_sidecar(side_path)
+    if sidecar is not None:
+        _check_pair(csv_path, data_bytes, sidecar, side_path)
+    data = np.genfromtxt(io.BytesIO(data_bytes), delimiter=",", names=True, deletechars="", dtype=float)
     data = np.atleast_1d(data)
     return {name: np.asarray(data[name], dtype=float) for name in data.dtype.names}
 
 
 def read_sidecar(csv_path, sidecar_path=None) -> Optional[dict]:
-    """The JSON sidecar of a CSV (same stem, .json), or None if there is none."""
-    path = Path(sidecar_path) if sidecar_path else Path(csv_path).with_suffix(".json")
-    if not path.is_file():
-        return None
-    with open(path, encoding="utf-8") as f:
-        return json.load(f)
+    """The JSON sidecar of a CSV (same stem, .json), or None if there is none. If it records
+    the CSV's SHA-256, the CSV must match it: CcrError says when the pair does not."""
+    path = Path(sidecar_path) if sidecar_path else sidecar_path_of(csv_path)
+    sidecar = _load_sidecar(path)
+    if sidecar is not None:
+        _check_pair(csv_path, _read_regular(csv_path), sidecar, path)
+    return sidecar
 
 
 def _matrix(value, default):
@@ -220,7 +270,7 @@ def plot_run(csv_path, out_dir, sidecar_path=None, instants: int = 5) -> List[Pa
     plt = _pyplot()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    run = read_run(csv_path)
+    run = read_run(csv_path, sidecar_path)
     t = run["t_s"]
     sections = _sections(run)
     written: List[Path] = []
@@ -277,7 +327,7 @@ def plot_run(csv_path, out_dir, sidecar_path=None, instants: int = 5) -> List[Pa
 
     sidecar = read_sidecar(csv_path, sidecar_path)
     if sidecar is None:
-        print(f"pyccr.plot: no sidecar {Path(csv_path).with_suffix('.json')}: robot_3d.png skipped", file=sys.stderr)
+        print(f"pyccr.plot: no sidecar {sidecar_path_of(csv_path)}: robot_3d.png skipped", file=sys.stderr)
     else:
         robot = robot_from_sidecar(sidecar)
         q = configurations(run, robot)
@@ -306,20 +356,47 @@ def plot_run(csv_path, out_dir, sidecar_path=None, instants: int = 5) -> List[Pa
 # Writing a run made in Python
 
 
+def _write_replacing(path: Path, data: bytes) -> None:
+    """Writes data to path through a temporary file in its folder, renamed over it: a new
+    file, or a regular file replaced (a symbolic link is followed to it); anything else
+    (a FIFO, a device, a directory) is refused with CcrError."""
+    try:
+        mode = os.stat(path).st_mode
+    except FileNotFoundError:
+        mode = None
+    if mode is not None:
+        if not stat.S_ISREG(mode):
+            raise pyccr.CcrError(f"cannot write '{path}': it is not a regular file; an output replaces only a "
+                                 "regular file or creates a new one")
+        path = Path(os.path.realpath(path))
+    temp = path.with_name(".ccr-" + secrets.token_hex(4))
+    try:
+        with open(temp, "xb") as f:
+            f.write(data)
+        os.replace(temp, path)
+    except BaseException:
+        temp.unlink(missing_ok=True)
+        raise
+
+
 def save_run(csv_path, run: Dict[str, np.ndarray], robot: pyccr.Robot) -> Tuple[Path, Path]:
     """Writes a run dict (from Solver.run or run_scenario) as CSV (full precision) and a
-    JSON sidecar with the robot (the keys ccr_sim writes that plotting reads)."""
+    JSON sidecar with the robot and the CSV's SHA-256 (the keys ccr_sim writes that
+    plotting reads). Each file replaces only a regular file (CcrError otherwise)."""
     csv_path = Path(csv_path)
     names = list(run)
     table = np.column_stack([np.asarray(run[n], dtype=float) for n in names])
     fmt = ["%d" if n == "status" else "%.17g" for n in names]
-    np.savetxt(csv_path, table, delimiter=",", header=",".join(names), comments="", fmt=fmt)
+    text = io.StringIO()
+    np.savetxt(text, table, delimiter=",", header=",".join(names), comments="", fmt=fmt)
+    csv_bytes = text.getvalue().encode("utf-8")
     numbers = robot.cable_numbers
     sidecar = {
         "format": "ccr_sim trajectory sidecar",
         "format_version": 1,
         "library": {"name": "ccr", "version": pyccr.__version__},
         "csv": csv_path.name,
+        "csv_sha256": hashlib.sha256(csv_bytes).hexdigest(),
         "columns": names,
         "chart": robot.chart,
         "angles": robot.angles,
@@ -344,8 +421,9 @@ def save_run(csv_path, run: Dict[str, np.ndarray], robot: pyccr.Robot) -> Tuple[
             }
         },
     }
-    json_path = csv_path.with_suffix(".json")
-    json_path.write_text(json.dumps(sidecar, indent=1) + "\n", encoding="utf-8")
+    json_path = sidecar_path_of(csv_path)
+    _write_replacing(csv_path, csv_bytes)
+    _write_replacing(json_path, (json.dumps(sidecar, indent=1) + "\n").encode("utf-8"))
     return csv_path, json_path
 
 

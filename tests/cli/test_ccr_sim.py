@@ -16,9 +16,12 @@ import io
 import json
 import math
 import os
+import signal
+import stat
 import subprocess
 import sys
 import tempfile
+import time
 
 SIM = os.path.abspath(sys.argv[1])
 SRC = os.path.abspath(sys.argv[2])
@@ -248,8 +251,205 @@ def test_bad_inputs():
             check(out == "", f"{name}: nothing on stdout")
 
 
+def snapshot(folder):
+    """Every entry below folder: regular files with their SHA-256, others with their type
+    (a FIFO is never opened: that would block)."""
+    out = {}
+    for root, dirs, files in os.walk(folder):
+        for f in files + [x for x in dirs if os.path.islink(os.path.join(root, x))]:
+            path = os.path.join(root, f)
+            st = os.lstat(path)
+            if stat.S_ISREG(st.st_mode):
+                with open(path, "rb") as fh:
+                    out[os.path.relpath(path, folder)] = hashlib.sha256(fh.read()).hexdigest()
+            else:
+                out[os.path.relpath(path, folder)] = (stat.S_IFMT(st.st_mode), os.readlink(path) if os.path.islink(path) else "")
+    return out
+
+
+def refused(name, args, code, substring, setup):
+    """Runs ccr_sim in a folder made by setup(d): exit code, one error line with substring,
+    and the folder exactly as before (no file created, changed or replaced)."""
+    with tempfile.TemporaryDirectory() as d:
+        setup(d)
+        before = snapshot(d)
+        rc, out, err = run(args, d)
+        lines = [l for l in err.splitlines() if l.strip()]
+        check(rc == code, f"{name}: exit code {code} (got {rc}: {err.strip()})")
+        check(len(lines) == 1 and lines[0].startswith("ccr_sim: error: "), f"{name}: one error line ({err.strip()})")
+        check(substring in err, f"{name}: message has '{substring}' ({err.strip()})")
+        check(snapshot(d) == before, f"{name}: nothing created, changed or replaced")
+
+
+SHORT = ["--set", "solver.duration=0.02"]
+SAMPLES = ("[robot]\nlengths = [0.3]\nchart = 'inextensible'\n[path]\ntype = 'samples'\nfile = 's.csv'\n"
+           "[solver]\nstart_on_path = false\n")
+
+
+def test_outputs_never_destroy_inputs_or_special_files():
+    def files(**named):
+        def setup(d):
+            for name, text in named.items():
+                with open(os.path.join(d, name.replace("__", ".")), "w") as fh:
+                    fh.write(text)
+        return setup
+
+    def with_fifo(d):
+        os.mkfifo(os.path.join(d, "fifo.csv"))
+
+    def with_links(d):
+        files(s__toml=SAMPLES, s__csv="0,0.1,0,0.25\n1,0.1,0.01,0.25\n")(d)
+        os.symlink("s.toml", os.path.join(d, "link.csv"))
+        os.symlink("/dev/null", os.path.join(d, "null.csv"))
+        os.symlink("/proc/self/fd/1", os.path.join(d, "fd1.csv"))
+
+    scenario = files(s__toml=SAMPLES, s__csv="0,0.1,0,0.25\n1,0.1,0.01,0.25\n")
+    refused("-o the scenario file", ["--scenario", "s.toml", "-o", "s.toml"], 4,
+            "cannot write 's.toml': it is 's.toml', an input of the run", scenario)
+    refused("-o the samples CSV", ["--scenario", "s.toml", "-o", "s.csv"], 4, "an input of the run", scenario)
+    refused("-o ./s.csv (another name of the input)", ["--scenario", "s.toml", "-o", "./s.csv"], 4, "an input of the run",
+            scenario)
+    refused("-o a link to the scenario", ["--scenario", "s.toml", "-o", "link.csv"], 4, "an input of the run", with_links)
+    refused("--json the scenario", ["--scenario", "s.toml", "-o", "out.csv", "--json", "s.toml"], 4,
+            "an input of the run", scenario)
+    refused("sidecar of -o s.csv would be s.json = the scenario", ["--scenario", "s.json", "-o", "s.csv"], 4,
+            "cannot write 's.json': it is 's.json', an input of the run",
+            files(s__json=SAMPLES.replace("s.csv", "t.csv"), t__csv="0,0.1,0,0.25\n1,0.1,0.01,0.25\n"))
+    refused("-o a FIFO", ["-o", "fifo.csv"] + SHORT, 4, "it is a FIFO (named pipe); an output replaces only a regular file",
+            with_fifo)
+    refused("-o /dev/null", ["-o", "/dev/null"] + SHORT, 4, "cannot write '/dev/null': it is a character device", files())
+    refused("-o a link to /dev/null", ["-o", "null.csv"] + SHORT, 4, "it is a symbolic link to a character device",
+            with_links)
+    refused("-o a link to /proc/self/fd/1", ["-o", "fd1.csv"] + SHORT, 4, "cannot write 'fd1.csv': it is a symbolic link to",
+            with_links)
+    refused("-o ''", ["-o", ""] + SHORT, 1, "-o: the output path is empty", files(paper__csv="old\n"))
+    refused("--json ''", ["-o", "-", "--json", ""] + SHORT, 1, "--json: the sidecar path is empty", files())
+
+    # A real device node in the folder (needs CAP_MKNOD; skipped with the reason otherwise).
+    with tempfile.TemporaryDirectory() as d:
+        try:
+            os.mknod(os.path.join(d, "dev.csv"), 0o600 | stat.S_IFCHR, os.makedev(1, 3))  # like /dev/null
+        except (PermissionError, OSError) as e:
+            print(f"note: skipped the device-node case: mknod refused ({e})")
+        else:
+            before = snapshot(d)
+            rc, _, err = run(["-o", "dev.csv"] + SHORT, d)
+            check(rc == 4 and "it is a character device" in err, f"-o a device node: exit 4 ({rc}: {err.strip()})")
+            check(snapshot(d) == before, "-o a device node: the node is left as it was")
+
+    # A link to a regular file: the file it names is replaced, the link stays.
+    with tempfile.TemporaryDirectory() as d:
+        with open(os.path.join(d, "real.csv"), "w") as fh:
+            fh.write("old\n")
+        os.symlink("real.csv", os.path.join(d, "via.csv"))
+        rc, _, err = run(["-o", "via.csv", "-q"] + SHORT, d)
+        check(rc == 0 and os.path.islink(os.path.join(d, "via.csv")), f"-o a link to a regular file keeps the link ({err})")
+        with open(os.path.join(d, "real.csv")) as fh:
+            check(fh.read().startswith("t_s,"), "-o a link to a regular file replaces the file it names")
+
+    # Legal long names: a 250-byte CSV name (its sidecar 251 bytes) works.
+    with tempfile.TemporaryDirectory() as d:
+        name = "n" * 246 + ".csv"
+        rc, _, err = run(["-o", name, "-q"] + SHORT, d)
+        check(rc == 0 and sorted(os.listdir(d)) == sorted([name, "n" * 246 + ".json"]),
+              f"a 250-byte output name works, no temporary left ({rc}: {err.strip()}; {os.listdir(d)})")
+
+    # -o - with stdout closed: exit 4, nothing written anywhere.
+    with tempfile.TemporaryDirectory() as d:
+        p = subprocess.run([SIM, "-o", "-", "-q"] + SHORT, cwd=d, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                           text=True, timeout=600, preexec_fn=lambda: os.close(1))
+        check(p.returncode == 4 and "standard output is closed" in p.stderr,
+              f"-o - with stdout closed: exit 4 ({p.returncode}: {p.stderr.strip()})")
+        check(os.listdir(d) == [], f"-o - with stdout closed writes no file: {os.listdir(d)}")
+
+    # -o - --json PATH: the sidecar records the SHA-256 of the CSV written to stdout.
+    with tempfile.TemporaryDirectory() as d:
+        rc, out, err = run(["-o", "-", "--json", "side.json", "-q"] + SHORT, d)
+        check(rc == 0 and os.listdir(d) == ["side.json"], f"-o - --json side.json writes only side.json ({err})")
+        with open(os.path.join(d, "side.json")) as fh:
+            side = json.load(fh)
+        check(side["csv_sha256"] == hashlib.sha256(out.encode()).hexdigest(), "--json: csv_sha256 is the stdout CSV's")
+        rc, out, err = run(["-o", "-"] + SHORT, d)
+        check(rc == 0 and "no JSON sidecar is written (--json FILE writes one)" in err, f"-o - says it skips the sidecar ({err})")
+
+    # The sidecar of a normal run records the SHA-256 of its CSV.
+    with tempfile.TemporaryDirectory() as d:
+        rc, _, _ = run(["-q"] + SHORT, d)
+        with open(os.path.join(d, "paper.json")) as fh, open(os.path.join(d, "paper.csv"), "rb") as csv_fh:
+            check(json.load(fh)["csv_sha256"] == hashlib.sha256(csv_fh.read()).hexdigest(), "paper.json: csv_sha256")
+
+
+def test_inputs_regular_bounded_valid():
+    def fifo(name):
+        return lambda d: os.mkfifo(os.path.join(d, name))
+
+    def files(**named):
+        def setup(d):
+            for name, data in named.items():
+                with open(os.path.join(d, name.replace("__", ".")), "wb") as fh:
+                    fh.write(data.encode() if isinstance(data, str) else data)
+        return setup
+
+    refused("--scenario a FIFO", ["--scenario", "f.toml", "--check"], 2,
+            "f.toml: is a FIFO (named pipe), not a scenario file (a scenario file must be a regular file)", fifo("f.toml"))
+    refused("--scenario /dev/zero", ["--scenario", "/dev/zero", "--check"], 2,
+            "/dev/zero: is a character device, not a scenario file", files())
+    refused("--scenario /dev/urandom", ["--scenario", "/dev/urandom", "--check"], 2,
+            "/dev/urandom: is a character device", files())
+    refused("path.file a FIFO", ["--scenario", "s.toml", "--check"], 2,
+            "path.file: '" , lambda d: (files(s__toml=SAMPLES)(d), os.mkfifo(os.path.join(d, "s.csv"))))
+    refused("path.file /dev/zero", ["--scenario", "s.toml", "--check"], 2, "'/dev/zero': is a character device, not a samples CSV",
+            files(s__toml=SAMPLES.replace("'s.csv'", "'/dev/zero'")))
+    with tempfile.TemporaryDirectory() as d:
+        with open(os.path.join(d, "big.toml"), "wb") as fh:
+            fh.truncate(16 * 2**20 + 1)  # sparse: one byte past the cap, nothing to read
+        rc, _, err = run(["--scenario", "big.toml", "--check"], d)
+        check(rc == 2 and "big.toml: holds 16777217 bytes; a scenario file may hold at most 16777216 bytes" in err,
+              f"a scenario above the size cap is refused before reading ({rc}: {err.strip()})")
+    refused("a NUL byte in a CSV number", ["--scenario", "s.toml", "--check"], 2,
+            "s.csv: line 3: contains a NUL byte",
+            files(s__toml=SAMPLES, s__csv="t,x,y,z\n0,0.1,0,0.25\n1,0.1\0 5,0.01,0.25\n"))
+    refused("CSV errors name the file's line", ["--scenario", "s.toml", "--check"], 2,
+            "s.csv: line 5: sample times must increase strictly",
+            files(s__toml=SAMPLES, s__csv="# a comment\nt,x,y,z\n0,0.1,0,0.25\n1,0.1,0,0.25\n1,0.1,0.01,0.25\n"))
+    refused("invalid UTF-8 in a --set string", ["--set", "name=a\udcff", "--check"], 1,
+            "override of 'name': the value must be valid UTF-8", files())
+    refused("invalid UTF-8 in a TOML string", ["--scenario", "s.toml", "--check"], 2, "s.toml: line 1",
+            files(s__toml=b"name = \"a\xff\"\n[robot]\nlengths = [0.3]\n"))
+    refused("a step below the time resolution", ["--set", "solver.t0=1e17", "--set", "solver.duration=32", "--check"], 2,
+            "solver.dt: the step dt = 0.001 s is below the time resolution of the run", files())
+    refused("decimation beyond a C int", ["--set", "output.decimation=2147483648", "--check"], 2,
+            "output.decimation: must be an integer in 1..2147483647 (got 2147483648)", files())
+
+
+def test_signals_remove_temporaries():
+    """SIGINT / SIGTERM to a real long run: no temporary left, the targets untouched, and
+    the process ends by the signal (returncode -SIG)."""
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        with tempfile.TemporaryDirectory() as d:
+            with open(os.path.join(d, "long.csv"), "w") as fh:
+                fh.write("old\n")
+            p = subprocess.Popen([SIM, "-o", "long.csv", "-q", "--set", "solver.duration=1e5", "--set", "solver.dt=1e-3"],
+                                 cwd=d, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+            # Wait until both temporaries exist (the run then started writing), then signal.
+            for _ in range(6000):
+                if len([f for f in os.listdir(d) if f.startswith(".ccr-")]) == 2 or p.poll() is not None:
+                    break
+                time.sleep(0.01)
+            temps = [f for f in os.listdir(d) if f.startswith(".ccr-")]
+            check(len(temps) == 2 and all(len(f) == 13 for f in temps), f"{sig.name}: two short temporaries exist: {temps}")
+            p.send_signal(sig)
+            p.wait(timeout=300)
+            check(p.returncode == -sig, f"{sig.name}: ends by the signal (returncode {p.returncode}, expected {-sig})")
+            check(sorted(os.listdir(d)) == ["long.csv"], f"{sig.name}: no temporary left: {os.listdir(d)}")
+            with open(os.path.join(d, "long.csv")) as fh:
+                check(fh.read() == "old\n", f"{sig.name}: the target is untouched")
+
+
 def main():
-    for test in (test_default_run, test_overrides_and_outputs, test_help_version, test_examples, test_bad_inputs):
+    for test in (test_default_run, test_overrides_and_outputs, test_help_version, test_examples, test_bad_inputs,
+                 test_outputs_never_destroy_inputs_or_special_files, test_inputs_regular_bounded_valid,
+                 test_signals_remove_temporaries):
         print("==", test.__name__)
         test()
     print(f"{CHECKS - len(FAILURES)}/{CHECKS} checks passed")
