@@ -127,8 +127,10 @@ generalised forces): shape (m,), in O(n) without forming J_l_q.)doc");
       R"doc(Inverse cable map: the configuration q (m,) that produces the rest-referenced changes
 delta (k,) [m], section by section from the base (closed form; three cables per section).
 Returns (q, arc_lengths (n,) [m], status); a straight section comes back at beta = 1e-6
-with Status.near_singular in the theta charts. Raises CcrError when no configuration
-produces delta.)doc");
+with Status.near_singular in the theta charts. In the fixed-length charts (inextensible,
+exponential) a common pull that implies an arc length off L0 by more than 1e-6 L0 gives
+Status.unreachable (q is the bending at L0; arc_lengths shows the residual). Raises
+CcrError when no configuration produces delta.)doc");
 
   robot.def(
       "cable_lengths_batch",

@@ -18,6 +18,14 @@ struct ForwardResult {
   ccr::Status status = ccr::Status::ok;
 };
 
+}  // namespace
+}  // namespace pyccr
+
+PYCCR_CONSTRUCTED_ONLY(pyccr::ForwardResult)
+
+namespace pyccr {
+namespace {
+
 /// (K, 4, 4) array of homogeneous transforms.
 template <typename S>
 py::array_t<double> transforms_to_numpy(const std::vector<ccr::Mat4<S>>& frames) {

@@ -23,6 +23,14 @@ struct ScenarioPy {
   std::shared_ptr<const ccr::io::Scenario> sc;
 };
 
+}  // namespace
+}  // namespace pyccr
+
+PYCCR_CONSTRUCTED_ONLY(pyccr::ScenarioPy)
+
+namespace pyccr {
+namespace {
+
 [[noreturn]] void fail_value(const std::string& where, py::handle value, const char* why) {
   std::string r = py::repr(value).cast<std::string>();
   if (r.size() > 60) r = r.substr(0, 57) + "...";

@@ -77,6 +77,15 @@ class Solver {
   std::mutex mutex_;
 };
 
+}  // namespace
+}  // namespace pyccr
+
+PYCCR_CONSTRUCTED_ONLY(pyccr::IkResultPy)
+PYCCR_CONSTRUCTED_ONLY(pyccr::Solver)
+
+namespace pyccr {
+namespace {
+
 template <typename SolverT>
 using JointsOf = typename std::decay_t<SolverT>::Joints;
 

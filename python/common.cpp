@@ -153,9 +153,19 @@ double scalar_arg(py::handle obj, const std::string& name) {
   return x;
 }
 
+void require_constructed(py::handle src) {
+  if (!src || !py::detail::get_type_info(Py_TYPE(src.ptr()))) return;  // not a pyccr object: the caster says so
+  auto* inst = reinterpret_cast<py::detail::instance*>(src.ptr());
+  if (!inst->get_value_and_holder().holder_constructed()) {
+    const std::string name = py::str(py::type::of(src).attr("__name__")).cast<std::string>();
+    fail("this pyccr." + name + " was never initialised (made by " + name + ".__new__ without __init__); create it as pyccr." +
+         name + "(...)");
+  }
+}
+
 bool bool_arg(py::handle obj, const std::string& name) {
   if (py::isinstance<py::bool_>(obj)) return obj.cast<bool>();
-  if (py::isinstance(obj, py::module_::import("numpy").attr("bool_"))) return py::bool_(obj).cast<bool>();
+  if (py::isinstance(obj, py::module_::import("numpy").attr("bool_"))) return PyObject_IsTrue(obj.ptr()) == 1;
   fail(name + ": expected True or False, got " + py::repr(obj).cast<std::string>());
 }
 

@@ -43,6 +43,22 @@ using ModelVariant = std::variant<ccr::Model<double, 1>, ccr::Model<double, 2>, 
   throw ccr::Error(ccr::Status::invalid_input, message);
 }
 
+/// Raises CcrError if src is a pyccr object whose C++ value was never constructed (made by
+/// Class.__new__(Class) without __init__): pybind11 would hand a method uninitialised
+/// memory. Checked by every bound class's caster (PYCCR_CONSTRUCTED_ONLY), so every
+/// method, property and argument of that class raises instead of crashing.
+void require_constructed(py::handle src);
+
+/// The caster of a bound class T: pybind11's own, after require_constructed.
+template <typename T>
+class ConstructedOnly : public py::detail::type_caster_base<T> {
+ public:
+  bool load(py::handle src, bool convert) {
+    require_constructed(src);
+    return py::detail::type_caster_base<T>::load(src, convert);
+  }
+};
+
 /// The immutable state of a Robot: the spec it was built from and the model.
 struct RobotData {
   ccr::RobotSpec<double> spec;
@@ -330,3 +346,14 @@ class Trajectory {
 };
 
 }  // namespace pyccr
+
+/// Declares the checked caster of a bound class (at global scope, right after the class,
+/// before any use): every bound class of pyccr has one.
+#define PYCCR_CONSTRUCTED_ONLY(T)                                    \
+  namespace pybind11::detail {                                       \
+  template <>                                                        \
+  class type_caster<T> : public ::pyccr::ConstructedOnly<T> {};      \
+  }
+
+PYCCR_CONSTRUCTED_ONLY(pyccr::Robot)
+PYCCR_CONSTRUCTED_ONLY(pyccr::PathObject)
