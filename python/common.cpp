@@ -155,8 +155,10 @@ double scalar_arg(py::handle obj, const std::string& name) {
 
 void require_constructed(py::handle src) {
   if (!src || !py::detail::get_type_info(Py_TYPE(src.ptr()))) return;  // not a pyccr object: the caster says so
+  // An object that owns its value always has its holder constructed by __init__ or by a
+  // cast from C++; a reference to a C++ value (a property such as Solver.robot) owns none.
   auto* inst = reinterpret_cast<py::detail::instance*>(src.ptr());
-  if (!inst->get_value_and_holder().holder_constructed()) {
+  if (inst->owned && !inst->get_value_and_holder().holder_constructed()) {
     const std::string name = py::str(py::type::of(src).attr("__name__")).cast<std::string>();
     fail("this pyccr." + name + " was never initialised (made by " + name + ".__new__ without __init__); create it as pyccr." +
          name + "(...)");

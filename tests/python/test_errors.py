@@ -28,8 +28,8 @@ def test_ccr_error_is_a_value_error():
         (dict(lengths=[0.3], base_position=[0, 0]), r"base_position: expected shape \(3,\), got \(2,\)"),
         (dict(lengths=[0.3], limits={"beta_mx": 1.0}), "limits: unknown key 'beta_mx'"),
         (dict(lengths=[0.3, 0.4], limits={"beta_max": [1.0, 2.0, 3.0]}), r"expected a scalar or shape \(n=2,\)"),
-        (dict(lengths=[0.3], cable_model="discrete", disk_gaps=0), "disk_gaps = 0: must be >= 1"),
-        (dict(lengths=[0.3], disk_gaps=2.5), "disk_gaps: expected an integer"),
+        (dict(lengths=[0.3], cable_model="discrete", disk_gaps=0), r"disk_gaps: must be an integer in 1..1000000, got 0"),
+        (dict(lengths=[0.3], disk_gaps=2.5), r"disk_gaps: must be an integer in 1..1000000, got 2.5"),
         (dict(lengths=[0.3, np.nan]), r"lengths\[1\] is NaN"),
         (dict(lengths=["a", "b"]), "lengths: expected real numbers"),
     ],
@@ -65,7 +65,7 @@ def test_wrong_shapes_and_values(paper_robot, q_paper):
         paper_robot.forward(None)
     with pytest.raises(pyccr.CcrError, match=r"y: expected shape \(k=9,\)"):
         paper_robot.cable_jacobian_transpose_times(q_paper, [1.0, 2.0])
-    with pytest.raises(pyccr.CcrError, match="per_section: must be >= 1"):
+    with pytest.raises(pyccr.CcrError, match="per_section: must be an integer in 1..100000, got 0"):
         paper_robot.backbone(q_paper, per_section=0)
     with pytest.raises(pyccr.CcrError, match=r"frames: expected shape \(K, 4, 4\)"):
         pyccr.frames_as_rows(np.zeros((3, 4)))
