@@ -272,7 +272,8 @@ decreasing above the tolerance.)doc");
   solver.def(
       "run",
       [](Solver& self, py::object path, py::object q0, double t0, double t_end, int record_every,
-         bool start_on_path) {
+         py::object start_on_path_arg) {
+        const bool start_on_path = bool_arg(start_on_path_arg, "start_on_path");
         const Array qa = joints_arg(self.robot(), q0, "q0");
         if (!std::isfinite(t0) || !std::isfinite(t_end) || !(t_end >= t0))
           fail("run: need finite t0 <= t_end, got t0 = " + std::to_string(t0) + ", t_end = " + std::to_string(t_end));

@@ -2,6 +2,11 @@
 # runs, CSV and JSON output. A static library with position-independent code, so
 # that it links into the Python module as well as into ccr_sim.
 
+# The sources of ccr_io, also compiled into the fuzzer (tests/fuzz) with toml++ header-only.
+set(CCR_IO_SOURCES input_file.cpp output_file.cpp scenario.cpp sha256.cpp trajectory.cpp)
+list(TRANSFORM CCR_IO_SOURCES PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
+set(CCR_IO_SOURCES "${CCR_IO_SOURCES}" PARENT_SCOPE)
+
 # toml++ (Debian: libtomlplusplus-dev, installed by scripts/deps.sh). Without it the
 # header-only core still builds; ccr_io, ccr_sim and the scenario bindings are left out.
 find_package(tomlplusplus QUIET)
@@ -22,13 +27,7 @@ add_custom_command(
   COMMENT "Embedding scenarios/paper.toml"
   VERBATIM)
 
-add_library(ccr_io STATIC
-  input_file.cpp
-  scenario.cpp
-  sha256.cpp
-  output_file.cpp
-  trajectory.cpp
-  "${CCR_PAPER_TOML_CPP}")
+add_library(ccr_io STATIC ${CCR_IO_SOURCES} "${CCR_PAPER_TOML_CPP}")
 add_library(ccr::io ALIAS ccr_io)
 set_target_properties(ccr_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(ccr_io PUBLIC ccr::ccr tomlplusplus::tomlplusplus)

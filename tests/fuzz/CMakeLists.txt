@@ -36,8 +36,7 @@ set(CCR_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
   "-fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/ubsan_ignorelist.txt")
 add_executable(fuzz_scenario
   fuzz_scenario.cpp
-  "${PROJECT_SOURCE_DIR}/src/scenario.cpp"
-  "${PROJECT_SOURCE_DIR}/src/trajectory.cpp"
+  ${CCR_IO_SOURCES}
   "${CCR_FUZZ_PAPER_CPP}")
 target_link_libraries(fuzz_scenario PRIVATE ccr::ccr)
 target_include_directories(fuzz_scenario PRIVATE "${PROJECT_SOURCE_DIR}/src" "${CMAKE_CURRENT_SOURCE_DIR}")

@@ -108,6 +108,11 @@ def test_booleans_must_be_bools(name, value):
         pyccr.Robot([0.3], **{name: value})
 
 
+def test_run_start_on_path_must_be_a_bool(paper_robot, q_paper):
+    with pytest.raises(pyccr.CcrError, match="start_on_path: expected True or False, got nan"):
+        pyccr.Solver(paper_robot).run(pyccr.PaperPath(), q_paper, 0.0, 0.01, start_on_path=math.nan)
+
+
 def test_booleans_accept_bools():
     assert pyccr.Robot([0.3], shared_holes=np.bool_(True)).shared_holes
     assert pyccr.Robot([0.3], dynamic=True).is_dynamic
