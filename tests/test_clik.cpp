@@ -54,6 +54,7 @@ using ModelX = ccr::Model<double, ccr::Dynamic>;
 ccr::RobotSpec<double> paper_spec(double smin_frac = 0.0, double smax_frac = 0.0, double beta_max = 0.0,
                                   double kappa_max = 0.0) {
   ccr::RobotSpec<double> spec = ccr::paper_robot<double>();
+  spec.limits.clear();  // the preset's arc-length limits replaced by the ones asked for (none by default)
   if (smin_frac > 0 || smax_frac > 0 || beta_max > 0 || kappa_max > 0) {
     for (double L : spec.lengths) {
       ccr::SectionLimits<double> l;
@@ -887,13 +888,7 @@ TEST_CASE("real time: rate, step, solve_to and run allocate nothing", "[clik][re
 }
 
 TEST_CASE("float: the solver compiles and tracks the paper path", "[clik][float]") {
-  ccr::RobotSpec<float> spec = ccr::paper_robot<float>();
-  for (float L : spec.lengths) {
-    ccr::SectionLimits<float> l;
-    l.s_min = 0.2f * L;
-    l.s_max = 3.0f * L;
-    spec.limits.push_back(l);
-  }
+  const ccr::RobotSpec<float> spec = ccr::paper_robot<float>();  // s in [0.2, 3] L0, as scenarios/paper.toml
   auto track = [&spec](auto model_tag) {
     using ModelF = decltype(model_tag);
     constexpr int N = ModelF::kSections;

@@ -169,14 +169,8 @@ TEST_CASE("sweep: FK, Jacobians and cables are finite and consistent over random
 
 TEST_CASE("sweep: random targets through the one-shot IK and the solver stay finite and bounded", "[sweep]") {
   const long count = env_count("CCR_SWEEP_TARGETS", 1000);
-  ccr::RobotSpec<double> spec = ccr::paper_robot<double>();
-  for (double L : spec.lengths) {
-    ccr::SectionLimits<double> l;
-    l.s_min = 0.2 * L;
-    l.s_max = 3.0 * L;
-    l.beta_max = 3.0;
-    spec.limits.push_back(l);
-  }
+  ccr::RobotSpec<double> spec = ccr::paper_robot<double>();  // s in [0.2, 3] L0
+  for (ccr::SectionLimits<double>& l : spec.limits) l.beta_max = 3.0;
   ccr::Model<double, 3> model;
   REQUIRE(ccr::make_model(spec, model).status == ccr::Status::ok);
   ccr::SolverOptions<double> options;
