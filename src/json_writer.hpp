@@ -9,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include "utf8.hpp"
+
 namespace ccr::io::detail {
 
 /// x at full precision ("%.17g" via std::to_chars, independent of the C locale).
@@ -144,8 +146,20 @@ class JsonWriter {
     }
     separator();
   }
+  /// A JSON string; a byte that is not valid UTF-8 (e.g. in a file name) becomes U+FFFD,
+  /// so that the document always parses.
   void string_literal(std::string_view s) {
     out_ += '"';
+    while (!s.empty()) {
+      const std::size_t bad = invalid_utf8_at(s);
+      escape(s.substr(0, bad));
+      if (bad == std::string_view::npos) break;
+      out_ += "\\ufffd";
+      s.remove_prefix(bad + 1);
+    }
+    out_ += '"';
+  }
+  void escape(std::string_view s) {
     for (unsigned char c : s) {
       switch (c) {
         case '"': out_ += "\\\""; break;
@@ -165,7 +179,6 @@ class JsonWriter {
           }
       }
     }
-    out_ += '"';
   }
 
   std::string out_;

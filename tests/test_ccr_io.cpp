@@ -495,6 +495,13 @@ TEST_CASE("strings and overrides must be valid UTF-8", "[io][scenario]") {
         "\xc3\xa9t\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80");
 }
 
+TEST_CASE("JSON strings stay valid UTF-8: bad bytes (a file name) become U+FFFD", "[io][sidecar]") {
+  Scenario sc = ccr::io::paper_scenario({"solver.duration=0.01"});
+  sc.source = "dir\xff/s\xc0.toml";
+  const std::string json = ccr::io::scenario_json(sc);
+  CHECK(json.find("\"dir\\ufffd/s\\ufffd.toml\"") != std::string::npos);
+}
+
 TEST_CASE("the step must exceed the time resolution at t0 and t_end", "[io][scenario]") {
   const std::string m = error_of([] { ccr::io::paper_scenario({"solver.t0=1e17", "solver.duration=32"}); });
   INFO(m);
