@@ -23,9 +23,20 @@ import sys
 import tempfile
 import time
 
-SIM = os.path.abspath(sys.argv[1])
-SRC = os.path.abspath(sys.argv[2])
+# As a script (CTest): the binary and the source folder are the arguments. Under pytest:
+# $CCR_SIM or build/release/apps/ccr_sim of this checkout, and a failed check fails its test.
+UNDER_PYTEST = __name__ != "__main__"
+if UNDER_PYTEST:
+    SRC = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    SIM = os.environ.get("CCR_SIM") or os.path.join(SRC, "build", "release", "apps", "ccr_sim")
+else:
+    SIM = os.path.abspath(sys.argv[1])
+    SRC = os.path.abspath(sys.argv[2])
 SCENARIOS = os.path.join(SRC, "scenarios")
+if UNDER_PYTEST and not os.path.isfile(SIM):
+    import pytest
+
+    pytest.skip("ccr_sim is not built (build/release/apps/ccr_sim or $CCR_SIM)", allow_module_level=True)
 
 FAILURES = []
 CHECKS = 0
@@ -37,6 +48,8 @@ def check(condition, what):
     if not condition:
         FAILURES.append(what)
         print("FAIL:", what)
+        if UNDER_PYTEST:
+            raise AssertionError(what)
 
 
 def run(args, cwd):
