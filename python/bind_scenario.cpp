@@ -287,8 +287,10 @@ Raises CcrError if the start is unreachable or the run hits invalid_input.)doc")
       },
       py::arg("scenario"), py::arg("csv_path"), py::arg("json_path") = py::none(),
       R"doc(Runs a scenario and writes its CSV and JSON sidecar exactly as ccr_sim does (atomically:
-nothing is replaced unless the run succeeds). json_path None: the CSV's stem + .json;
-'' writes no sidecar. Returns the summary dict.)doc");
+nothing is replaced unless the run succeeds; the sidecar records the CSV's SHA-256).
+json_path None: the CSV's stem + .json; '' writes no sidecar. An output replaces only
+a regular file (never a FIFO or device) and never one of the scenario's input files.
+Returns the summary dict; raises CcrError otherwise.)doc");
 }
 
 #else
