@@ -66,7 +66,7 @@ void print_summary(const ccr::io::Scenario& sc, const ccr::io::RunSummary& s, co
   std::FILE* o = stderr;
   std::fprintf(o, "ccr_sim: %s (%s): %ld steps of dt = %g s, t = %g .. %g s, %ld rows, %.3f s wall time\n",
                sc.name.c_str(), sc.source.c_str(), s.steps, sc.solver.dt, sc.t0, sc.t_end, s.rows, s.wall_time_s);
-  if (csv == "-") std::fprintf(o, "  wrote the CSV to stdout%s%s\n", json.empty() ? " (no sidecar)" : " and ",
+  if (csv == "-") std::fprintf(o, "  wrote the CSV to stdout%s%s\n", json.empty() ? " (no sidecar: --json FILE writes one)" : " and ",
                                json.c_str());
   else std::fprintf(o, "  wrote %s and %s\n", csv.c_str(), json.c_str());
   if (sc.start_on_path)
@@ -193,8 +193,6 @@ int run(int argc, char** argv, bool stdout_open) {
   const std::string json = !json_option.empty() ? json_option : csv == "-" ? std::string() : ccr::io::sidecar_path(csv);
   if (!stdout_open && csv == "-")
     return error(kOutputFailed, "cannot write to stdout: standard output is closed");
-  if (json.empty() && !quiet)
-    std::fprintf(stderr, "ccr_sim: note: the CSV goes to stdout: no JSON sidecar is written (--json FILE writes one)\n");
   ccr::io::RunSummary summary;
   try {
     summary = ccr::io::run_to_files(sc, csv, json);

@@ -383,7 +383,7 @@ def test_outputs_never_destroy_inputs_or_special_files():
             side = json.load(fh)
         check(side["csv_sha256"] == hashlib.sha256(out.encode()).hexdigest(), "--json: csv_sha256 is the stdout CSV's")
         rc, out, err = run(["-o", "-"] + SHORT, d)
-        check(rc == 0 and "no JSON sidecar is written (--json FILE writes one)" in err, f"-o - says it skips the sidecar ({err})")
+        check(rc == 0 and "wrote the CSV to stdout (no sidecar: --json FILE writes one)" in err, f"-o - says it skips the sidecar ({err})")
 
     # The sidecar of a normal run records the SHA-256 of its CSV.
     with tempfile.TemporaryDirectory() as d:
