@@ -153,6 +153,37 @@ double scalar_arg(py::handle obj, const std::string& name) {
   return x;
 }
 
+void require_constructed(py::handle src) {
+  if (!src || !py::detail::get_type_info(Py_TYPE(src.ptr()))) return;  // not a pyccr object: the caster says so
+  // An object that owns its value always has its holder constructed by __init__ or by a
+  // cast from C++; a reference to a C++ value (a property such as Solver.robot) owns none.
+  auto* inst = reinterpret_cast<py::detail::instance*>(src.ptr());
+  if (inst->owned && !inst->get_value_and_holder().holder_constructed()) {
+    const std::string name = py::str(py::type::of(src).attr("__name__")).cast<std::string>();
+    fail("this pyccr." + name + " was never initialised (made by " + name + ".__new__ without __init__); create it as pyccr." +
+         name + "(...)");
+  }
+}
+
+bool bool_arg(py::handle obj, const std::string& name) {
+  if (py::isinstance<py::bool_>(obj)) return obj.cast<bool>();
+  if (py::isinstance(obj, py::module_::import("numpy").attr("bool_"))) return PyObject_IsTrue(obj.ptr()) == 1;
+  fail(name + ": expected True or False, got " + py::repr(obj).cast<std::string>());
+}
+
+int int_arg(py::handle obj, const std::string& name, int lo, int hi) {
+  const std::string rule = name + ": must be an integer in " + std::to_string(lo) + ".." + std::to_string(hi);
+  if (py::isinstance<py::bool_>(obj)) fail(rule + ", got " + py::repr(obj).cast<std::string>());
+  py::object index;
+  try {
+    index = py::module_::import("operator").attr("index")(obj);
+  } catch (py::error_already_set&) {
+    fail(rule + ", got " + py::repr(obj).cast<std::string>());
+  }
+  if (index < py::int_(lo) || index > py::int_(hi)) fail(rule + ", got " + py::repr(index).cast<std::string>());
+  return index.cast<int>();
+}
+
 Array joints_arg(const Robot& robot, py::handle obj, const std::string& name) {
   return vector_arg(obj, name, robot.dof(), "m=" + std::to_string(robot.dof()));
 }

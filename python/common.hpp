@@ -27,6 +27,12 @@ namespace py = pybind11;
 
 /// Largest section count with a fixed-size instantiation; more sections use ccr::Dynamic.
 inline constexpr int kMaxFixedSections = 4;
+/// Bounds of pyccr's size arguments (each message states its bound): sections of a
+/// cable preset, disk gaps per section (as the scenario key cables.disk_gaps), backbone
+/// frames per section.
+inline constexpr int kMaxSections = 10000;
+inline constexpr int kMaxDiskGaps = 1000000;
+inline constexpr int kMaxFramesPerSection = 100000;
 
 /// Every model pyccr can hold: fixed N = 1..4, then Dynamic.
 using ModelVariant = std::variant<ccr::Model<double, 1>, ccr::Model<double, 2>, ccr::Model<double, 3>,
@@ -36,6 +42,22 @@ using ModelVariant = std::variant<ccr::Model<double, 1>, ccr::Model<double, 2>, 
 [[noreturn]] inline void fail(const std::string& message) {
   throw ccr::Error(ccr::Status::invalid_input, message);
 }
+
+/// Raises CcrError if src is a pyccr object whose C++ value was never constructed (made by
+/// Class.__new__(Class) without __init__): pybind11 would hand a method uninitialised
+/// memory. Checked by every bound class's caster (PYCCR_CONSTRUCTED_ONLY), so every
+/// method, property and argument of that class raises instead of crashing.
+void require_constructed(py::handle src);
+
+/// The caster of a bound class T: pybind11's own, after require_constructed.
+template <typename T>
+class ConstructedOnly : public py::detail::type_caster_base<T> {
+ public:
+  bool load(py::handle src, bool convert) {
+    require_constructed(src);
+    return py::detail::type_caster_base<T>::load(src, convert);
+  }
+};
 
 /// The immutable state of a Robot: the spec it was built from and the model.
 struct RobotData {
@@ -103,6 +125,10 @@ ccr::Vec3<double> vec3_arg(py::handle obj, const std::string& name);
 ccr::Mat3<double> mat3_arg(py::handle obj, const std::string& name);
 /// A finite real scalar.
 double scalar_arg(py::handle obj, const std::string& name);
+/// True or False (Python bool or numpy.bool_ only: NaN, numbers and None are refused).
+bool bool_arg(py::handle obj, const std::string& name);
+/// An integer (anything with __index__, not a bool) in lo..hi; the message states the bound.
+int int_arg(py::handle obj, const std::string& name, int lo, int hi);
 
 /// The joint vector q of a robot: shape (m,), finite.
 Array joints_arg(const Robot& robot, py::handle obj, const std::string& name = "q");
@@ -320,3 +346,14 @@ class Trajectory {
 };
 
 }  // namespace pyccr
+
+/// Declares the checked caster of a bound class (at global scope, right after the class,
+/// before any use): every bound class of pyccr has one.
+#define PYCCR_CONSTRUCTED_ONLY(T)                                    \
+  namespace pybind11::detail {                                       \
+  template <>                                                        \
+  class type_caster<T> : public ::pyccr::ConstructedOnly<T> {};      \
+  }
+
+PYCCR_CONSTRUCTED_ONLY(pyccr::Robot)
+PYCCR_CONSTRUCTED_ONLY(pyccr::PathObject)
