@@ -180,6 +180,13 @@ const ccr::io::Scenario& scenario_arg(py::handle obj) {
 
 ScenarioPy wrap(ccr::io::Scenario sc) { return ScenarioPy{std::make_shared<const ccr::io::Scenario>(std::move(sc))}; }
 
+/// Asked between chunks of a run, without the GIL: takes it to let Python handle signals
+/// (Ctrl-C); false when a handler raised, which stops the run (ccr::io::RunStopped).
+bool signals_not_pending() {
+  py::gil_scoped_acquire acquire;
+  return PyErr_CheckSignals() == 0;
+}
+
 }  // namespace
 
 void bind_scenario(py::module_& m) {
@@ -259,9 +266,12 @@ Raises CcrError naming the source, the line when known, the key and the rule.)do
         const long rows = steps / sc.decimation + 1 + (steps % sc.decimation != 0 ? 1 : 0);
         Trajectory trajectory(sc.robot, sc.task, static_cast<std::size_t>(rows));
         ccr::io::RunSummary summary;
-        {
+        try {
           py::gil_scoped_release release;
-          summary = ccr::io::run_scenario(sc, [&trajectory](const ccr::io::Record& rec) { trajectory.add(rec); });
+          summary = ccr::io::run_scenario(
+              sc, [&trajectory](const ccr::io::Record& rec) { trajectory.add(rec); }, signals_not_pending);
+        } catch (const ccr::io::RunStopped&) {
+          throw py::error_already_set();  // the KeyboardInterrupt (or other signal) PyErr_CheckSignals raised
         }
         return py::make_tuple(trajectory.to_dict(), summary_dict(summary));
       },
@@ -279,9 +289,11 @@ Raises CcrError if the start is unreachable or the run hits invalid_input.)doc")
         const Scenario& sc = scenario_arg(scenario);
         const std::string json = json_path.is_none() ? ccr::io::sidecar_path(csv_path) : py::str(json_path).cast<std::string>();
         ccr::io::RunSummary summary;
-        {
+        try {
           py::gil_scoped_release release;
-          summary = ccr::io::run_to_files(sc, csv_path, json);
+          summary = ccr::io::run_to_files(sc, csv_path, json, signals_not_pending);
+        } catch (const ccr::io::RunStopped&) {
+          throw py::error_already_set();  // the temporaries are gone: OutputFile removed them while unwinding
         }
         return summary_dict(summary);
       },

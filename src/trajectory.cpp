@@ -179,7 +179,7 @@ std::string vec_text(const Vec3<double>& v) {
 
 template <Task T>
 void run_task(const Scenario& sc, const Model<double, Dynamic>& model, RunSummary& sum,
-              const std::function<void(const Record&)>& sink) {
+              const std::function<void(const Record&)>& sink, const KeepGoing& keep_going) {
   ClikSolver<double, Dynamic, T> solver(model, sc.solver);
   if (solver.setup().status != Status::ok)
     throw RunError(solver.setup().status, sc.source + ": " + solver.setup().message);
@@ -218,7 +218,15 @@ void run_task(const Scenario& sc, const Model<double, Dynamic>& model, RunSummar
     }
     ++calls;
   };
-  const Status status = ccr::run(solver, sc.path, q, sc.t0, sc.t_end, wrapper, 1, false);
+  // In chunks, asking keep_going between them (pyccr checks for Ctrl-C there).
+  ClikRun<double, Dynamic, T, AnyPath<double>> run(solver, sc.path, sc.t0, sc.t_end);
+  run.start(q, wrapper, false);
+  while (!run.finished()) {
+    run.advance(q, wrapper, kRunChunkSteps);
+    if (!run.finished() && keep_going && !keep_going())
+      throw RunStopped(sc.source + ": the run was stopped after t = " + short_double(last_t) + " s");
+  }
+  const Status status = run.status();
   sum.steps = calls > 0 ? calls - 1 : 0;
   if (status == Status::invalid_input) {
     std::string why = "a configuration left the \"" + std::string(to_string(model.chart)) + "\" chart or became non-finite";
@@ -291,7 +299,8 @@ std::vector<double> trajectory_row(const Scenario& sc, const Record& rec) {
   return out;
 }
 
-RunSummary run_scenario(const Scenario& sc, const std::function<void(const Record&)>& sink) {
+RunSummary run_scenario(const Scenario& sc, const std::function<void(const Record&)>& sink,
+                        const KeepGoing& keep_going) {
   RunSummary sum;
   Model<double, Dynamic> model;
   const BuildResult built = make_model(sc.robot, model);
@@ -304,9 +313,9 @@ RunSummary run_scenario(const Scenario& sc, const std::function<void(const Recor
   const std::function<void(const Record&)>& out = sink ? sink : none;
   const auto start = std::chrono::steady_clock::now();
   switch (sc.task) {
-    case Task::position: run_task<Task::position>(sc, model, sum, out); break;
-    case Task::direction: run_task<Task::direction>(sc, model, sum, out); break;
-    case Task::pose: run_task<Task::pose>(sc, model, sum, out); break;
+    case Task::position: run_task<Task::position>(sc, model, sum, out, keep_going); break;
+    case Task::direction: run_task<Task::direction>(sc, model, sum, out, keep_going); break;
+    case Task::pose: run_task<Task::pose>(sc, model, sum, out, keep_going); break;
   }
   sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return sum;
@@ -441,7 +450,8 @@ std::string sidecar_json(const Scenario& sc, const RunSummary& sum, const std::s
   return w.str() + "\n";
 }
 
-RunSummary run_to_files(const Scenario& sc, const std::string& csv_path, const std::string& json_path) {
+RunSummary run_to_files(const Scenario& sc, const std::string& csv_path, const std::string& json_path,
+                        const KeepGoing& keep_going) {
   if (csv_path.empty()) throw OutputError("no CSV path given (an empty name)");
   const std::vector<std::string> inputs = sc.input_files();
   // Create both temporary files first: an unwritable target fails before any work.
@@ -455,10 +465,13 @@ RunSummary run_to_files(const Scenario& sc, const std::string& csv_path, const s
   CsvWriter writer(csv.get());
   writer.header(csv_header(sc));
   std::vector<double> row;
-  const RunSummary sum = run_scenario(sc, [&](const Record& rec) {
-    trajectory_row(sc, rec, row);
-    writer.row(row);
-  });
+  const RunSummary sum = run_scenario(
+      sc,
+      [&](const Record& rec) {
+        trajectory_row(sc, rec, row);
+        writer.row(row);
+      },
+      keep_going);
   csv.close();
   if (json) {
     Scenario named = sc;

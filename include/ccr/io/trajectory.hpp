@@ -27,6 +27,18 @@ class RunError : public ccr::Error {
   RunError(Status status, const std::string& message) : ccr::Error(status, message) {}
 };
 
+/// Thrown when a run's keep_going returned false: the run stopped before t_end (no files
+/// are replaced). Its status is ok: nothing failed.
+class RunStopped : public RunError {
+ public:
+  explicit RunStopped(const std::string& message) : RunError(Status::ok, message) {}
+};
+
+/// Asked between chunks of kRunChunkSteps steps of a run; false stops it (RunStopped).
+/// Empty: never asked. pyccr checks for Ctrl-C here.
+using KeepGoing = std::function<bool()>;
+inline constexpr long kRunChunkSteps = 2000;
+
 /// Column names of a trajectory, in order (DESIGN section 6):
 ///   t_s, xd_m yd_m zd_m, vxd_mps vyd_mps vzd_mps, x_m y_m z_m, ex_m ey_m ez_m,
 ///   per section i: kappa{i}_1pm beta{i}_rad theta{i}_rad s{i}_m,
@@ -84,8 +96,10 @@ struct RunSummary {
 /// Runs the scenario: builds the model (Dynamic size), the ClikSolver for its task,
 /// solves the one-shot IK to the path's start when start_on_path, then integrates
 /// from t0 to t_end and passes every decimation-th record (and the last) to sink.
-/// Throws RunError if the start is unreachable or the run hits invalid_input.
-RunSummary run_scenario(const Scenario& scenario, const std::function<void(const Record&)>& sink);
+/// Throws RunError if the start is unreachable or the run hits invalid_input, RunStopped
+/// when keep_going (asked every kRunChunkSteps steps) returns false.
+RunSummary run_scenario(const Scenario& scenario, const std::function<void(const Record&)>& sink,
+                        const KeepGoing& keep_going = {});
 
 /// The JSON sidecar: format, library version, the CSV's name and SHA-256 (csv_sha256,
 /// 64 hex digits; empty: null), the resolved scenario (scenario_json), chart, angle
@@ -107,7 +121,8 @@ std::string csv_header(const Scenario& scenario);
 /// over the targets only after the run succeeded; on any failure the temporary files are
 /// removed and existing targets are left byte-for-byte unchanged. Neither output may be
 /// one of scenario.input_files() nor a special file, nor may the two be the same file.
-/// Throws OutputError (output) or RunError (run).
-RunSummary run_to_files(const Scenario& scenario, const std::string& csv_path, const std::string& json_path);
+/// Throws OutputError (output), RunError (run) or RunStopped (keep_going returned false).
+RunSummary run_to_files(const Scenario& scenario, const std::string& csv_path, const std::string& json_path,
+                        const KeepGoing& keep_going = {});
 
 }  // namespace ccr::io
