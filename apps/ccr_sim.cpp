@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <iostream>
 #include <new>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include <toml++/toml.h>
 
 #include "ccr/io.hpp"
+#include "ccr/io/frames_output.hpp"
 #include "ccr/version.hpp"
 
 namespace {
@@ -106,6 +108,17 @@ void print_summary(const ccr::io::Scenario& sc, const ccr::io::RunSummary& s, co
                ccr::to_string(s.worst_status));
 }
 
+/// --frames FILE and --frame-count N: the CRVisToolkit frames file (docs/crvis.md).
+void add_frames_options(CLI::App& app, std::string& frames, int& frame_count) {
+  app.add_option("--frames", frames,
+                 "Also write the robot's disk frames at --frame-count instants as a CRVisToolkit frames file "
+                 "(JSON, docs/crvis.md); what python -m pyccr.plot draws the robot from")
+      ->type_name("FILE");
+  app.add_option("--frame-count", frame_count, "Instants in the --frames file, spread evenly over the rows (default 60)")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber);
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"ccr_sim: closed-loop inverse kinematics of a cable-driven continuum robot on a scenario file.\n"
                "Writes the trajectory as CSV (SI units) and a JSON sidecar with the same stem.\n"
@@ -126,6 +139,9 @@ int run(int argc, char** argv) {
                  "CSV file (default: output.file of the scenario); the sidecar is the same stem + .json; '-' writes "
                  "the CSV to stdout and no sidecar")
       ->type_name("FILE");
+  std::string frames;
+  int frame_count = 60;
+  add_frames_options(app, frames, frame_count);
   app.add_flag("-q,--quiet", quiet, "No summary on stderr");
   app.add_flag("--check", check, "Only parse and validate the scenario, write nothing");
   app.add_flag("--print-paper", print_paper, "Print the compiled-in paper scenario (TOML) and exit");
@@ -175,13 +191,16 @@ int run(int argc, char** argv) {
   const std::string json = csv == "-" ? std::string() : ccr::io::sidecar_path(csv);
   ccr::io::RunSummary summary;
   try {
-    summary = ccr::io::run_to_files(sc, csv, json);
+    const std::optional<ccr::io::ExtraOutput> extra =
+        frames.empty() ? std::nullopt : std::optional(ccr::io::toolkit_frames_output(sc, frames, frame_count));
+    summary = ccr::io::run_to_files(sc, csv, json, extra ? &*extra : nullptr);
   } catch (const ccr::io::OutputError& e) {
     return error(kOutputFailed, e.what());
   } catch (const ccr::Error& e) {
     return error(kRunFailed, e.what());
   }
   if (!quiet) print_summary(sc, summary, csv, json);
+  if (!quiet && !frames.empty()) std::fprintf(stderr, "  wrote the CRVisToolkit frames to %s\n", frames.c_str());
   return kOk;
 }
 

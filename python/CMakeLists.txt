@@ -26,7 +26,8 @@ python_add_library(_pyccr MODULE WITH_SOABI
   bind_cables.cpp
   bind_paths.cpp
   bind_solver.cpp
-  bind_scenario.cpp)
+  bind_scenario.cpp
+  bind_frames.cpp)
 target_link_libraries(_pyccr PRIVATE ccr::ccr pybind11::headers)
 target_compile_definitions(_pyccr PRIVATE PYCCR_VERSION="${PROJECT_VERSION}")
 set_target_properties(_pyccr PROPERTIES

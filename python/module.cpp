@@ -15,6 +15,7 @@ void bind_cables(py::module_& m);
 void bind_paths(py::module_& m);
 void bind_solver(py::module_& m);
 void bind_scenario(py::module_& m);
+void bind_frames(py::module_& m);
 }  // namespace pyccr
 
 PYBIND11_MODULE(_pyccr, m) {
@@ -29,4 +30,5 @@ PYBIND11_MODULE(_pyccr, m) {
   pyccr::bind_paths(m);
   pyccr::bind_solver(m);
   pyccr::bind_scenario(m);
+  pyccr::bind_frames(m);
 }

@@ -25,6 +25,7 @@ add_custom_command(
 add_library(ccr_io STATIC
   scenario.cpp
   trajectory.cpp
+  frames_output.cpp
   "${CCR_PAPER_TOML_CPP}")
 add_library(ccr::io ALIAS ccr_io)
 set_target_properties(ccr_io PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -175,6 +175,16 @@ class StagedFile {
   bool committed_ = false;
 };
 
+/// The staged file of an ExtraOutput (none without one). Throws OutputError for "-" or a
+/// path of the CSV or sidecar.
+std::unique_ptr<StagedFile> stage_extra(const ExtraOutput* extra, const std::string& csv_path,
+                                        const std::string& json_path) {
+  if (!extra) return nullptr;
+  if (extra->path == "-" || extra->path == csv_path || extra->path == json_path)
+    throw OutputError("cannot write '" + extra->path + "': it is the CSV, the sidecar or stdout");
+  return std::make_unique<StagedFile>(extra->path);
+}
+
 /// Writes rows of doubles at full precision (%.17g, locale-free), comma-separated.
 class CsvWriter {
  public:
@@ -539,7 +549,8 @@ std::string sidecar_json(const Scenario& sc, const RunSummary& sum) {
   return w.str() + "\n";
 }
 
-RunSummary run_to_files(const Scenario& sc, const std::string& csv_path, const std::string& json_path) {
+RunSummary run_to_files(const Scenario& sc, const std::string& csv_path, const std::string& json_path,
+                        const ExtraOutput* extra) {
   if (csv_path.empty()) throw OutputError("no CSV path given");
   // Create both temporary files first: an unwritable target fails before any work.
   StagedFile csv(csv_path);
@@ -548,12 +559,14 @@ RunSummary run_to_files(const Scenario& sc, const std::string& csv_path, const s
     if (json_path == csv_path) throw OutputError("the sidecar path '" + json_path + "' is the CSV path");
     json = std::make_unique<StagedFile>(json_path);
   }
+  std::unique_ptr<StagedFile> more = stage_extra(extra, csv_path, json_path);
   CsvWriter writer(csv.get());
   writer.header(csv_header(sc));
   std::vector<double> row;
   const RunSummary sum = run_scenario(sc, [&](const Record& rec) {
     trajectory_row(sc, rec, row);
     writer.row(row);
+    if (extra) extra->record(rec);
   });
   csv.close();
   if (json) {
@@ -563,8 +576,14 @@ RunSummary run_to_files(const Scenario& sc, const std::string& csv_path, const s
     std::fwrite(text.data(), 1, text.size(), json->get());
     json->close();
   }
+  if (more) {
+    const std::string text = extra->text();
+    std::fwrite(text.data(), 1, text.size(), more->get());
+    more->close();
+  }
   csv.commit();
   if (json) json->commit();
+  if (more) more->commit();
   return sum;
 }
 

@@ -16,42 +16,57 @@ Scenario files (``load_scenario``, ``paper_scenario``, ``run_scenario``, ...) ne
 at build time (Debian's libtomlplusplus-dev; it is not on PyPI). Without it ``HAS_SCENARIOS``
 is ``False`` and those calls raise :class:`CcrError` saying so; everything else works.
 
-Plots of a ccr_sim run: ``python -m pyccr.plot RUN.csv --out DIR`` (needs matplotlib).
+Plots of a ccr_sim run: ``python -m pyccr.plot RUN.csv --out DIR`` (needs matplotlib). It
+reads files only, so it runs without the compiled extension too (from a checkout with
+``PYTHONPATH=python``); then ``import pyccr`` succeeds and every other name raises an
+ImportError saying that ``_pyccr`` is not built.
 """
 
-from ._pyccr import (
-    HAS_SCENARIOS,
-    AngleConvention,
-    CableModel,
-    CcrError,
-    Chart,
-    CirclePath,
-    DampingMode,
-    ForwardResult,
-    IkResult,
-    LinePath,
-    PaperPath,
-    Path,
-    Robot,
-    SampledPath,
-    Scenario,
-    Solver,
-    Status,
-    Task,
-    WaypointPath,
-    __version__,
-    constant_disk_cables,
-    frames_as_rows,
-    load_scenario,
-    motor_angles,
-    paper_cables,
-    paper_robot,
-    paper_scenario,
-    paper_scenario_toml,
-    run_scenario,
-    run_scenario_to_files,
-    varied_disk_cables,
-)
+try:
+    from ._pyccr import (
+        HAS_SCENARIOS,
+        AngleConvention,
+        CableModel,
+        CcrError,
+        Chart,
+        CirclePath,
+        DampingMode,
+        ForwardResult,
+        IkResult,
+        LinePath,
+        PaperPath,
+        Path,
+        Robot,
+        SampledPath,
+        Scenario,
+        Solver,
+        Status,
+        Task,
+        WaypointPath,
+        __version__,
+        constant_disk_cables,
+        frames_as_rows,
+        load_scenario,
+        motor_angles,
+        paper_cables,
+        paper_robot,
+        paper_scenario,
+        paper_scenario_toml,
+        run_scenario,
+        run_scenario_to_files,
+        varied_disk_cables,
+    )
+except ModuleNotFoundError as _missing:
+    if _missing.name != f"{__name__}._pyccr":
+        raise
+    _MISSING = _missing
+
+    def __getattr__(name):
+        """Every binding needs the extension: say so instead of a bare AttributeError."""
+        if name.startswith("__") or name == "plot":  # plot: a submodule, imported on demand
+            raise AttributeError(name)
+        raise ImportError(f"pyccr.{name} needs the compiled extension pyccr._pyccr, which is not built here "
+                          f"(pip install . builds it; pyccr.plot works without it)") from _MISSING
 
 __all__ = [
     "HAS_SCENARIOS",

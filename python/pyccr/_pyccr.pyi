@@ -131,6 +131,7 @@ class Robot:
     def tip_positions(self, Q: ArrayLike) -> F64: ...  # (K, m) -> (K, 3)
     def tip_jacobian_batch(self, Q: ArrayLike) -> F64: ...  # (K, m) -> (K, 3, m)
     def backbone(self, q: ArrayLike, per_section: int = 10) -> F64: ...  # (1 + n per_section, 4, 4)
+    def write_frames(self, path: str, Q: ArrayLike, t: ArrayLike) -> None: ...  # CRVisToolkit frames file (docs/crvis.md)
     def paper_frames(self, q: ArrayLike) -> F64: ...  # (n, 4, 4)
     # cables
     def cable_lengths(self, q: ArrayLike) -> Dict[str, Any]: ...  # length, delta, delta_bend (k,), status

@@ -1,12 +1,15 @@
-"""Figures of a ccr run (the paper's Figs. 6-14) and a 3D view of the robot.
+"""Figures of a ccr run (the paper's Figs. 6-14), a 3D view of the robot and an animation.
 
 Command line (no display needed, matplotlib's Agg backend)::
 
-    python -m pyccr.plot RUN.csv --out DIR [--sidecar RUN.json] [--instants 5]
+    python -m pyccr.plot RUN.csv --out DIR [--sidecar RUN.json] [--frames RUN_frames.json]
+                         [--instants 5] [--animate]
 
-reads RUN.csv (the columns of DESIGN section 6, as written by ccr_sim or by
-:func:`save_run`) and its JSON sidecar (same stem; robot lengths, chart, angle
-convention, cable geometry), writes into DIR:
+reads files only, so it needs NumPy and matplotlib (pillow for the GIF) but not the
+compiled extension: RUN.csv (the columns of DESIGN section 6, as written by ccr_sim or by
+:func:`save_run`), its JSON sidecar (same stem; the cable geometry) and its frames file
+(``ccr_sim --frames``, the CRVisToolkit format of docs/crvis.md: the disk frames at chosen
+instants, computed by ccr's forward kinematics), and writes into DIR:
 
 =============================  ==================================================
 ``fig06_desired_path.png``     desired tip path in 3D (and the path reached)
@@ -19,13 +22,19 @@ convention, cable geometry), writes into DIR:
                                and the rest-referenced Delta L (Figs. 12-14; one
                                figure per section, numbered on)
 ``arc_lengths.png``            arc length of each section
-``robot_3d.png``               the robot at a few instants: backbone, disks and
-                               cable paths, drawn from q in the CSV with
-                               :meth:`pyccr.Robot.backbone`
+``robot_3d.png``               the robot at a few instants of the frames file:
+                               backbone, disks and cables (needs the sidecar and
+                               the frames file; skipped with a note without them)
+``robot.gif``                  with ``--animate``: the robot, its disks and cables
+                               at every instant of the frames file, the desired
+                               path drawn
 =============================  ==================================================
 
-and prints the files written. Library use: :func:`plot_run`, :func:`read_run`,
-:func:`robot_from_sidecar`, :func:`configurations`, :func:`draw_robot`, :func:`save_run`.
+and prints the files written. Cable holes are placed from the sidecar's geometry in each
+disk frame, hole = p + R (r cos sigma, r sin sigma, 0), and joined by chords between the
+disks. Library use: :func:`plot_run`, :func:`read_run`, :func:`read_sidecar`,
+:func:`read_frames`, :func:`hole_paths`, :func:`draw_robot`, :func:`animate_run`; with
+pyccr built also :func:`robot_from_sidecar`, :func:`configurations`, :func:`save_run`.
 """
 
 from __future__ import annotations
@@ -40,15 +49,17 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-import pyccr
-
 __all__ = [
     "read_run",
     "read_sidecar",
+    "read_frames",
+    "frames_path",
     "robot_from_sidecar",
     "configurations",
+    "hole_paths",
     "draw_robot",
     "plot_run",
+    "animate_run",
     "save_run",
     "main",
 ]
@@ -98,8 +109,42 @@ def _vector(value, default):
     return np.asarray(value, dtype=float).reshape(3)
 
 
-def robot_from_sidecar(sidecar: dict) -> pyccr.Robot:
-    """The robot a sidecar describes (lengths, chart, angles, cables, disk model, base and tool)."""
+def frames_path(csv_path) -> Path:
+    """The frames file beside a CSV: its stem + ``_frames.json`` (``out/paper.csv`` ->
+    ``out/paper_frames.json``), the name scripts/run.sh gives ``ccr_sim --frames``."""
+    csv_path = Path(csv_path)
+    return csv_path.with_name(csv_path.stem + "_frames.json")
+
+
+def read_frames(path) -> Optional[dict]:
+    """The frames file (docs/crvis.md) as ``{"t": (K,) [s], "g": (K, rows, 16),
+    "seg_end": (n,) 1-based, "per_section": P}``, or None if there is none."""
+    path = Path(path)
+    if not path.is_file():
+        return None
+    with open(path, encoding="utf-8") as f:
+        data = json.load(f)
+    if data.get("format") != "ccr CRVisToolkit frames":
+        raise ValueError(f"{path}: not a ccr frames file (format {data.get('format')!r})")
+    instants = data["instants"]
+    return {
+        "t": np.array([i["t_s"] for i in instants], dtype=float),
+        "g": np.array([i["g"] for i in instants], dtype=float).reshape(len(instants), -1, 16),
+        "seg_end": np.asarray(data["seg_end"], dtype=int),
+        "per_section": int(data["per_section"]),
+    }
+
+
+def _pyccr():
+    import pyccr  # the compiled extension: only the helpers that build a Robot need it
+
+    return pyccr
+
+
+def robot_from_sidecar(sidecar: dict):
+    """The pyccr.Robot a sidecar describes (lengths, chart, angles, cables, disk model, base
+    and tool). Needs the compiled extension."""
+    pyccr = _pyccr()
     scenario_robot = (sidecar.get("scenario") or {}).get("robot") or {}
     lengths = sidecar.get("lengths_m", scenario_robot.get("lengths_m"))
     if lengths is None:
@@ -125,7 +170,7 @@ def robot_from_sidecar(sidecar: dict) -> pyccr.Robot:
     )
 
 
-def configurations(run: Dict[str, np.ndarray], robot: pyccr.Robot) -> np.ndarray:
+def configurations(run: Dict[str, np.ndarray], robot) -> np.ndarray:
     """Joint vectors q (rows, m) of a run, rebuilt from its kappa/beta/theta/s columns in
     the robot's chart and angle convention (the inverse of the CSV's section columns)."""
     rows = len(run["t_s"])
@@ -163,31 +208,63 @@ def _cables_by_section(run) -> Dict[int, List[int]]:
 # Drawing
 
 
-def draw_robot(ax, robot: pyccr.Robot, q, *, per_section: int = 20, color="C0", alpha: float = 1.0,
-               label: Optional[str] = None) -> None:
-    """Draws the robot at q on a 3D axis: the backbone, its disks (robot.disk_gaps per
-    section, circles just outside the outermost hole) and the path of every cable (its
-    hole carried along the torsion-free frames; chords between disks in the discrete model)."""
-    frames = robot.backbone(q, per_section=per_section)
-    disks = robot.backbone(q, per_section=robot.disk_gaps)
-    p = frames[:, :3, 3]
-    ax.plot(p[:, 0], p[:, 1], p[:, 2], color=color, lw=2.5, alpha=alpha, label=label)
-    cables = robot.cables
-    hole_r = np.zeros(robot.n)
+def _cable_list(sidecar: Optional[dict]) -> List[Tuple[int, float, float]]:
+    """(section, radius [m], angle [rad]) of each cable in a sidecar."""
+    cables = (sidecar or {}).get("cables") or []
+    if isinstance(cables, dict):  # the scenario's form {"list": [...]}
+        cables = cables.get("list", [])
+    return [(int(c["section"]), float(c["radius_m"]), float(c["angle_rad"])) for c in cables]
+
+
+def hole_paths(g: np.ndarray, seg_end: Sequence[int], cables) -> List[np.ndarray]:
+    """World positions (rows, 3) [m] of each cable's hole in the disk frames g (rows, 16) of
+    one instant of a frames file, from the base to the cable's end disk: p + R (r cos sigma,
+    r sin sigma, 0) per frame. cables: (section, r [m], sigma [rad]) as in the sidecar."""
+    R = g[:, :12].reshape(-1, 3, 4)[:, :, :3].transpose(0, 2, 1)  # column-major: columns 0..2 of the 4x4
+    p = g[:, 12:15]
+    out = []
+    for sec, r, sigma in cables:
+        last = int(seg_end[int(sec) - 1])
+        hole = np.array([r * math.cos(sigma), r * math.sin(sigma), 0.0])
+        out.append(p[:last] + R[:last] @ hole)
+    return out
+
+
+def _disk_radii(g: np.ndarray, seg_end: Sequence[int], cables) -> np.ndarray:
+    """Radius [m] of each disk row: just outside the outermost hole through it (2 % of the
+    robot's length where no cable passes)."""
+    rows = g.shape[0]
+    section = np.searchsorted(np.asarray(seg_end) - 1, np.arange(rows))  # 0-based section of each row
+    hole_r = np.zeros(len(seg_end))
     for sec, r, _ in cables:
         hole_r[: int(sec)] = np.maximum(hole_r[: int(sec)], r)
-    disk_r = np.where(hole_r > 0, 1.4 * hole_r, 0.02 * float(np.max(robot.lengths)))
-    phi = np.linspace(0.0, 2.0 * math.pi, 33)
-    ring = np.stack([np.cos(phi), np.sin(phi), np.zeros_like(phi)])
-    for k in range(disks.shape[0]):
-        i = 0 if k == 0 else (k - 1) // robot.disk_gaps
-        circle = disks[k, :3, 3][:, None] + disks[k, :3, :3] @ (disk_r[i] * ring)
-        ax.plot(circle[0], circle[1], circle[2], color="0.45", lw=0.7, alpha=alpha)
-    along, steps = (disks, robot.disk_gaps) if robot.cable_model == "discrete" else (frames, per_section)
-    for sec, r, sigma in cables:
-        last = 1 + int(sec) * steps
-        hole = np.array([r * math.cos(sigma), r * math.sin(sigma), 0.0])
-        path = along[:last, :3, 3] + np.einsum("kab,b->ka", along[:last, :3, :3], hole)
+    length = float(np.sum(np.linalg.norm(np.diff(g[:, 12:15], axis=0), axis=1)))
+    return np.where(hole_r > 0, 1.4 * hole_r, 0.02 * max(length, 1e-3))[section]
+
+
+_RING = np.stack([np.cos(np.linspace(0.0, 2.0 * math.pi, 33)), np.sin(np.linspace(0.0, 2.0 * math.pi, 33)),
+                  np.zeros(33)])
+
+
+def _robot_lines(g: np.ndarray, seg_end: Sequence[int], cables) -> Tuple[np.ndarray, List[np.ndarray], List[np.ndarray]]:
+    """The polylines of one instant: backbone (rows, 3), disk circles, cable paths."""
+    R = g[:, :12].reshape(-1, 3, 4)[:, :, :3].transpose(0, 2, 1)
+    p = g[:, 12:15]
+    radii = _disk_radii(g, seg_end, cables)
+    disks = [(p[k][:, None] + R[k] @ (radii[k] * _RING)).T for k in range(g.shape[0])]
+    return p, disks, hole_paths(g, seg_end, cables)
+
+
+def draw_robot(ax, g: np.ndarray, seg_end: Sequence[int], cables, *, color="C0", alpha: float = 1.0,
+               label: Optional[str] = None) -> None:
+    """Draws one instant of a frames file (g: rows x 16, seg_end 1-based) on a 3D axis: the
+    backbone through the disk frames, each disk (a circle just outside its outermost hole)
+    and every cable (its hole in each disk, chords between disks); cables as in the sidecar."""
+    backbone, disks, paths = _robot_lines(g, seg_end, cables)
+    ax.plot(backbone[:, 0], backbone[:, 1], backbone[:, 2], color=color, lw=2.5, alpha=alpha, label=label)
+    for circle in disks:
+        ax.plot(circle[:, 0], circle[:, 1], circle[:, 2], color="0.45", lw=0.7, alpha=alpha)
+    for (sec, _, _), path in zip(cables, paths):
         ax.plot(path[:, 0], path[:, 1], path[:, 2], color=f"C{1 + (int(sec) - 1) % 9}", lw=0.8, alpha=alpha)
 
 
@@ -215,8 +292,9 @@ def _time_plot(plt, out: Path, name: str, t, series: Sequence[Tuple[np.ndarray, 
     return path
 
 
-def plot_run(csv_path, out_dir, sidecar_path=None, instants: int = 5) -> List[Path]:
-    """Writes the figures of a run (see the module doc) into out_dir; returns their paths."""
+def plot_run(csv_path, out_dir, sidecar_path=None, instants: int = 5, frames_file=None) -> List[Path]:
+    """Writes the figures of a run (see the module doc) into out_dir; returns their paths.
+    frames_file: the frames file (default :func:`frames_path` of the CSV)."""
     plt = _pyplot()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -275,24 +353,18 @@ def plot_run(csv_path, out_dir, sidecar_path=None, instants: int = 5) -> List[Pa
     written.append(_time_plot(plt, out, "arc_lengths.png", t, [(run[f"s{i}_m"], f"s{i}") for i in sections],
                               "arc length [m]", "Arc lengths s = beta / kappa"))
 
-    sidecar = read_sidecar(csv_path, sidecar_path)
-    if sidecar is None:
-        print(f"pyccr.plot: no sidecar {Path(csv_path).with_suffix('.json')}: robot_3d.png skipped", file=sys.stderr)
-    else:
-        robot = robot_from_sidecar(sidecar)
-        q = configurations(run, robot)
+    robot = _robot_files(csv_path, sidecar_path, frames_file, "robot_3d.png")
+    if robot is not None:
+        sidecar, frames = robot
+        cables = _cable_list(sidecar)
         fig = plt.figure(figsize=(7, 6))
         ax = fig.add_subplot(projection="3d")
-        picks = np.unique(np.linspace(0, len(t) - 1, max(1, instants)).round().astype(int))
-        points = [np.stack([run["xd_m"], run["yd_m"], run["zd_m"]], axis=1)]
+        g = frames["g"]
+        picks = np.unique(np.linspace(0, len(g) - 1, max(1, instants)).round().astype(int))
         for c, k in enumerate(picks):
-            draw_robot(ax, robot, q[k], color=f"C{c % 10}", alpha=0.9, label=f"t = {t[k]:.2f} s")
-            points.append(robot.backbone(q[k], per_section=10)[:, :3, 3])
-        ax.plot(run["xd_m"], run["yd_m"], run["zd_m"], "k:", lw=1, label="desired path")
-        _equal_3d(ax, np.concatenate(points))
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
-        ax.set_zlabel("z [m]")
+            draw_robot(ax, g[k], frames["seg_end"], cables, color=f"C{c % 10}", alpha=0.9,
+                       label=f"t = {frames['t'][k]:.2f} s")
+        _finish_robot_axes(ax, run, g)
         ax.set_title("Robot: backbone, disks and cables")
         ax.legend(fontsize=7, loc="upper left")
         fig.tight_layout()
@@ -302,13 +374,82 @@ def plot_run(csv_path, out_dir, sidecar_path=None, instants: int = 5) -> List[Pa
     return written
 
 
+def _robot_files(csv_path, sidecar_path, frames_file, what: str) -> Optional[Tuple[dict, dict]]:
+    """The sidecar and frames file a robot drawing needs, or None (with a note on stderr)."""
+    sidecar = read_sidecar(csv_path, sidecar_path)
+    frames_file = Path(frames_file) if frames_file else frames_path(csv_path)
+    frames = read_frames(frames_file)
+    if sidecar is None or frames is None:
+        missing = Path(csv_path).with_suffix(".json") if sidecar is None else frames_file
+        print(f"pyccr.plot: no {missing} ({'the sidecar' if sidecar is None else 'ccr_sim --frames'}): "
+              f"{what} skipped", file=sys.stderr)
+        return None
+    return sidecar, frames
+
+
+def _finish_robot_axes(ax, run: Dict[str, np.ndarray], g: np.ndarray) -> None:
+    """The desired path, equal axes around it and every frame, axis labels."""
+    desired = np.stack([run["xd_m"], run["yd_m"], run["zd_m"]], axis=1)
+    ax.plot(desired[:, 0], desired[:, 1], desired[:, 2], "k:", lw=1, label="desired path")
+    _equal_3d(ax, np.concatenate([desired, g[:, :, 12:15].reshape(-1, 3)]))
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+
+
+def animate_run(csv_path, gif_path, sidecar_path=None, frames_file=None, fps: float = 10.0) -> Optional[Path]:
+    """Writes a GIF (matplotlib + pillow) of the robot following the run: at every instant of
+    the frames file its backbone, disks and cables, the desired path and the tip's path so
+    far. Returns the GIF's path, or None without the sidecar or frames file."""
+    plt = _pyplot()
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    robot = _robot_files(csv_path, sidecar_path, frames_file, Path(gif_path).name)
+    if robot is None:
+        return None
+    sidecar, frames = robot
+    run = read_run(csv_path)
+    cables = _cable_list(sidecar)
+    g, seg_end, times = frames["g"], frames["seg_end"], frames["t"]
+    fig = plt.figure(figsize=(6, 5.5))
+    ax = fig.add_subplot(projection="3d")
+    _finish_robot_axes(ax, run, g)
+    backbone, disks, paths = _robot_lines(g[0], seg_end, cables)
+    bb_line, = ax.plot(*backbone.T, color="C0", lw=2.5)
+    disk_lines = [ax.plot(*c.T, color="0.45", lw=0.7)[0] for c in disks]
+    cable_lines = [ax.plot(*path.T, color=f"C{1 + (int(sec) - 1) % 9}", lw=0.8)[0]
+                   for (sec, _, _), path in zip(cables, paths)]
+    tip_line, = ax.plot([], [], [], color="C3", lw=1, label="tip")
+    tip = g[:, -1, 12:15]
+    ax.legend(fontsize=7, loc="upper left")
+
+    def update(k):
+        backbone, disks, paths = _robot_lines(g[k], seg_end, cables)
+        bb_line.set_data_3d(*backbone.T)
+        for line, c in zip(disk_lines, disks):
+            line.set_data_3d(*c.T)
+        for line, path in zip(cable_lines, paths):
+            line.set_data_3d(*path.T)
+        tip_line.set_data_3d(*tip[: k + 1].T)
+        ax.set_title(f"Robot, disks and cables: t = {times[k]:.2f} s")
+        return [bb_line, tip_line, *disk_lines, *cable_lines]
+
+    gif_path = Path(gif_path)
+    FuncAnimation(fig, update, frames=len(g)).save(gif_path, writer=PillowWriter(fps=fps), dpi=80)
+    plt.close(fig)
+    return gif_path
+
+
 # ---------------------------------------------------------------------------
 # Writing a run made in Python
 
 
-def save_run(csv_path, run: Dict[str, np.ndarray], robot: pyccr.Robot) -> Tuple[Path, Path]:
-    """Writes a run dict (from Solver.run or run_scenario) as CSV (full precision) and a
-    JSON sidecar with the robot (the keys ccr_sim writes that plotting reads)."""
+def save_run(csv_path, run: Dict[str, np.ndarray], robot, frame_count: int = 60) -> Tuple[Path, Path, Path]:
+    """Writes a run dict (from Solver.run or run_scenario) made with the pyccr.Robot robot as
+    CSV (full precision), a JSON sidecar with the robot (the keys ccr_sim writes that plotting
+    reads) and the frames file (:func:`frames_path`, robot.write_frames) at frame_count rows
+    spread evenly over the run. Returns the three paths. Needs the compiled extension."""
+    pyccr = _pyccr()
     csv_path = Path(csv_path)
     names = list(run)
     table = np.column_stack([np.asarray(run[n], dtype=float) for n in names])
@@ -346,7 +487,11 @@ def save_run(csv_path, run: Dict[str, np.ndarray], robot: pyccr.Robot) -> Tuple[
     }
     json_path = csv_path.with_suffix(".json")
     json_path.write_text(json.dumps(sidecar, indent=1) + "\n", encoding="utf-8")
-    return csv_path, json_path
+    rows = len(run["t_s"])
+    picks = np.unique(np.linspace(0, rows - 1, min(rows, frame_count)).round().astype(int))
+    frames = frames_path(csv_path)
+    robot.write_frames(str(frames), configurations(run, robot)[picks], np.asarray(run["t_s"])[picks])
+    return csv_path, json_path, frames
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
@@ -354,19 +499,24 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     parser.add_argument("csv", type=Path, help="the run's CSV (ccr_sim output)")
     parser.add_argument("--out", type=Path, default=Path("figures"), help="folder for the PNGs (default: figures)")
     parser.add_argument("--sidecar", type=Path, default=None, help="JSON sidecar (default: the CSV's stem + .json)")
+    parser.add_argument("--frames", type=Path, default=None,
+                        help="frames file (ccr_sim --frames; default: the CSV's stem + _frames.json)")
     parser.add_argument("--instants", type=int, default=5, help="robot poses drawn in robot_3d.png (default 5)")
+    parser.add_argument("--animate", action="store_true",
+                        help="also write robot.gif: the robot following the run (needs pillow)")
     args = parser.parse_args(argv)
     if not args.csv.is_file():
         print(f"pyccr.plot: {args.csv}: no such file", file=sys.stderr)
         return 1
     try:
-        written = plot_run(args.csv, args.out, args.sidecar, args.instants)
-    except (pyccr.CcrError, KeyError, ValueError) as e:
+        written = plot_run(args.csv, args.out, args.sidecar, args.instants, args.frames)
+        gif = animate_run(args.csv, args.out / "robot.gif", args.sidecar, args.frames) if args.animate else None
+    except (KeyError, ValueError) as e:
         print(f"pyccr.plot: {args.csv}: {e}", file=sys.stderr)
         return 1
-    for path in written:
+    for path in written + ([gif] if gif else []):
         print(path)
-    return 0
+    return 1 if args.animate and gif is None else 0
 
 
 if __name__ == "__main__":

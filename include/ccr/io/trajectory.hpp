@@ -105,13 +105,24 @@ std::string sidecar_path(const std::string& csv_path);
 /// The CSV header line (comma-separated trajectory_columns, no newline).
 std::string csv_header(const Scenario& scenario);
 
+/// A further output of run_to_files (the CRVisToolkit frames of ccr_sim --frames), written
+/// under the CSV's rules: staged in "<file>.tmp.<pid>" before the run, renamed over the
+/// target only after success. record sees the record of every row written; text gives the
+/// file's content after the run.
+struct ExtraOutput {
+  std::string path;
+  std::function<void(const Record&)> record;
+  std::function<std::string()> text;
+};
+
 /// Runs the scenario and writes its CSV (csv_path, "-" = stdout) and, when json_path is
-/// not empty, its sidecar. Atomic: both are written to "<file>.tmp.<pid>" in the target's
+/// not empty, its sidecar, and extra when given (its path neither "-" nor an output's). Atomic: both are written to "<file>.tmp.<pid>" in the target's
 /// folder (created before the run, so an unwritable target fails before any work) and
 /// renamed over the targets only after the run succeeded; on any failure the temporary
 /// files are removed and existing targets are left byte-for-byte unchanged. For stdout
 /// the CSV is staged in an anonymous temporary file and copied out after success.
 /// Throws OutputError (output) or RunError (run).
-RunSummary run_to_files(const Scenario& scenario, const std::string& csv_path, const std::string& json_path);
+RunSummary run_to_files(const Scenario& scenario, const std::string& csv_path, const std::string& json_path,
+                        const ExtraOutput* extra = nullptr);
 
 }  // namespace ccr::io
