@@ -9,8 +9,10 @@
 
 #if CCR_PYTHON_HAS_SCENARIOS
 #include <cstdint>
+#include <optional>
 
 #include "ccr/io.hpp"
+#include "ccr/io/frames_output.hpp"
 #endif
 
 namespace pyccr {
@@ -260,20 +262,27 @@ Raises CcrError if the start is unreachable or the run hits invalid_input.)doc")
 
   m.def(
       "run_scenario_to_files",
-      [](py::object scenario, const std::string& csv_path, py::object json_path) {
+      [](py::object scenario, const std::string& csv_path, py::object json_path, py::object frames_path,
+         int frame_count) {
         const Scenario& sc = scenario_arg(scenario);
         const std::string json = json_path.is_none() ? ccr::io::sidecar_path(csv_path) : py::str(json_path).cast<std::string>();
+        const std::optional<ccr::io::ExtraOutput> frames =
+            frames_path.is_none()
+                ? std::nullopt
+                : std::optional(ccr::io::toolkit_frames_output(sc, py::str(frames_path).cast<std::string>(), frame_count));
         ccr::io::RunSummary summary;
         {
           py::gil_scoped_release release;
-          summary = ccr::io::run_to_files(sc, csv_path, json);
+          summary = ccr::io::run_to_files(sc, csv_path, json, frames ? &*frames : nullptr);
         }
         return summary_dict(summary);
       },
-      py::arg("scenario"), py::arg("csv_path"), py::arg("json_path") = py::none(),
+      py::arg("scenario"), py::arg("csv_path"), py::arg("json_path") = py::none(), py::arg("frames_path") = py::none(),
+      py::arg("frame_count") = 60,
       R"doc(Runs a scenario and writes its CSV and JSON sidecar exactly as ccr_sim does (atomically:
 nothing is replaced unless the run succeeds). json_path None: the CSV's stem + .json;
-'' writes no sidecar. Returns the summary dict.)doc");
+'' writes no sidecar. frames_path: also the CRVisToolkit frames file at frame_count
+instants, as ccr_sim --frames (docs/crvis.md). Returns the summary dict.)doc");
 }
 
 #else

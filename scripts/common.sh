@@ -4,7 +4,19 @@
 CCR_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 CCR_JOBS="${CCR_JOBS:-$(nproc)}"
 CCR_RELEASE_DIR="$CCR_ROOT/build/release"
-CCR_RELEASE_ARGS=(-DCMAKE_BUILD_TYPE=Release -DCCR_BUILD_PYTHON=OFF)
+CCR_RELEASE_ARGS=(-DCMAKE_BUILD_TYPE=Release -DCCR_BUILD_PYTHON=OFF -DCCR_BUILD_TESTS=ON -DCCR_BUILD_BENCH=ON)
+# The main job's configuration of the same tree: no tests or benchmarks, so it needs
+# neither Catch2 nor valgrind (scripts/deps.sh run).
+CCR_RUN_ARGS=(-DCMAKE_BUILD_TYPE=Release -DCCR_BUILD_PYTHON=OFF -DCCR_BUILD_TESTS=OFF -DCCR_BUILD_BENCH=OFF)
+
+# ccr_configured_as <build dir> <cmake args...>: true if the tree is a Ninja tree
+# configured with exactly these arguments.
+ccr_configured_as() {
+  local dir="$1"
+  shift
+  [[ -f "$dir/CMakeCache.txt" && -f "$dir/build.ninja" && -f "$dir/.ccr-configure-args" &&
+     "$(cat "$dir/.ccr-configure-args")" == "$(printf '%s\n' "$@")" ]]
+}
 
 # ccr_configure <build dir> <cmake args...>
 # Configures with Ninja only when needed: no cache yet, or different
@@ -13,9 +25,8 @@ CCR_RELEASE_ARGS=(-DCMAKE_BUILD_TYPE=Release -DCCR_BUILD_PYTHON=OFF)
 ccr_configure() {
   local dir="$1"
   shift
-  local stamp="$dir/.ccr-configure-args" want
-  want="$(printf '%s\n' "$@")"
-  if [[ -f "$dir/CMakeCache.txt" && -f "$dir/build.ninja" && -f "$stamp" && "$(cat "$stamp")" == "$want" ]]; then
+  local stamp="$dir/.ccr-configure-args"
+  if ccr_configured_as "$dir" "$@"; then
     echo "configure: $dir is up to date"
     return 0
   fi
@@ -37,6 +48,15 @@ ccr_build() {
 ccr_build_release() {
   ccr_configure "$CCR_RELEASE_DIR" "${CCR_RELEASE_ARGS[@]}"
   ccr_build "$CCR_RELEASE_DIR" "$@"
+}
+
+# ccr_build_sim: ccr_sim in build/release, for scripts/run.sh. A tree configured
+# by scripts/test.sh (tests and benchmarks on) is used as it is.
+ccr_build_sim() {
+  if ! ccr_configured_as "$CCR_RELEASE_DIR" "${CCR_RELEASE_ARGS[@]}"; then
+    ccr_configure "$CCR_RELEASE_DIR" "${CCR_RUN_ARGS[@]}"
+  fi
+  ccr_build "$CCR_RELEASE_DIR" --target ccr_sim
 }
 
 # ccr_pip_install_project: build and install the Python package into .venv.

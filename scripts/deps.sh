@@ -1,31 +1,48 @@
 #!/usr/bin/env bash
-# Installs what ccr needs, only what is missing (idempotent, non-interactive):
+# Installs what a job of ccr needs, only what is missing (idempotent, non-interactive):
 #  - Debian packages, with apt-get (through sudo when not root);
 #  - a Python virtual environment .venv at the repo root with the Python
 #    packages below.
-# Run it (bash scripts/deps.sh) or source it; scripts/test.sh and
-# scripts/run.sh call it first.
+#   bash scripts/deps.sh run    # the main job (scripts/run.sh): build ccr_sim, plot
+#   bash scripts/deps.sh test   # every test (scripts/test.sh): the run set and the test set
+#   bash scripts/deps.sh        # the same as test
+# Run it or source it; scripts/run.sh and scripts/test.sh call it first.
 
 # ---- the package lists: the one place to change them ----------------------
-CCR_APT_PACKAGES=(
-  build-essential cmake ninja-build git python3-dev python3-venv
-  libeigen3-dev catch2 libtomlplusplus-dev libcli11-dev libsleef-dev
-  valgrind clang clang-14 libclang-rt-14-dev
+# The main job: compile ccr_sim (Eigen, toml++, CLI11) and draw its files with
+# python -m pyccr.plot from the checkout (no extension: NumPy, matplotlib, pillow).
+CCR_APT_RUN=(
+  build-essential cmake ninja-build python3-venv
+  libeigen3-dev libtomlplusplus-dev libcli11-dev
 )
-CCR_PIP_PACKAGES=(
-  numpy matplotlib pytest hypothesis scikit-build-core pybind11 cmeel-eigen
+CCR_PIP_RUN=(numpy matplotlib pillow)
+# The tests besides: Catch2, the pyccr build (python3-dev, pybind11,
+# scikit-build-core, cmeel-eigen for the PyPI-only check), pytest and
+# hypothesis, valgrind (benchmarks) and clang (the fuzz stage).
+CCR_APT_TEST=(
+  git python3-dev catch2 valgrind clang clang-14 libclang-rt-14-dev
 )
+CCR_PIP_TEST=(pytest hypothesis scikit-build-core pybind11 cmeel-eigen)
 # -----------------------------------------------------------------------------
 
 ccr_deps_main() {
   set -euo pipefail
-  local root
+  local root job="${1:-test}"
   root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
   export DEBIAN_FRONTEND=noninteractive
+  local apt=("${CCR_APT_RUN[@]}") pip=("${CCR_PIP_RUN[@]}")
+  case "$job" in
+    run) ;;
+    test) apt+=("${CCR_APT_TEST[@]}") pip+=("${CCR_PIP_TEST[@]}") ;;
+    *)
+      echo "deps.sh: unknown job '$job' (run or test)" >&2
+      return 2
+      ;;
+  esac
 
   # ---- Debian packages ----
   local missing=() pkg status
-  for pkg in "${CCR_APT_PACKAGES[@]}"; do
+  for pkg in "${apt[@]}"; do
     status="$(dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null || true)"
     if [[ "$status" != "install ok installed" ]]; then
       missing+=("$pkg")
@@ -69,11 +86,12 @@ ccr_deps_main() {
     fi
   fi
 
-  local stamp="$venv/.ccr-requirements.sha256" want
-  want="$(printf '%s\n' "${CCR_PIP_PACKAGES[@]}" | sha256sum | cut -d' ' -f1)"
+  # One stamp per job: a venv made for run.sh gets the test set when test.sh first runs.
+  local stamp="$venv/.ccr-requirements-$job.sha256" want
+  want="$(printf '%s\n' "${pip[@]}" | sha256sum | cut -d' ' -f1)"
   if [[ ! -f "$stamp" || "$(cat "$stamp")" != "$want" ]]; then
-    echo "deps.sh: installing Python packages into $venv: ${CCR_PIP_PACKAGES[*]}"
-    "$venv/bin/python" -m pip install --disable-pip-version-check --no-input -q "${CCR_PIP_PACKAGES[@]}"
+    echo "deps.sh: installing Python packages into $venv: ${pip[*]}"
+    "$venv/bin/python" -m pip install --disable-pip-version-check --no-input -q "${pip[@]}"
     echo "$want" >"$stamp"
   fi
 }

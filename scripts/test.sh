@@ -24,7 +24,7 @@ on_exit() {
   for line in "${STAGE_SUMMARY[@]}"; do
     echo "  [stage] $line"
   done
-  echo "  total: $((SECONDS - TOTAL_START)) s"
+  echo "  total: $((SECONDS - TOTAL_START)) s (budget $CCR_TOTAL_BUDGET s, the stages' sum and a reserve for the cross stages)"
   if [[ $rc -ne 0 ]]; then
     echo "test.sh: FAILED (exit $rc)"
   else
@@ -33,22 +33,30 @@ on_exit() {
 }
 trap on_exit EXIT
 
-# stage <name> <command...>: runs the command, prints its duration.
+# Time budget of each stage [s] on the CI machine class (2 cores), from a cold
+# build trees; the reasons and the measurements are in docs/testing.md. Together
+# with the reserve for the cross-compiled stages to come they make the 20 minutes
+# of DESIGN section 7. Over budget is reported, not failed (timings never fail).
+declare -A STAGE_BUDGET=([deps]=60 [release]=300 [asan]=360 [python]=180 [extra]=150)
+CCR_TOTAL_BUDGET=1200
+
+# stage <name> <command...>: runs the command, prints its duration beside its budget.
 stage() {
   CURRENT_STAGE="$1"
   shift
   CURRENT_STAGE_START=$SECONDS
   echo
-  echo "==== [stage] $CURRENT_STAGE ===="
+  echo "==== [stage] $CURRENT_STAGE (budget ${STAGE_BUDGET[$CURRENT_STAGE]} s) ===="
   "$@"
-  local dt=$((SECONDS - CURRENT_STAGE_START))
-  echo "[stage] $CURRENT_STAGE: $dt s"
-  STAGE_SUMMARY+=("$CURRENT_STAGE: $dt s")
+  local dt=$((SECONDS - CURRENT_STAGE_START)) budget="${STAGE_BUDGET[$CURRENT_STAGE]}" note=""
+  ((dt <= budget)) || note=", OVER BUDGET"
+  echo "[stage] $CURRENT_STAGE: $dt s (budget $budget s$note)"
+  STAGE_SUMMARY+=("$CURRENT_STAGE: $dt s (budget $budget s$note)")
   CURRENT_STAGE=""
 }
 
 stage_deps() {
-  bash scripts/deps.sh
+  bash scripts/deps.sh test
 }
 
 stage_release() {

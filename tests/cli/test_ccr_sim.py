@@ -5,7 +5,7 @@
 
 Runs ccr_sim in fresh temporary folders: the default run (columns, finite values,
 sidecar, tracking floor, positive arc lengths), --set overrides, -o, stdout output,
---help / --version / --check, every example scenario on a short span, and each class
+--help / --version / --check, --frames, every example scenario on a short span, and each class
 of bad input (exit code, one message with the expected substring, and no file created
 or changed: targets hashed before and after). Standard library only.
 """
@@ -179,6 +179,29 @@ def test_examples():
                     check(json.load(fh)["columns"] == header, f"{name}: sidecar columns")
 
 
+def test_frames():
+    """--frames: the CRVisToolkit file (docs/crvis.md) beside the CSV, at --frame-count instants."""
+    with tempfile.TemporaryDirectory() as d:
+        rc, _, err = run(["--set", "solver.duration=0.5", "-o", "r.csv", "--frames", "f.json", "--frame-count", "7"], d)
+        check(rc == 0 and sorted(os.listdir(d)) == ["f.json", "r.csv", "r.json"], f"--frames writes f.json ({err})")
+        check("wrote the CRVisToolkit frames to f.json" in err, "the summary names the frames file")
+        _, rows = read_csv(os.path.join(d, "r.csv"))
+        with open(os.path.join(d, "f.json")) as fh:
+            frames = json.load(fh)
+        check(frames["format"] == "ccr CRVisToolkit frames" and frames["per_section"] == 10, "frames: format, per_section")
+        check(frames["seg_end"] == [11, 22, 33], f"frames: 1-based seg_end {frames['seg_end']}")
+        times = [i["t_s"] for i in frames["instants"]]
+        check(len(times) == 7 and times[0] == rows[0][0] and times[-1] == rows[-1][0],
+              f"frames: 7 instants from the first row to the last ({times})")
+        for inst in frames["instants"]:
+            g = inst["g"]
+            check(len(g) == 33 and all(len(r) == 16 for r in g), "frames: 33 rows of 16 numbers")
+            check(g[10] == g[11] and g[21] == g[22], "frames: junction frames repeated")
+        row = rows[[r[0] for r in rows].index(times[3])]
+        tip = frames["instants"][3]["g"][-1][12:15]
+        check(max(abs(a - b) for a, b in zip(tip, row[7:10])) < 1e-12, "frames: the last frame is at the CSV's tip")
+
+
 def test_bad_inputs():
     """Each class of bad input: exit code, one message with its substring, nothing created or changed."""
     def write(d, name, text):
@@ -212,6 +235,9 @@ def test_bad_inputs():
         ("output path is a directory", {"adir/keep": "x"}, ["-o", "adir"], 4, "is a directory"),
         ("sidecar path is a directory", {"out.json/keep": "x"}, ["-o", "out.csv"], 4,
          "cannot write 'out.json': it is a directory"),
+        ("frames folder missing", {}, ["--frames", "nodir/f.json"], 4, "the folder 'nodir' does not exist"),
+        ("frames path is the CSV", {}, ["-o", "out.csv", "--frames", "out.csv"], 4, "it is the CSV, the sidecar or stdout"),
+        ("--frame-count 0", {}, ["--frames", "f.json", "--frame-count", "0"], 1, "--frame-count"),
         ("--set without =", {}, ["--set", "solver.dt"], 1, "expected key.path=value"),
         ("--set with an empty key", {}, ["--set", "=1"], 1, "the key path before '=' is empty"),
         ("--set with a bad key path", {}, ["--set", "solver..dt=1"], 1, "invalid key path"),
@@ -249,7 +275,8 @@ def test_bad_inputs():
 
 
 def main():
-    for test in (test_default_run, test_overrides_and_outputs, test_help_version, test_examples, test_bad_inputs):
+    for test in (test_default_run, test_overrides_and_outputs, test_help_version, test_examples, test_frames,
+                 test_bad_inputs):
         print("==", test.__name__)
         test()
     print(f"{CHECKS - len(FAILURES)}/{CHECKS} checks passed")
