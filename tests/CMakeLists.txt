@@ -24,6 +24,18 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 + sanitizers: false -Wmaybe-uninitialized inside <regex>, used by Catch2.
   target_compile_options(ccr_catch_main PRIVATE -Wno-maybe-uninitialized)
 endif()
+# Catch2's own implementation (reporters, registry, matchers) is not what the sanitizers
+# check, and instrumented at -O1 -g it costs 4x the CPU time of a plain -O1 build (59 s
+# against 14 s, docs/testing.md): it is compiled uninstrumented, without debug information,
+# and linked into the sanitized tests as any uninstrumented library is.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  if(CCR_SANITIZE)
+    get_target_property(CCR_CATCH_MAIN_OPTIONS ccr_catch_main COMPILE_OPTIONS)
+    list(REMOVE_ITEM CCR_CATCH_MAIN_OPTIONS ${CCR_SANITIZE_FLAGS})
+    set_target_properties(ccr_catch_main PROPERTIES COMPILE_OPTIONS "${CCR_CATCH_MAIN_OPTIONS}")
+  endif()
+  target_compile_options(ccr_catch_main PRIVATE -O1 -g0)
+endif()
 
 # Counting global operator new/delete + ccr_test::AllocationGuard. An object
 # library, so that its replacement operators always end up in the binary.
@@ -35,12 +47,27 @@ target_link_libraries(ccr_alloc_counter PUBLIC ccr_test_options)
 # options are inherited from the caller of ctest).
 set(CCR_TEST_ENVIRONMENT "CCR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
+# Precompiled headers: Catch2, Eigen, the core and the standard headers the tests use,
+# parsed once (in the first test) instead of once per test executable. Every Catch2
+# test has the same flags, so the others reuse that PCH (docs/testing.md: the
+# sanitizer stage's time). Off with -DCCR_TEST_PCH=OFF.
+option(CCR_TEST_PCH "Precompile Catch2, Eigen and ccr headers for the tests" ON)
+set(CCR_TEST_PCH_HEADERS <algorithm> <cmath> <random> <string> <vector> <catch2/catch.hpp> <Eigen/Dense>
+    "${PROJECT_SOURCE_DIR}/include/ccr/ccr.hpp" "${PROJECT_SOURCE_DIR}/include/ccr/error.hpp")
+set(CCR_TEST_PCH_OWNER "")
+
 # ccr_add_catch_test(<name> <sources>...)
 function(ccr_add_catch_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE ccr::ccr ccr_test_options ccr_catch_main ccr_alloc_counter Catch2::Catch2)
   if(TARGET ccr_io)
     target_link_libraries(${name} PRIVATE ccr_io)
+  endif()
+  if(CCR_TEST_PCH AND CCR_TEST_PCH_OWNER)
+    target_precompile_headers(${name} REUSE_FROM ${CCR_TEST_PCH_OWNER})
+  elseif(CCR_TEST_PCH)
+    target_precompile_headers(${name} PRIVATE ${CCR_TEST_PCH_HEADERS})
+    set(CCR_TEST_PCH_OWNER ${name} PARENT_SCOPE)
   endif()
   catch_discover_tests(${name}
     TEST_PREFIX "${name}:"
