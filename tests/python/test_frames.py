@@ -21,7 +21,7 @@ def read_as_the_toolkit(path):
 
 
 def test_layout_is_the_backbone_with_junctions_repeated(tmp_path, paper_robot, q_paper):
-    Q = np.stack([q_paper, q_paper * [1.1, 1.0, 0.5] * 3])
+    Q = np.stack([q_paper, q_paper * np.tile([1.1, 1.0, 0.5], 3)])
     paper_robot.write_frames(str(tmp_path / "f.json"), Q, [0.0, 0.25])
     gs, seg_end, data = read_as_the_toolkit(tmp_path / "f.json")
     P, n = paper_robot.disk_gaps, paper_robot.n
