@@ -1,6 +1,6 @@
 # ccr_bench: timings and instruction counts of the per-step calls (docs/benchmarks.md;
 # bench/run.sh runs everything). Builds of the same source:
-#   ccr_bench            the project's Release flags, baseline x86-64 (part of the default build)
+#   ccr_bench            the project's Release flags, baseline x86-64 (built on demand, as all three)
 #   ccr_bench_native     the same plus -march=native (built on demand by bench/run.sh)
 #   ccr_bench_native_cg  -march=native without AVX-512, for callgrind: valgrind cannot decode
 #                        AVX-512, so on such machines this is what "native" instruction counts mean
@@ -10,12 +10,13 @@
 set(ccr_bench_scalars double float)
 set(ccr_bench_sizes 1 2 3 4 8 Dynamic)
 foreach(variant IN ITEMS baseline native native_cg)
+  # Every variant is built on request only (bench/run.sh names them): no test runs them,
+  # and scripts/test.sh's release stage builds what ctest runs (docs/testing.md).
+  set(exclude EXCLUDE_FROM_ALL)
   if(variant STREQUAL "baseline")
     set(target ccr_bench)
-    set(exclude "")
   else()
     set(target ccr_bench_${variant})
-    set(exclude EXCLUDE_FROM_ALL)
   endif()
   set(options "")
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

@@ -29,6 +29,9 @@ python_add_library(_pyccr MODULE WITH_SOABI
   bind_scenario.cpp
   bind_frames.cpp)
 target_link_libraries(_pyccr PRIVATE ccr::ccr pybind11::headers)
+# pybind11, Eigen and the core, parsed once for the nine units instead of once each
+# (docs/testing.md: the python stage's time).
+target_precompile_headers(_pyccr PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/common.hpp")
 target_compile_definitions(_pyccr PRIVATE PYCCR_VERSION="${PROJECT_VERSION}")
 set_target_properties(_pyccr PROPERTIES
   CXX_VISIBILITY_PRESET hidden
