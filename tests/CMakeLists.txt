@@ -48,7 +48,7 @@ target_link_libraries(ccr_alloc_counter PUBLIC ccr_test_options)
 set(CCR_TEST_ENVIRONMENT "CCR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
 # Precompiled headers: Catch2, Eigen, the core and the standard headers the tests use,
-# parsed once (in the first test) instead of once per test executable. Every Catch2
+# parsed once (in the first test target) instead of once per test executable. Every Catch2
 # test has the same flags, so the others reuse that PCH (docs/testing.md: the
 # sanitizer stage's time). Off with -DCCR_TEST_PCH=OFF.
 option(CCR_TEST_PCH "Precompile Catch2, Eigen and ccr headers for the tests" ON)
@@ -74,14 +74,16 @@ function(ccr_add_catch_test name)
     PROPERTIES ENVIRONMENT "${CCR_TEST_ENVIRONMENT}" TIMEOUT 900)
 endfunction()
 
+# First, so that it owns the precompiled header: the others wait for the whole owner
+# target to be built (REUSE_FROM), and this one is small.
+ccr_add_catch_test(test_alloc_counter_selftest support/test_alloc_counter_selftest.cpp)
+
 file(GLOB CCR_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 list(SORT CCR_TEST_SOURCES)
 foreach(src IN LISTS CCR_TEST_SOURCES)
   get_filename_component(name "${src}" NAME_WE)
   ccr_add_catch_test(${name} "${src}")
 endforeach()
-
-ccr_add_catch_test(test_alloc_counter_selftest support/test_alloc_counter_selftest.cpp)
 
 # ---------------------------------------------------------------------------
 # realtime_no_exceptions: the real-time path must build and run without

@@ -149,10 +149,7 @@ def robot_from_sidecar(sidecar: dict):
     lengths = sidecar.get("lengths_m", scenario_robot.get("lengths_m"))
     if lengths is None:
         raise pyccr.CcrError("sidecar: no robot lengths ('lengths_m')")
-    cables_list = sidecar.get("cables")
-    if isinstance(cables_list, dict):  # the scenario's form {"list": [...]}
-        cables_list = cables_list.get("list", [])
-    cables = [(c["section"], c["radius_m"], c["angle_rad"]) for c in (cables_list or [])]
+    cables = _cable_list(sidecar)
     disk = sidecar.get("disk_model") or {}
     return pyccr.Robot(
         lengths,
