@@ -67,13 +67,15 @@ stage_release() {
 stage_asan() {
   # -O1 -g1 (no NDEBUG, so Eigen's asserts incl. EIGEN_RUNTIME_NO_MALLOC are live). -g1:
   # line tables, all a sanitizer report needs for file:line; full -g cost 20 % more
-  # compile time in variable tracking and debug output (docs/testing.md).
+  # compile time in variable tracking and debug output. -fno-tree-pta (GCC): the
+  # points-to analysis, 10 % of a unit's compile time, for slightly less optimised
+  # test code (docs/testing.md).
   (
     export ASAN_OPTIONS="detect_leaks=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
     export UBSAN_OPTIONS="print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
     export CCR_SWEEP_SCALE=0.05
     ccr_configure "$CCR_ROOT/build/asan" \
-      -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" \
+      -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -fno-tree-pta" \
       -DCCR_SANITIZE=ON -DCCR_BUILD_PYTHON=OFF -DCCR_BUILD_BENCH=OFF
     ccr_build "$CCR_ROOT/build/asan"
     ctest --test-dir "$CCR_ROOT/build/asan" --output-on-failure --no-tests=error -j2
