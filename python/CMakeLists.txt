@@ -18,14 +18,17 @@ if(NOT pybind11_FOUND)
   find_package(pybind11 3.0 CONFIG REQUIRED)
 endif()
 
+# bind_solver.cpp first: it is the largest unit (the solver for five model types), about
+# as long as all the others together, so Ninja starts it first and two cores finish
+# together (docs/testing.md).
 python_add_library(_pyccr MODULE WITH_SOABI
+  bind_solver.cpp
   module.cpp
   common.cpp
   bind_model.cpp
   bind_kinematics.cpp
   bind_cables.cpp
   bind_paths.cpp
-  bind_solver.cpp
   bind_scenario.cpp
   bind_frames.cpp)
 target_link_libraries(_pyccr PRIVATE ccr::ccr pybind11::headers)

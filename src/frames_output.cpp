@@ -2,6 +2,7 @@
 
 #include "ccr/io/frames_output.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
