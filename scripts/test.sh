@@ -33,11 +33,11 @@ on_exit() {
 }
 trap on_exit EXIT
 
-# Time budget of each stage [s] on the CI machine class (2 cores), from a cold
+# Time budget of each stage [s] on the CI machine class (2 cores), from cold
 # build trees; the reasons and the measurements are in docs/testing.md. Together
 # with the reserve for the cross-compiled stages to come they make the 20 minutes
 # of DESIGN section 7. Over budget is reported, not failed (timings never fail).
-declare -A STAGE_BUDGET=([deps]=60 [release]=300 [asan]=360 [python]=180 [extra]=150)
+declare -A STAGE_BUDGET=([deps]=60 [release]=240 [asan]=480 [python]=150 [extra]=150)
 CCR_TOTAL_BUDGET=1200
 
 # stage <name> <command...>: runs the command, prints its duration beside its budget.
