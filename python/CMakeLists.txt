@@ -18,16 +18,23 @@ if(NOT pybind11_FOUND)
   find_package(pybind11 3.0 CONFIG REQUIRED)
 endif()
 
+# bind_solver.cpp first: it is the largest unit (the solver for five model types), about
+# as long as all the others together, so Ninja starts it first and two cores finish
+# together (docs/testing.md).
 python_add_library(_pyccr MODULE WITH_SOABI
+  bind_solver.cpp
   module.cpp
   common.cpp
   bind_model.cpp
   bind_kinematics.cpp
   bind_cables.cpp
   bind_paths.cpp
-  bind_solver.cpp
-  bind_scenario.cpp)
+  bind_scenario.cpp
+  bind_frames.cpp)
 target_link_libraries(_pyccr PRIVATE ccr::ccr pybind11::headers)
+# pybind11, Eigen and the core, parsed once for the nine units instead of once each
+# (docs/testing.md: the python stage's time).
+target_precompile_headers(_pyccr PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/common.hpp")
 target_compile_definitions(_pyccr PRIVATE PYCCR_VERSION="${PROJECT_VERSION}")
 set_target_properties(_pyccr PROPERTIES
   CXX_VISIBILITY_PRESET hidden

@@ -24,7 +24,7 @@ on_exit() {
   for line in "${STAGE_SUMMARY[@]}"; do
     echo "  [stage] $line"
   done
-  echo "  total: $((SECONDS - TOTAL_START)) s"
+  echo "  total: $((SECONDS - TOTAL_START)) s (budget $CCR_TOTAL_BUDGET s, the stages' sum and a reserve for the cross stages)"
   if [[ $rc -ne 0 ]]; then
     echo "test.sh: FAILED (exit $rc)"
   else
@@ -33,22 +33,30 @@ on_exit() {
 }
 trap on_exit EXIT
 
-# stage <name> <command...>: runs the command, prints its duration.
+# Time budget of each stage [s] on the CI machine class (2 cores), from cold
+# build trees; the reasons and the measurements are in docs/testing.md. Together
+# with the reserve for the cross-compiled stages to come they make the 20 minutes
+# of DESIGN section 7. Over budget is reported, not failed (timings never fail).
+declare -A STAGE_BUDGET=([deps]=60 [release]=240 [asan]=480 [python]=150 [extra]=150)
+CCR_TOTAL_BUDGET=1200
+
+# stage <name> <command...>: runs the command, prints its duration beside its budget.
 stage() {
   CURRENT_STAGE="$1"
   shift
   CURRENT_STAGE_START=$SECONDS
   echo
-  echo "==== [stage] $CURRENT_STAGE ===="
+  echo "==== [stage] $CURRENT_STAGE (budget ${STAGE_BUDGET[$CURRENT_STAGE]} s) ===="
   "$@"
-  local dt=$((SECONDS - CURRENT_STAGE_START))
-  echo "[stage] $CURRENT_STAGE: $dt s"
-  STAGE_SUMMARY+=("$CURRENT_STAGE: $dt s")
+  local dt=$((SECONDS - CURRENT_STAGE_START)) budget="${STAGE_BUDGET[$CURRENT_STAGE]}" note=""
+  ((dt <= budget)) || note=", OVER BUDGET"
+  echo "[stage] $CURRENT_STAGE: $dt s (budget $budget s$note)"
+  STAGE_SUMMARY+=("$CURRENT_STAGE: $dt s (budget $budget s$note)")
   CURRENT_STAGE=""
 }
 
 stage_deps() {
-  bash scripts/deps.sh
+  bash scripts/deps.sh test
 }
 
 stage_release() {
@@ -57,13 +65,17 @@ stage_release() {
 }
 
 stage_asan() {
-  # -O1 -g (no NDEBUG, so Eigen's asserts incl. EIGEN_RUNTIME_NO_MALLOC are live).
+  # -O1 -g1 (no NDEBUG, so Eigen's asserts incl. EIGEN_RUNTIME_NO_MALLOC are live). -g1:
+  # line tables, all a sanitizer report needs for file:line; full -g cost 20 % more
+  # compile time in variable tracking and debug output. -fno-tree-pta (GCC): the
+  # points-to analysis, 10 % of a unit's compile time, for slightly less optimised
+  # test code (docs/testing.md).
   (
     export ASAN_OPTIONS="detect_leaks=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
     export UBSAN_OPTIONS="print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
     export CCR_SWEEP_SCALE=0.05
     ccr_configure "$CCR_ROOT/build/asan" \
-      -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" \
+      -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -fno-tree-pta" \
       -DCCR_SANITIZE=ON -DCCR_BUILD_PYTHON=OFF -DCCR_BUILD_BENCH=OFF
     ccr_build "$CCR_ROOT/build/asan"
     ctest --test-dir "$CCR_ROOT/build/asan" --output-on-failure --no-tests=error -j2

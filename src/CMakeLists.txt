@@ -3,7 +3,7 @@
 # that it links into the Python module as well as into ccr_sim.
 
 # The sources of ccr_io, also compiled into the fuzzer (tests/fuzz) with toml++ header-only.
-set(CCR_IO_SOURCES input_file.cpp output_file.cpp scenario.cpp sha256.cpp trajectory.cpp)
+set(CCR_IO_SOURCES frames_output.cpp input_file.cpp output_file.cpp scenario.cpp sha256.cpp trajectory.cpp)
 list(TRANSFORM CCR_IO_SOURCES PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
 set(CCR_IO_SOURCES "${CCR_IO_SOURCES}" PARENT_SCOPE)
 

@@ -69,6 +69,17 @@ std::string column_unit(const std::string& name) {
 // ---------------------------------------------------------------------------
 // Output files
 
+/// The OutputFile of an ExtraOutput (none without one). Throws OutputError for "-" or a
+/// path of the CSV or the sidecar (and, through OutputFile, for an input or a special file).
+std::unique_ptr<OutputFile> stage_extra(const ExtraOutput* extra, const std::string& csv_path,
+                                        const std::string& json_path, const std::vector<std::string>& inputs) {
+  if (!extra) return nullptr;
+  if (extra->path == "-" || extra->path == csv_path || extra->path == json_path ||
+      same_file(extra->path, csv_path) || (!json_path.empty() && same_file(extra->path, json_path)))
+    throw OutputError("cannot write '" + extra->path + "': it is the CSV, the sidecar or stdout");
+  return std::make_unique<OutputFile>(extra->path, inputs);
+}
+
 /// Writes rows of doubles at full precision (%.17g, locale-free), comma-separated, and
 /// hashes what it writes (SHA-256 of the whole file).
 class CsvWriter {
@@ -451,7 +462,7 @@ std::string sidecar_json(const Scenario& sc, const RunSummary& sum, const std::s
 }
 
 RunSummary run_to_files(const Scenario& sc, const std::string& csv_path, const std::string& json_path,
-                        const KeepGoing& keep_going) {
+                        const ExtraOutput* extra, const KeepGoing& keep_going) {
   if (csv_path.empty()) throw OutputError("no CSV path given (an empty name)");
   const std::vector<std::string> inputs = sc.input_files();
   // Create both temporary files first: an unwritable target fails before any work.
@@ -462,6 +473,7 @@ RunSummary run_to_files(const Scenario& sc, const std::string& csv_path, const s
       throw OutputError("the sidecar path '" + json_path + "' is the CSV path");
     json = std::make_unique<OutputFile>(json_path, inputs);
   }
+  std::unique_ptr<OutputFile> more = stage_extra(extra, csv_path, json_path, inputs);
   CsvWriter writer(csv.get());
   writer.header(csv_header(sc));
   std::vector<double> row;
@@ -470,6 +482,7 @@ RunSummary run_to_files(const Scenario& sc, const std::string& csv_path, const s
       [&](const Record& rec) {
         trajectory_row(sc, rec, row);
         writer.row(row);
+        if (extra) extra->record(rec);
       },
       keep_going);
   csv.close();
@@ -480,8 +493,14 @@ RunSummary run_to_files(const Scenario& sc, const std::string& csv_path, const s
     std::fwrite(text.data(), 1, text.size(), json->get());
     json->close();
   }
+  if (more) {
+    const std::string text = extra->text();
+    std::fwrite(text.data(), 1, text.size(), more->get());
+    more->close();
+  }
   csv.commit();
   if (json) json->commit();
+  if (more) more->commit();
   return sum;
 }
 
