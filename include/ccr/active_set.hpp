@@ -5,8 +5,7 @@
 /// solving again with J P and P q0dot (clik.hpp); P x removes from x its components along
 /// the axes. Allocates nothing.
 
-#include "ccr/cable_travel.hpp"
-#include "ccr/limits.hpp"
+#include "ccr/cable_travel.hpp"  // and limits.hpp
 
 namespace ccr {
 
@@ -14,10 +13,8 @@ namespace ccr {
 template <typename S, int N>
 class ActiveSet {
  public:
-  using Joints = JointVector<S, N>;
-
   explicit ActiveSet(const Model<S, N>& model)
-      : dense_axes_(decltype(dense_axes_)::Zero(model.dof(), model.dof())), scratch_(Joints::Zero(model.dof())) {
+      : dense_axes_(decltype(dense_axes_)::Zero(model.dof(), model.dof())), scratch_(JointVector<S, N>::Zero(model.dof())) {
     detail::resize(sections_, model.n);
   }
 
@@ -44,12 +41,12 @@ class ActiveSet {
   /// the travel is limited) orthonormalised against all axes so far. Later passes add, as
   /// dense axes, the limits that the clamped qdot still decreases. True if it added an axis.
   bool find_blocking(const Model<S, N>& model, const KinematicsData<S, N>& kin, const CableData<S, N>& cables,
-                     CableTravel<S, N>& travel, const Joints& qdot, bool accumulate) {
+                     CableTravel<S, N>& travel, const JointVector<S, N>& qdot, bool accumulate) {
     const int d = model.dof_per_section();
     bool added = false;
     if (!accumulate) dense_count_ = 0;
     // Appends a (m values) as a dense axis once orthogonal to every axis so far.
-    auto add_dense = [&](Joints& a) {
+    auto add_dense = [&](JointVector<S, N>& a) {
       const S norm0 = a.norm();
       apply(model, a);
       const S norm = a.norm();
@@ -101,7 +98,7 @@ class ActiveSet {
   /// section axes; the first dense_count_ columns.
   Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, times(3, N), times(3, N)> dense_axes_;
   int dense_count_ = 0;
-  Joints scratch_;  ///< one limit's gradient (m values)
+  JointVector<S, N> scratch_;  ///< one limit's gradient (m values)
 };
 
 }  // namespace ccr
