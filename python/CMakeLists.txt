@@ -48,6 +48,8 @@ if(TARGET ccr_io)
   target_compile_definitions(_pyccr PRIVATE CCR_PYTHON_HAS_SCENARIOS=1)
   message(STATUS "pyccr: scenario bindings on (ccr_io)")
 else()
+  # The output rules (ccr/io/output_file.hpp) need no toml++: write_frames uses them.
+  target_sources(_pyccr PRIVATE "${PROJECT_SOURCE_DIR}/src/output_file.cpp" "${PROJECT_SOURCE_DIR}/src/input_file.cpp")
   target_compile_definitions(_pyccr PRIVATE CCR_PYTHON_HAS_SCENARIOS=0)
   message(STATUS "pyccr: scenario bindings off (no ccr_io target; toml++ missing?)")
 endif()

@@ -2,8 +2,9 @@
 /// io/toolkit_frames.hpp: the CRVisToolkit frames file, byte for byte what
 /// `ccr_sim --frames` writes (the same code, on the same ccr::Dynamic model).
 
-#include <fstream>
+#include <cstdio>
 
+#include "ccr/io/output_file.hpp"
 #include "ccr/io/toolkit_frames.hpp"
 #include "common.hpp"
 
@@ -22,15 +23,20 @@ void bind_frames(py::module_& m) {
             qa.data(), K, self.dof());
         const std::string text =
             ccr::io::toolkit_frames_json(model, std::vector<double>(ta.data(), ta.data() + K), Qm, self.spec().disk_gaps);
-        std::ofstream file(path, std::ios::binary);
-        if (!(file << text) || !file.flush()) fail("write_frames: cannot write '" + path + "'");
+        // Under the rules of every output (ccr/io/output_file.hpp): a new file or a regular
+        // file replaced through a temporary one, never a FIFO or a device.
+        ccr::io::OutputFile file(path, {});
+        std::fwrite(text.data(), 1, text.size(), file.get());
+        file.commit();
       },
       py::arg("path"), py::arg("Q"), py::arg("t"),
       R"doc(Writes the CRVisToolkit frames file (docs/crvis.md) of the configurations Q (K, m) at
 times t (K,) [s]: per instant the torsion-free disk frames, one per disk (disk_gaps per
 section), each section starting with its base frame repeated, as rows of 16 numbers
 (4x4 column-major) for the toolkit's draw_tdcr(g, seg_end), with the 1-based seg_end.
-Byte for byte the file `ccr_sim --frames` writes for the same rows.)doc");
+Byte for byte the file `ccr_sim --frames` writes for the same rows, and written as its
+outputs are: only a new file or a regular file is replaced (through a temporary file in
+its folder), anything else raises CcrError.)doc");
 }
 
 }  // namespace pyccr

@@ -170,8 +170,8 @@ def test_save_run_refuses_special_files(tmp_path, paper_robot, q_paper):
     with pytest.raises(pyccr.CcrError, match="not a regular file"):
         plot.save_run(tmp_path / "fifo.csv", run, paper_robot)
     assert stat.S_ISFIFO(os.lstat(tmp_path / "fifo.csv").st_mode)
-    csv, side = plot.save_run(tmp_path / "run.csv", run, paper_robot)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["fifo.csv", "run.csv", "run.json"]
+    csv, side, _frames = plot.save_run(tmp_path / "run.csv", run, paper_robot)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["fifo.csv", "run.csv", "run.json", "run_frames.json"]
     assert json.loads(side.read_text())["csv_sha256"] == __import__("hashlib").sha256(csv.read_bytes()).hexdigest()
 
 
@@ -235,3 +235,18 @@ def test_inverse_map_reports_a_common_pull_it_cannot_follow():
     assert status == pyccr.Status.unreachable
     assert s[0] == pytest.approx(0.3 - 0.012)
     np.testing.assert_allclose(q, [0.5, 0.2], atol=1e-12)
+
+
+def test_write_frames_refuses_special_files(tmp_path, paper_robot, q_paper):
+    """Robot.write_frames writes under the output rules: a FIFO (which a plain write would
+    block on) or a device is refused, a regular file is replaced whole."""
+    Q = np.asarray([q_paper, q_paper])
+    os.mkfifo(tmp_path / "fifo.json")
+    with pytest.raises(pyccr.CcrError, match="FIFO"):
+        paper_robot.write_frames(str(tmp_path / "fifo.json"), Q, [0.0, 1.0])
+    assert stat.S_ISFIFO(os.lstat(tmp_path / "fifo.json").st_mode)
+    target = tmp_path / "frames.json"
+    target.write_text("old")
+    paper_robot.write_frames(str(target), Q, [0.0, 1.0])
+    assert json.loads(target.read_text())["seg_end"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["fifo.json", "frames.json"]
