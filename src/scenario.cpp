@@ -29,8 +29,6 @@ using detail::short_double;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
-constexpr long kMaxSteps = 100000000;  // refuse runs longer than this many RK4 steps
-constexpr double kMinStepSpacings = 1024;  // a step spans at least this many doubles at t0 and t_end
 
 // ---------------------------------------------------------------------------
 // Small helpers
@@ -989,20 +987,21 @@ Scenario Parser::parse() {
       if (!(span > 0)) fail("solver.duration", solver_, "required: " + why);
       sc.t_end = sc.t0 + span;
     }
-    const double steps = std::ceil((sc.t_end - sc.t0) / sc.solver.dt - 1e-9);
-    if (!(steps <= static_cast<double>(kMaxSteps)))
+    // The rules of ccr::run_step_count, worded for the file.
+    const double steps = ccr::run_steps_needed(sc.t0, sc.t_end, sc.solver.dt);
+    if (!(steps <= static_cast<double>(ccr::kMaxRunSteps)))
       fail(dur ? "solver.duration" : (end ? "solver.t_end" : "solver.dt"), dur ? dur : (end ? end : node_at(solver_, "dt")),
            "the run would take " + short_double(steps) + " steps of dt = " + short_double(sc.solver.dt) +
-               " s; at most " + std::to_string(kMaxSteps) + " are allowed");
+               " s; at most " + std::to_string(ccr::kMaxRunSteps) + " are allowed");
     // Each step must advance t by many representable doubles, at t0 and at t_end alike.
     const double t_far = std::max(std::abs(sc.t0), std::abs(sc.t_end));
-    const double spacing = std::nextafter(t_far, std::numeric_limits<double>::infinity()) - t_far;
-    if (!(sc.solver.dt >= kMinStepSpacings * spacing))
+    const double spacing = ccr::smallest_run_step(sc.t0, sc.t_end) / ccr::kMinStepSpacings;
+    if (!(sc.solver.dt >= ccr::smallest_run_step(sc.t0, sc.t_end)))
       fail("solver.dt", node_at(solver_, "dt"),
            "the step dt = " + short_double(sc.solver.dt) + " s is below the time resolution of the run: at t = " +
                short_double(t_far) + " s doubles are " + short_double(spacing) + " s apart, and a step must span at least " +
-               std::to_string(static_cast<long>(kMinStepSpacings)) + " of them (dt >= " +
-               short_double(kMinStepSpacings * spacing) + " s); move solver.t0 nearer 0 or take a larger step");
+               std::to_string(ccr::kMinStepSpacings) + " of them (dt >= " +
+               short_double(ccr::smallest_run_step(sc.t0, sc.t_end)) + " s); move solver.t0 nearer 0 or take a larger step");
   }
   parse_q0(sc, model);
   parse_output(sc);

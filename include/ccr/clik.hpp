@@ -125,12 +125,13 @@ class ClikSolver {
   /// damping and tests the task's singularity at q (near_singular), as a step does once.
   template <typename Path>
   Status rate(const Path& path, S t, const Joints& q, Joints& qdot) noexcept {
-    counts_ = StepCounts{};
+    counts_ = StepCounts{1, 1, false};  // one evaluation and one solve; the active set counts its re-solves
     if (setup_.status != Status::ok || q.size() != model_->dof() || qdot.size() != model_->dof())
       return Status::invalid_input;
     const PathPoint<S> desired = evaluate_path(path, t);
-    return dispatch_chart(model_->chart, Status::invalid_input,
-                          [&](auto chart) { return rate_in<decltype(chart)::value>(desired, q, qdot, true); });
+    const Status s = dispatch_chart(model_->chart, Status::invalid_input,
+                                    [&](auto chart) { return rate_in<decltype(chart)::value>(desired, q, qdot, true); });
+    return task_singular_ && s != Status::invalid_input ? worst(s, Status::near_singular) : s;
   }
 
   /// One RK4 step of size options().dt from (t, q); q is advanced in place. With
@@ -144,7 +145,8 @@ class ClikSolver {
   /// The same with a step h in (0, dt] (a run's last, shorter step).
   template <typename Path>
   Status step(const Path& path, S t, S h, Joints& q) noexcept {
-    counts_ = StepCounts{};
+    // 4 evaluations and 4 solves, one per stage; the limit loops add theirs.
+    counts_ = StepCounts{4, 4, false};
     if (setup_.status != Status::ok || q.size() != model_->dof() || !(h > S(0)) || !(h <= options_.dt))
       return Status::invalid_input;
     const PathPoint<S> desired = evaluate_path(path, t);
@@ -152,7 +154,8 @@ class ClikSolver {
       constexpr Chart C = decltype(chart)::value;
       const Status s1 = rate_in<C>(desired, q, k1_, true);
       if (s1 == Status::invalid_input) return s1;
-      return advance_in<C>(path, t, h, q, s1);
+      const Status s = advance_in<C>(path, t, h, q, s1);
+      return task_singular_ && s != Status::invalid_input ? worst(s, Status::near_singular) : s;
     });
   }
 
@@ -180,7 +183,6 @@ class ClikSolver {
     constexpr int M = joints_in(C);
     desired_ = desired;
     if (!detail::all_finite(desired_.position) || !detail::all_finite(desired_.velocity)) return Status::invalid_input;
-    ++counts_.evaluations;
     Status status = detail::forward_kinematics_in<C>(*model_, kin_, q);
     kin_.status = status;
     if (status == Status::invalid_input) return status;
@@ -192,11 +194,14 @@ class ClikSolver {
     v.template head<3>() += desired_.velocity;
     if (choose_damping) {
       choose_damping_at(task_.gram);
-      step_desired_ = desired_.position;
-      step_error_ = task_.error;
-      step_command_ = task_.error.dot(v);
+      // What the stall detector needs of a step that starts far from its target.
+      step_far_ = !(task_.error.squaredNorm() < options_.unreachable_error * options_.unreachable_error);
+      if (step_far_) {
+        step_desired_ = desired_.position;
+        step_error_ = task_.error;
+        step_command_ = task_.error.dot(v);
+      }
     }
-    if (task_singular_) status = worst(status, Status::near_singular);
     q0dot_is_zero_ =
         !secondary_objective(*model_, kin_, cables_, travel_, options_, q_rest_, q, q0dot_);
     bool limited = false;
@@ -270,7 +275,8 @@ class ClikSolver {
   }
 
   /// Stall detection, once per step of size h, over windows of unreachable_window
-  /// consecutive steps whose task error stays at or above unreachable_error: at the end of
+  /// consecutive steps whose task error is at or above unreachable_error at their start and
+  /// their end: at the end of
   /// a window the target is unreachable when the error has not halved over it and the
   /// robot's own motion closed less than half of the error it was commanded to close. Per
   /// step, the commanded part is (e . v) h and the closed part e . (dxd - de) (= e . dx, the
@@ -281,13 +287,13 @@ class ClikSolver {
   /// the error. The status holds until the next window ends or the error falls below
   /// unreachable_error. Costs a few dot products per step.
   Status update_stall(S h) {
-    const S err = task_.error.norm();
-    if (err < options_.unreachable_error) {
+    const S err2 = task_.error.squaredNorm();
+    if (!step_far_ || err2 < options_.unreachable_error * options_.unreachable_error) {
       reset();
       return stall_status_;
     }
     if (stall_ == 0) {
-      window_start_error_ = err;
+      window_start_error2_ = err2;
       closed_sum_ = commanded_sum_ = S(0);
     }
     TaskVector moved = step_error_ - task_.error;  // -de
@@ -295,7 +301,7 @@ class ClikSolver {
     closed_sum_ += step_error_.dot(moved);
     commanded_sum_ += step_command_ * h;
     if (++stall_ == options_.unreachable_window) {
-      const bool stuck = err > S(0.5) * window_start_error_ && closed_sum_ < S(0.5) * commanded_sum_;
+      const bool stuck = err2 > S(0.25) * window_start_error2_ && closed_sum_ < S(0.5) * commanded_sum_;
       stall_status_ = stuck ? Status::unreachable : Status::ok;
       stall_ = 0;
     }
@@ -310,7 +316,6 @@ class ClikSolver {
   template <int M>
   bool clamped_damped_solve(S lambda, const TaskVector& v, Joints& qdot, bool& limited) {
     lambda_sq_ = lambda * lambda;
-    ++counts_.solves;
     if (!llt_.compute(task_.gram, lambda_sq_)) return false;
     damped_solve<M>(v, qdot);
     if (!options_.enforce_limits || !active_.find_blocking(*model_, kin_, cables_, travel_, qdot, false)) return true;
@@ -386,7 +391,8 @@ class ClikSolver {
   TaskVector step_error_ = TaskVector::Zero();  ///< task error e at the step's start
   S step_command_ = S(0);        ///< e . v at the step's start: the error the step is commanded to close, per second
   int stall_ = 0;                ///< steps in the current window (update_stall)
-  S window_start_error_ = S(0);  ///< task error at the window's start
+  S window_start_error2_ = S(0); ///< squared task error at the window's start
+  bool step_far_ = false;        ///< the step started at least unreachable_error from its target
   S closed_sum_ = S(0);          ///< sum over the window of e . (dxd - de)
   S commanded_sum_ = S(0);       ///< sum over the window of (e . v) h
   Status stall_status_ = Status::ok;  ///< update_stall()'s last result

@@ -6,6 +6,7 @@
 /// between chunks), and run() that does it all in one call. Offline: allocates nothing, but
 /// its cost grows with the run's length.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <type_traits>
@@ -18,17 +19,34 @@ namespace ccr {
 /// Most RK4 steps one run may take (1e8: about 2.7 days of motion at dt = 1 ms).
 inline constexpr long kMaxRunSteps = 100000000L;
 
-/// RK4 steps of a run from t0 to t_end with step dt: ceil((t_end - t0) / dt - 1e-9), the
-/// last of them shorter when dt does not divide the span. Returns -1 when the run cannot
-/// be made: a non-finite time, t_end < t0, dt <= 0, more than kMaxRunSteps steps, or a dt
-/// below the time resolution at t0 or t_end (t + dt must differ from t by dt to 1 %).
+/// A step must span at least this many representable values of the scalar at t0 and at
+/// t_end, so that every t_k = t0 + k dt is distinct and the steps keep their size.
+inline constexpr int kMinStepSpacings = 1024;
+
+/// RK4 steps from t0 to t_end with step dt, ceil((t_end - t0) / dt - 1e-9), as a
+/// floating-point count (it may exceed any integer; the last step is the shorter one).
+template <typename S>
+S run_steps_needed(S t0, S t_end, S dt) noexcept {
+  return std::ceil((t_end - t0) / dt - S(1e-9));
+}
+
+/// The smallest step [s] the time resolution allows: kMinStepSpacings spacings of the
+/// scalar at max(|t0|, |t_end|).
+template <typename S>
+S smallest_run_step(S t0, S t_end) noexcept {
+  using std::abs;
+  const S t_far = std::max(abs(t0), abs(t_end));
+  return S(kMinStepSpacings) * (std::nextafter(t_far, std::numeric_limits<S>::infinity()) - t_far);
+}
+
+/// RK4 steps of a run from t0 to t_end with step dt (run_steps_needed). Returns -1 when
+/// the run cannot be made: a non-finite time, t_end < t0, dt <= 0, more than
+/// kMaxRunSteps steps, or dt below smallest_run_step(t0, t_end).
 template <typename S>
 long run_step_count(S t0, S t_end, S dt) noexcept {
-  using std::abs;
   if (!std::isfinite(t0) || !std::isfinite(t_end) || !std::isfinite(dt) || !(dt > S(0)) || !(t_end >= t0)) return -1;
-  for (const S t : {t0, t_end})
-    if (!(abs(((t + dt) - t) - dt) <= S(0.01) * dt)) return -1;
-  const S steps = std::ceil((t_end - t0) / dt - S(1e-9));
+  if (!(dt >= smallest_run_step(t0, t_end))) return -1;
+  const S steps = run_steps_needed(t0, t_end, dt);
   if (!(steps <= S(kMaxRunSteps))) return -1;
   return static_cast<long>(steps);
 }

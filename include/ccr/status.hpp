@@ -37,9 +37,10 @@ constexpr const char* to_string(Status status) noexcept {
 /// Rank of a status, 0 (ok) to 5 (invalid_input): ok < limit_active < near_singular <
 /// cap_reached < unreachable < invalid_input.
 constexpr int severity(Status status) noexcept {
-  constexpr int rank[kStatusCount] = {0, 1, 2, 4, 5, 3};  // indexed by the code
+  // Codes 0..4 rank as they count; cap_reached (5) ranks between near_singular and
+  // unreachable. Branch-free: it is used several times per solver step.
   const int code = static_cast<int>(status);
-  return code < kStatusCount ? rank[code] : 5;
+  return code + (code >= 3) - 3 * (code == 5);
 }
 
 /// The more severe of two statuses.
