@@ -23,15 +23,19 @@ Q9 = np.array([2.0, 0.3, 0.1, 1.5, 0.5, 1.0, 1.0, 0.4, -0.5])
 
 
 def bound_classes():
-    """Every class pyccr binds (pybind11 types), by name."""
+    """Every class pyccr binds (pybind11 types) that holds C++ state, by name. Without
+    scenario support (the PyPI-only build) Scenario is a stateless stub whose calls raise
+    the missing-toml++ message, so it has nothing to check."""
     return sorted(name for name in dir(pyccr._pyccr)
                   if isinstance(getattr(pyccr._pyccr, name), type)
-                  and type(getattr(pyccr._pyccr, name)).__name__ == "pybind11_type")
+                  and type(getattr(pyccr._pyccr, name)).__name__ == "pybind11_type"
+                  and (pyccr.HAS_SCENARIOS or name != "Scenario"))
 
 
 def test_every_bound_class_is_covered():
-    assert {"Robot", "Solver", "ForwardResult", "IkResult", "Path", "PaperPath", "CirclePath", "LinePath",
-            "WaypointPath", "SampledPath", "Scenario"} <= set(bound_classes())
+    expected = {"Robot", "Solver", "ForwardResult", "IkResult", "Path", "PaperPath", "CirclePath", "LinePath",
+                "WaypointPath", "SampledPath"} | ({"Scenario"} if pyccr.HAS_SCENARIOS else set())
+    assert expected <= set(bound_classes())
 
 
 @pytest.mark.parametrize("name", bound_classes())
