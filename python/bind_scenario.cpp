@@ -265,7 +265,7 @@ Raises CcrError naming the source, the line when known, the key and the rule.)do
         const Scenario& sc = scenario_arg(scenario);
         // Rows of ccr::io::run_scenario: every decimation-th of the steps + 1 records, and the last.
         const long steps = sc.steps();
-        const long rows = steps / sc.decimation + 1 + (steps % sc.decimation != 0 ? 1 : 0);
+        const long rows = ccr::run_record_count(steps, sc.decimation);
         Trajectory trajectory(sc.robot, sc.task, static_cast<std::size_t>(rows));
         ccr::io::RunSummary summary;
         try {

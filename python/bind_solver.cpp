@@ -285,7 +285,7 @@ decreasing above the tolerance.)doc");
           fail("run: the span t_end - t0 = " + std::to_string(t_end - t0) + " s needs " +
                std::to_string((t_end - t0) / dt) + " steps of dt = " + std::to_string(dt) + " s; at most " +
                std::to_string(ccr::kMaxRunSteps) + " are allowed, and dt must exceed the time resolution at t0 and t_end");
-        const long rows = steps / record_every + 1 + (steps % record_every != 0 ? 1 : 0);
+        const long rows = ccr::run_record_count(steps, record_every);
         Trajectory trajectory(self.robot().spec(), self.task(), static_cast<std::size_t>(rows));
         with_path(path, [&](const auto& p) {
           return self.visit([&](auto& s) {

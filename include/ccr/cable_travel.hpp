@@ -49,12 +49,11 @@ class CableTravel {
   /// cable's linearised minimal-norm correction q += (|delta| - travel) a / |a|^2 (a = dg/dq),
   /// then the section limits again (cyclic projection); at most `sweeps` sweeps (each one
   /// evaluation, added to evaluations), until every excess is below 1e-12 of the travel.
-  /// Leaves kin and cables at the last evaluated q. Returns whether q changed; converged
-  /// tells whether the last evaluation found every cable within its travel.
+  /// Leaves kin and cables at the last evaluated q (the caller reads cable_excess there).
+  /// Returns whether q changed.
   bool project(const Model<S, N>& model, KinematicsData<S, N>& kin, CableData<S, N>& cables, Joints& q, int sweeps,
-               int& evaluations, bool& converged) {
+               int& evaluations) {
     bool changed = false;
-    converged = false;
     for (int sweep = 0; sweep < sweeps; ++sweep) {
       ++evaluations;
       if (forward_kinematics(model, kin, q) == Status::invalid_input) return changed;
@@ -68,10 +67,7 @@ class CableTravel {
           worst_sign = sign;
         }
       });
-      if (worst_cable < 0) {
-        converged = true;
-        return changed;
-      }
+      if (worst_cable < 0) return changed;
       const Joints& a = gradient(model, kin, cables, worst_cable, worst_sign);
       const S a2 = a.squaredNorm();
       if (!(a2 > S(0))) return changed;

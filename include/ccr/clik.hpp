@@ -131,7 +131,7 @@ class ClikSolver {
     const PathPoint<S> desired = evaluate_path(path, t);
     const Status s = dispatch_chart(model_->chart, Status::invalid_input,
                                     [&](auto chart) { return rate_in<decltype(chart)::value>(desired, q, qdot, true); });
-    return task_singular_ && s != Status::invalid_input ? worst(s, Status::near_singular) : s;
+    return with_task_singularity(s);
   }
 
   /// One RK4 step of size options().dt from (t, q); q is advanced in place. With
@@ -155,7 +155,7 @@ class ClikSolver {
       const Status s1 = rate_in<C>(desired, q, k1_, true);
       if (s1 == Status::invalid_input) return s1;
       const Status s = advance_in<C>(path, t, h, q, s1);
-      return task_singular_ && s != Status::invalid_input ? worst(s, Status::near_singular) : s;
+      return with_task_singularity(s);
     });
   }
 
@@ -209,6 +209,11 @@ class ClikSolver {
     if (limited) status = worst(status, Status::limit_active);
     if (!detail::all_finite(fixed<M>(qdot))) return Status::invalid_input;
     return status;
+  }
+
+  /// s with near_singular added when the step (or rate) found the task singular.
+  Status with_task_singularity(Status s) const {
+    return task_singular_ && s != Status::invalid_input ? worst(s, Status::near_singular) : s;
   }
 
   /// The task singularity and lambda from A = J J^T (undamped): near_singular when the
@@ -268,9 +273,8 @@ class ClikSolver {
   /// evaluations). True if q changed.
   bool project_to_all_limits(Joints& q) {
     const bool changed = project_to_limits(*model_, q);
-    bool converged = true;
-    const bool moved = travel_limited_ && travel_.project(*model_, kin_, cables_, q, options_.travel_sweeps,
-                                                          counts_.evaluations, converged);
+    const bool moved =
+        travel_limited_ && travel_.project(*model_, kin_, cables_, q, options_.travel_sweeps, counts_.evaluations);
     return moved || changed;
   }
 

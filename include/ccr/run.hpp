@@ -51,6 +51,12 @@ long run_step_count(S t0, S t_end, S dt) noexcept {
   return static_cast<long>(steps);
 }
 
+/// Records a run of `steps` steps makes with one every record_every-th step: instants
+/// k = 0..steps with k % record_every == 0, and the last.
+inline long run_record_count(long steps, int record_every) noexcept {
+  return steps / record_every + 1 + (steps % record_every != 0 ? 1 : 0);
+}
+
 /// A run in progress: the solver, the path, the times and the recorder. start() records
 /// t0, then advance() takes steps and records every record_every-th instant and the last.
 template <typename S, int N, Task T, typename Path>
