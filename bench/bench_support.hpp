@@ -93,10 +93,9 @@ struct Fixture {
       std::exit(2);
     }
     std::mt19937 rng(7);
-    const int d = model.dof_per_section();
     for (int k = 0; k < 64; ++k) {
       ccr::JointVector<S, N> q(model.dof());
-      for (int i = 0; i < n; ++i) bent_section<S>(chart, i, model.lengths[i], rng, q.data() + i * d);
+      for (int i = 0; i < n; ++i) bent_section<S>(chart, i, model.lengths[i], rng, q.data() + model.offset(i));
       configs.push_back(q);
     }
   }

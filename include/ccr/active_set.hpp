@@ -22,13 +22,13 @@ class ActiveSet {
   /// then the components along the dense axes.
   template <typename Vector>
   void apply(const Model<S, N>& model, Vector& x) const {
-    const int d = model.dof_per_section();
     for (int i = 0; i < model.n; ++i) {
+      const int d = model.section_dof(i), o = model.offset(i);
       const SectionAxes& basis = sections_[i];
       for (int j = 0; j < basis.count; ++j) {
         S dot = S(0);
-        for (int c = 0; c < d; ++c) dot += basis.axes(c, j) * x[i * d + c];
-        for (int c = 0; c < d; ++c) x[i * d + c] -= dot * basis.axes(c, j);
+        for (int c = 0; c < d; ++c) dot += basis.axes(c, j) * x[o + c];
+        for (int c = 0; c < d; ++c) x[o + c] -= dot * basis.axes(c, j);
       }
     }
     for (int k = 0; k < dense_count_; ++k) x -= dense_axes_.col(k).dot(x) * dense_axes_.col(k);
@@ -42,7 +42,6 @@ class ActiveSet {
   /// dense axes, the limits that the clamped qdot still decreases. True if it added an axis.
   bool find_blocking(const Model<S, N>& model, const KinematicsData<S, N>& kin, const CableData<S, N>& cables,
                      CableTravel<S, N>& travel, const JointVector<S, N>& qdot, bool accumulate) {
-    const int d = model.dof_per_section();
     bool added = false;
     if (!accumulate) dense_count_ = 0;
     // Appends a (m values) as a dense axis once orthogonal to every axis so far.
@@ -55,17 +54,18 @@ class ActiveSet {
       added = true;
     };
     for (int i = 0; i < model.n; ++i) {
+      const int d = model.section_dof(i), o = model.offset(i);
       SectionAxes& basis = sections_[i];
       if (!accumulate) basis.count = 0;
       for_each_section_limit(model, kin, i, [&](S g, S scale, const Vec3<S>& grad_xi) {
         if (!(g <= S(1e-7) * scale)) return;
         Vec3<S> a = section_limit_gradient(kin.sections[i], grad_xi, d);
         S rate_g = S(0);
-        for (int c = 0; c < d; ++c) rate_g += a[c] * qdot[i * d + c];
+        for (int c = 0; c < d; ++c) rate_g += a[c] * qdot[o + c];
         if (!(rate_g < S(0))) return;
         if (accumulate) {
           scratch_.setZero();
-          for (int c = 0; c < d; ++c) scratch_[i * d + c] = a[c];
+          for (int c = 0; c < d; ++c) scratch_[o + c] = a[c];
           add_dense(scratch_);
           return;
         }

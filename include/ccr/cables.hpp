@@ -25,6 +25,7 @@
 #include <cmath>
 #include <limits>
 
+#include "ccr/detail/sincos.hpp"
 #include "ccr/kinematics.hpp"
 
 namespace ccr {
@@ -104,6 +105,10 @@ Status cable_lengths(const Model<S, N>& model, const KinematicsData<S, N>& kin, 
   }
   S A = S(0), B = S(0), C = S(0), arc = S(0);
   for (int i = 0; i < model.n; ++i) {
+    if (i > 0) {  // a spacer: the cables beyond it run straight through it
+      A += model.spacer_after[i - 1];
+      arc += model.spacer_after[i - 1];
+    }
     cd.prefix_a[i] = A += cd.a[i];
     cd.prefix_b[i] = B += cd.b[i];
     cd.prefix_c[i] = C += cd.c[i];
@@ -139,22 +144,24 @@ Status cable_jacobian(const Model<S, N>& model, const KinematicsData<S, N>& kin,
   auto& J = const_cast<Eigen::MatrixBase<DJ>&>(J_l_q_out);
   if (cd.status == Status::invalid_input || J.rows() != model.cable_count || J.cols() != model.dof())
     return Status::invalid_input;
-  const int d = model.dof_per_section();
-  const bool relative_theta = has_theta(model.chart) && model.angles == AngleConvention::relative;
+  const bool relative = model.angles == AngleConvention::relative;
   J.setZero();
   for (int j = 0; j < model.cable_count; ++j) {
     const S rc = model.cable_rc[j];
     const S rs = model.cable_rs[j];
-    S theta_sum = S(0);
-    for (int i = model.cable_section[j]; i >= 0; --i) {
-      const SectionState<S>& st = kin.sections[i];
-      const Vec3<S> grad = detail::cable_section_gradient(cd, st, i, rc, rs);
-      for (int col = 0; col < d; ++col) J(j, i * d + col) = grad.dot(st.dxi_dq.col(col));
-      if (relative_theta) {
-        theta_sum += J(j, i * d + d - 1);
-        J(j, i * d + d - 1) = theta_sum;
-      }
-    }
+    AngleSuffix<S> turns{relative, S(0)};
+    for (int i = model.cable_section[j]; i >= 0; --i)
+      Mixed::visit(model, i, [&](auto kind) {
+        using K = decltype(kind);
+        const SectionState<S>& st = kin.sections[i];
+        const Vec3<S> grad = detail::cable_section_gradient(cd, st, i, rc, rs);
+        for (int col = 0; col < K::kDof; ++col) {
+          S& entry = J(j, model.offset(i) + col);
+          entry = grad.dot(st.dxi_dq.col(col));
+          if (col == K::kThetaColumn) turns.template turn<K>(entry);
+        }
+        turns.template passed<K>(S(0));
+      });
   }
   return cd.status;
 }
@@ -167,21 +174,19 @@ Status cable_length_rates(const Model<S, N>& model, const KinematicsData<S, N>& 
   auto& rates = const_cast<Eigen::MatrixBase<DL>&>(rates_out);
   if (cd.status == Status::invalid_input || qdot.size() != model.dof() || rates.size() != model.cable_count)
     return Status::invalid_input;
-  const int d = model.dof_per_section();
-  const bool relative_theta = has_theta(model.chart) && model.angles == AngleConvention::relative;
   // l_dot through section i = xi_dot . (G0 + rc G1 + rs G2): prefix sums P0, P1, P2 of the three dot products.
-  S P0 = S(0), P1 = S(0), P2 = S(0), theta_rate = S(0);
+  S P0 = S(0), P1 = S(0), P2 = S(0);
+  AngleChain<S> angle_rates{model.angles == AngleConvention::relative};
   for (int i = 0; i < model.n; ++i) {
     const SectionState<S>& st = kin.sections[i];
     Vec3<S> xi_dot = Vec3<S>::Zero();
-    for (int col = 0; col < d; ++col) {
-      S rate = qdot(i * d + col);
-      if (relative_theta && col == d - 1) {
-        theta_rate += rate;  // absolute angle rate = sum of relative rates
-        rate = theta_rate;
-      }
-      xi_dot += st.dxi_dq.col(col) * rate;
-    }
+    Mixed::visit(model, i, [&](auto kind) {
+      using K = decltype(kind);
+      S rate[K::kDof];
+      for (int col = 0; col < K::kDof; ++col) rate[col] = qdot(model.offset(i) + col);
+      const S theta_rate = angle_rates.template next<K>(rate, S(0));  // a fixed plane does not turn
+      for (int col = 0; col < K::kDof; ++col) xi_dot += st.dxi_dq.col(col) * (col == K::kThetaColumn ? theta_rate : rate[col]);
+    });
     const S D = cd.D[i], T = cd.T[i], k = cd.k[i];
     const S u = st.u, v = st.v, s = st.s;
     P0 += xi_dot[0] * k + xi_dot[1] * (D * u * s + T * u) + xi_dot[2] * (D * v * s + T * v);
@@ -205,10 +210,9 @@ Status cable_jacobian_transpose_times(const Model<S, N>& model, const Kinematics
   auto& out = const_cast<Eigen::MatrixBase<DG>&>(out_);
   if (cd.status == Status::invalid_input || y.size() != model.cable_count || out.size() != model.dof())
     return Status::invalid_input;
-  const int d = model.dof_per_section();
-  const bool relative_theta = has_theta(model.chart) && model.angles == AngleConvention::relative;
   // Y0, Y1, Y2: suffix sums over the cables ending at or beyond section i of y, y rc, y rs.
-  S Y0 = S(0), Y1 = S(0), Y2 = S(0), theta_sum = S(0);
+  S Y0 = S(0), Y1 = S(0), Y2 = S(0);
+  AngleSuffix<S> turns{model.angles == AngleConvention::relative, S(0)};
   for (int i = model.n - 1; i >= 0; --i) {
     for (int o = i == 0 ? 0 : model.cables_through[i - 1]; o < model.cables_through[i]; ++o) {
       const int j = model.cable_order[o];
@@ -221,11 +225,15 @@ Status cable_jacobian_transpose_times(const Model<S, N>& model, const Kinematics
     const S u = st.u, v = st.v, s = st.s;
     const Vec3<S> grad(Y0 * k, Y0 * (D * u * s + T * u) + Y1 * (-D * u * u - k) + Y2 * (-D * u * v),
                        Y0 * (D * v * s + T * v) + Y1 * (-D * u * v) + Y2 * (-D * v * v - k));
-    for (int col = 0; col < d; ++col) out[i * d + col] = grad.dot(st.dxi_dq.col(col));
-    if (relative_theta) {
-      theta_sum += out[i * d + d - 1];
-      out[i * d + d - 1] = theta_sum;
-    }
+    Mixed::visit(model, i, [&](auto kind) {
+      using K = decltype(kind);
+      for (int col = 0; col < K::kDof; ++col) {
+        S& entry = out[model.offset(i) + col];
+        entry = grad.dot(st.dxi_dq.col(col));
+        if (col == K::kThetaColumn) turns.template turn<K>(entry);
+      }
+      turns.template passed<K>(S(0));
+    });
   }
   return cd.status;
 }
@@ -243,15 +251,83 @@ constexpr S inverse_length_tolerance() noexcept {
   return std::max(S(1e-6), S(64) * std::numeric_limits<S>::epsilon());
 }
 
-/// Inverse cable map: the configuration q (model.dof(), in the model's chart and angle
-/// convention) that produces the rest-referenced changes delta (one per cable), for
-/// models with exactly three cables per section at non-collinear holes. Closed form,
-/// section by section from the base; in the extensible charts it recovers the arc
-/// lengths, in the fixed-length charts (inextensible, exponential) the recovered arc
-/// length is written to arc_lengths (if given) and the bending is returned for s = L0.
-/// There a common pull that implies |s - L0| > inverse_length_tolerance<S>() L0 is one no
-/// configuration of the chart produces: the status is then unreachable (the result is
-/// the bending of the section at L0; arc_lengths shows the residual s - L0).
+namespace detail {
+
+/// The inverse cable map's unknowns of section i from the cables ending on it: the sums
+/// (A, B, C) of the length terms through section i, given those through section i - 1
+/// (prev, spacer included). Three unknowns from exactly three cables at non-collinear
+/// holes; for a fixed plane at angle phi, (B, C) - prev move along (cos phi, sin phi), so
+/// two unknowns (A and that move w) from two or more cables at distinct positions across
+/// the plane, by least squares (residual: its largest misfit [m]). False for another layout.
+template <typename S, int N, typename DD>
+bool section_sums(const Model<S, N>& model, const DD& delta, int i, bool fixed_plane, const Vec3<S>& prev,
+                  Vec3<S>& sums, S& residual) {
+  using std::abs;
+  residual = S(0);
+  if (!fixed_plane) {
+    Mat3<S> M;
+    Vec3<S> rhs;
+    int found = 0;
+    for (int j = 0; j < model.cable_count; ++j) {
+      if (model.cable_section[j] != i) continue;
+      if (found == 3) return false;
+      M.row(found) << S(1), -model.cable_rc[j], -model.cable_rs[j];
+      rhs[found] = model.cable_rest_length[j] - delta[j];
+      ++found;
+    }
+    if (found != 3) return false;
+    const S det = M.determinant();
+    const S scale = M.cwiseAbs().rowwise().sum().prod();
+    if (!(abs(det) > S(1e-9) * scale)) return false;
+    sums = M.inverse() * rhs;
+    return true;
+  }
+  S cp, sp;
+  sincos(model.plane_angle[i], sp, cp);
+  // Cable j: rest_j - delta_j - (A' - rc B' - rs C') = a - w p_j, p_j = rc cos phi + rs sin phi.
+  Eigen::Matrix<S, 2, 2> normal = Eigen::Matrix<S, 2, 2>::Zero();
+  Eigen::Matrix<S, 2, 1> rhs = Eigen::Matrix<S, 2, 1>::Zero();
+  int found = 0;
+  S p_min = std::numeric_limits<S>::infinity(), p_max = -p_min, r_max = S(0);
+  for (int j = 0; j < model.cable_count; ++j) {
+    if (model.cable_section[j] != i) continue;
+    const S p = model.cable_rc[j] * cp + model.cable_rs[j] * sp;
+    const S y = model.cable_rest_length[j] - delta[j] - (prev[0] - model.cable_rc[j] * prev[1] - model.cable_rs[j] * prev[2]);
+    const Eigen::Matrix<S, 2, 1> row(S(1), -p);
+    normal += row * row.transpose();
+    rhs += row * y;
+    p_min = std::min(p_min, p);
+    p_max = std::max(p_max, p);
+    r_max = std::max(r_max, model.cable_radius[j]);
+    ++found;
+  }
+  if (found < 2 || !(p_max - p_min > S(1e-6) * r_max)) return false;
+  const Eigen::Matrix<S, 2, 1> x = normal.inverse() * rhs;  // (a, w)
+  for (int j = 0; j < model.cable_count; ++j) {
+    if (model.cable_section[j] != i) continue;
+    const S p = model.cable_rc[j] * cp + model.cable_rs[j] * sp;
+    const S y = model.cable_rest_length[j] - delta[j] - (prev[0] - model.cable_rc[j] * prev[1] - model.cable_rs[j] * prev[2]);
+    residual = std::max(residual, abs(x[0] - x[1] * p - y));
+  }
+  sums = prev + Vec3<S>(x[0], x[1] * cp, x[1] * sp);
+  return true;
+}
+
+}  // namespace detail
+
+/// Inverse cable map: the configuration q (model.dof(), in the model's charts and angle
+/// convention) that produces the rest-referenced changes delta (one per cable). Closed
+/// form, section by section from the base (spacers add their length to every cable beyond
+/// them and have no unknowns). A section whose plane is a variable (paper, inextensible,
+/// exponential charts) needs exactly three cables ending on it at non-collinear holes; a
+/// planar section two or more at distinct positions across its plane (with more, the
+/// least-squares fit, and unreachable when its misfit exceeds inverse_length_tolerance L0).
+/// In the extensible charts it recovers the arc lengths; in the fixed-length charts
+/// (inextensible, exponential, planar) the recovered arc length is written to arc_lengths
+/// (if given) and the bending is returned for s = L0. There a common pull that implies
+/// |s - L0| > inverse_length_tolerance<S>() L0 is one no configuration of the chart
+/// produces: the status is then unreachable (the result is the bending of the section at
+/// L0; arc_lengths shows the residual s - L0).
 /// A straight section has no paper-chart coordinates: it is returned at beta =
 /// near_straight_angle() with status near_singular.
 /// Returns invalid_input for a wrong size, non-finite delta, another cable layout, or
@@ -264,62 +340,64 @@ Status configuration_from_cables(const Model<S, N>& model, const Eigen::MatrixBa
   using std::sqrt;
   auto& q = const_cast<Eigen::MatrixBase<DQ>&>(q_out);
   if (delta.size() != model.cable_count || q.size() != model.dof() || !delta.allFinite()) return Status::invalid_input;
-  const int d = model.dof_per_section();
   Status status = Status::ok;
-  Vec3<S> prev = Vec3<S>::Zero();  // (A, B, C) through the previous section
-  S theta_prev = S(0);
-  for (int i = 0; i < model.n; ++i) {
-    Mat3<S> M;
-    Vec3<S> rhs;
-    int found = 0;
-    for (int j = 0; j < model.cable_count; ++j) {
-      if (model.cable_section[j] != i) continue;
-      if (found == 3) return Status::invalid_input;
-      M.row(found) << S(1), -model.cable_rc[j], -model.cable_rs[j];
-      rhs[found] = model.cable_rest_length[j] - delta[j];
-      ++found;
-    }
-    if (found != 3) return Status::invalid_input;
-    const S det = M.determinant();
-    const S scale = M.cwiseAbs().rowwise().sum().prod();
-    if (!(std::abs(det) > S(1e-9) * scale)) return Status::invalid_input;
-    const Vec3<S> sums = M.inverse() * rhs;
-    const Vec3<S> terms = sums - prev;  // (a, b, c) of section i
-    prev = sums;
-    // Undo the length model: continuous a = s, (b, c) = (u, v); discrete see cable_lengths.
-    S s = terms[0], u = terms[1], v = terms[2];
-    if (model.cable_model == CableModel::discrete) {
-      const S m = S(model.disk_gaps);
-      const S chord = sqrt(u * u + v * v) / (S(2) * m);  // = sin(phi)
-      if (!(chord <= S(1))) return Status::invalid_input;
-      const S phi = asin(chord);
-      const detail::ArcFunctions<S> fn = detail::arc_functions(phi);
-      u /= fn.f;
-      v /= fn.f;
-      s = (terms[0] - m * model.disk_thickness * phi * phi * fn.g) / fn.f;
-    }
-    if (!(s > S(0))) return Status::invalid_input;
-    if (arc_lengths) (*arc_lengths)[i] = s;
-    if (!is_extensible(model.chart) &&
-        std::abs(s - model.lengths[i]) > inverse_length_tolerance<S>() * model.lengths[i])
-      status = worst(status, Status::unreachable);
-    S beta = sqrt(u * u + v * v);
-    S theta = atan2(v, u);
-    if (has_theta(model.chart) && beta < near_straight_angle<S>()) {
-      status = worst(status, Status::near_singular);
-      if (model.chart == Chart::paper) beta = near_straight_angle<S>();
-      theta = beta > S(0) && (u != S(0) || v != S(0)) ? theta : S(0);
-    }
-    const S theta_out = model.angles == AngleConvention::relative ? theta - theta_prev : theta;
-    theta_prev = theta;
-    switch (model.chart) {
-      case Chart::paper: q(i * d) = beta / s; q(i * d + 1) = beta; q(i * d + 2) = theta_out; break;
-      case Chart::inextensible: q(i * d) = beta; q(i * d + 1) = theta_out; break;
-      case Chart::exponential: q(i * d) = u; q(i * d + 1) = v; break;
-      case Chart::exponential_extensible: q(i * d) = u; q(i * d + 1) = v; q(i * d + 2) = s; break;
-    }
+  Vec3<S> prev = Vec3<S>::Zero();  // (A, B, C) through the previous section and its spacer
+  S theta_prev = S(0);             // absolute plane angle of the previous section
+  bool valid = true;
+  for (int i = 0; i < model.n && valid; ++i) {
+    if (i > 0) prev[0] += model.spacer_after[i - 1];
+    Mixed::visit(model, i, [&](auto kind) {
+      using K = decltype(kind);
+      Vec3<S> sums;
+      S misfit = S(0);
+      if (!detail::section_sums(model, delta, i, K::kFixedPlane, prev, sums, misfit)) {
+        valid = false;
+        return;
+      }
+      if (misfit > inverse_length_tolerance<S>() * model.lengths[i]) status = worst(status, Status::unreachable);
+      const Vec3<S> terms = sums - prev;  // (a, b, c) of section i
+      prev = sums;
+      // Undo the length model: continuous a = s, (b, c) = (u, v); discrete see cable_lengths.
+      S s = terms[0], u = terms[1], v = terms[2];
+      if (model.cable_model == CableModel::discrete) {
+        const S m = S(model.disk_gaps);
+        const S chord = sqrt(u * u + v * v) / (S(2) * m);  // = sin(phi)
+        if (!(chord <= S(1))) {
+          valid = false;
+          return;
+        }
+        const S phi = asin(chord);
+        const detail::ArcFunctions<S> fn = detail::arc_functions(phi);
+        u /= fn.f;
+        v /= fn.f;
+        s = (terms[0] - m * model.disk_thickness * phi * phi * fn.g) / fn.f;
+      }
+      if (!(s > S(0))) {
+        valid = false;
+        return;
+      }
+      if (arc_lengths) (*arc_lengths)[i] = s;
+      if (!K::kExtensible && std::abs(s - model.lengths[i]) > inverse_length_tolerance<S>() * model.lengths[i])
+        status = worst(status, Status::unreachable);
+      S theta = K::kFixedPlane ? model.plane_angle[i] : atan2(v, u);
+      if constexpr (K::kThetaColumn >= 0) {
+        if (sqrt(u * u + v * v) < near_straight_angle<S>()) {
+          status = worst(status, Status::near_singular);
+          if (u == S(0) && v == S(0)) theta = S(0);
+          if constexpr (K::kChart == Chart::paper) {  // no paper coordinates at straight: just off it
+            u = near_straight_angle<S>() * std::cos(theta);
+            v = near_straight_angle<S>() * std::sin(theta);
+          }
+        }
+      }
+      const bool relative = model.angles == AngleConvention::relative && K::kThetaColumn >= 0;
+      S q_i[K::kDof];
+      K::from_natural(s, u, v, relative ? theta - theta_prev : theta, q_i);
+      for (int c = 0; c < K::kDof; ++c) q(model.offset(i) + c) = q_i[c];
+      theta_prev = theta;
+    });
   }
-  return status;
+  return valid ? status : Status::invalid_input;
 }
 
 }  // namespace ccr

@@ -129,8 +129,8 @@ class ClikSolver {
     if (setup_.status != Status::ok || q.size() != model_->dof() || qdot.size() != model_->dof())
       return Status::invalid_input;
     const PathPoint<S> desired = evaluate_path(path, t);
-    const Status s = dispatch_chart(model_->chart, Status::invalid_input,
-                                    [&](auto chart) { return rate_in<decltype(chart)::value>(desired, q, qdot, true); });
+    const Status s = dispatch_layout(*model_, Status::invalid_input,
+                                     [&](auto layout) { return rate_in<decltype(layout)>(desired, q, qdot, true); });
     return with_task_singularity(s);
   }
 
@@ -150,11 +150,11 @@ class ClikSolver {
     if (setup_.status != Status::ok || q.size() != model_->dof() || !(h > S(0)) || !(h <= options_.dt))
       return Status::invalid_input;
     const PathPoint<S> desired = evaluate_path(path, t);
-    return dispatch_chart(model_->chart, Status::invalid_input, [&](auto chart) {
-      constexpr Chart C = decltype(chart)::value;
-      const Status s1 = rate_in<C>(desired, q, k1_, true);
+    return dispatch_layout(*model_, Status::invalid_input, [&](auto layout) {
+      using L = decltype(layout);
+      const Status s1 = rate_in<L>(desired, q, k1_, true);
       if (s1 == Status::invalid_input) return s1;
-      const Status s = advance_in<C>(path, t, h, q, s1);
+      const Status s = advance_in<L>(path, t, h, q, s1);
       return with_task_singularity(s);
     });
   }
@@ -162,8 +162,6 @@ class ClikSolver {
  private:
   friend struct detail::ClikAccess;
 
-  /// Joint count for chart C known at compile time (fixed N), else Dynamic.
-  static constexpr int joints_in(Chart C) { return N == Dynamic ? Dynamic : dof_per_section(C) * N; }
   /// x (model.dof() entries) as a vector of compile-time size M (M = Dynamic: run-time size).
   template <int M>
   static Eigen::Map<Eigen::Matrix<S, M, 1>> fixed(Joints& x) {
@@ -174,20 +172,20 @@ class ClikSolver {
     return Eigen::Map<const Eigen::Matrix<S, M, 1>>(x.data(), x.size());
   }
 
-  /// One evaluation for chart C at the desired point: forward kinematics (and the cable
+  /// One evaluation for layout L (layout.hpp) at the desired point: forward kinematics (and the cable
   /// lengths when the travel is limited), the task, then eq. (17) into qdot. With
   /// choose_damping (a step's first stage, or rate()) it also decides the task singularity
   /// and lambda, which the step's later stages reuse.
-  template <Chart C>
+  template <typename L>
   Status rate_in(const PathPoint<S>& desired, const Joints& q, Joints& qdot, bool choose_damping) {
-    constexpr int M = joints_in(C);
+    constexpr int M = L::template joints<N>();
     desired_ = desired;
     if (!detail::all_finite(desired_.position) || !detail::all_finite(desired_.velocity)) return Status::invalid_input;
-    Status status = detail::forward_kinematics_in<C>(*model_, kin_, q);
+    Status status = detail::forward_kinematics_in<L>(*model_, kin_, q);
     kin_.status = status;
     if (status == Status::invalid_input) return status;
     if (travel_limited_) cable_lengths(*model_, kin_, cables_);
-    evaluate_task<C>(*model_, kin_, desired_, options_, task_);
+    evaluate_task<L>(*model_, kin_, desired_, options_, task_);
     TaskVector v;
     if (gain_is_scalar_) v = gain_(0, 0) * task_.error;
     else v.noalias() = gain_ * task_.error;
@@ -228,19 +226,19 @@ class ClikSolver {
       lambda_ = std::sqrt(lambda_ * lambda_ + (S(1) - ratio * ratio) * options_.damping_max * options_.damping_max);
   }
 
-  /// The rest of an RK4 step of size h once k1_ = rate(t, q) is known, for chart C: the
+  /// The rest of an RK4 step of size h once k1_ = rate(t, q) is known, for layout L: the
   /// stages combined in place by loops of compile-time length (fixed N), the path evaluated
   /// once for the two middle stages, then the projection onto every hard limit.
-  template <Chart C, typename Path>
+  template <typename L, typename Path>
   Status advance_in(const Path& path, S t, S h, Joints& q, Status status) {
-    constexpr int M = joints_in(C);
+    constexpr int M = L::template joints<N>();
     const int m = M == Dynamic ? static_cast<int>(q.size()) : M;
     for (int j = 0; j < m; ++j) start_[j] = q[j];
     bool limited = status == Status::limit_active;
     auto evaluate = [&](const Joints& k, S factor, const PathPoint<S>& desired, Joints& k_next) {
       for (int j = 0; j < m; ++j) stage_[j] = start_[j] + factor * k[j];
       if (options_.enforce_limits && project_to_limits(*model_, stage_)) limited = true;
-      const Status s = rate_in<C>(desired, stage_, k_next, false);
+      const Status s = rate_in<L>(desired, stage_, k_next, false);
       if (s == Status::limit_active) limited = true;
       status = worst(status, s);
       return s != Status::invalid_input;

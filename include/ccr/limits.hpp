@@ -22,71 +22,28 @@ S curvature_limit(const Model<S, N>& model, int i) {
                                          : model.kappa_max[i];
 }
 
-/// Projects q onto the model's hard limits: |beta| <= beta_max, |kappa| <= min(kappa_max,
-/// (1 - 1e-6) / r_max) (r kappa < 1), s in [s_min, s_max] in the extensible charts.
-/// Returns true when q was changed. Allocates nothing.
+/// The hard limits of section i as its kind projects onto them.
+template <typename S, int N>
+SectionBounds<S> section_bounds(const Model<S, N>& model, int i) {
+  return {model.lengths[i], model.beta_max[i], curvature_limit(model, i), model.s_min[i], model.s_max[i]};
+}
+
+/// Projects q onto the model's hard limits, section by section (SectionKind::project):
+/// |bend| <= beta_max, |kappa| <= min(kappa_max, (1 - 1e-6) / r_max) (r kappa < 1), s in
+/// [s_min, s_max] in the extensible charts. Returns true when q was changed. Allocates nothing.
 template <typename S, int N, typename Derived>
 bool project_to_limits(const Model<S, N>& model, Eigen::MatrixBase<Derived>& q) {
-  using std::abs;
-  using std::copysign;
-  using std::sqrt;
-  const int d = model.dof_per_section();
   bool changed = false;
-  auto clamp = [&changed](S& x, S lo, S hi) {
-    if (x < lo) {
-      x = lo;
+  for_each_section(model, [&](int i, auto kind) {
+    using K = decltype(kind);
+    S q_i[K::kDof];
+    const int offset = model.offset(i);
+    for (int c = 0; c < K::kDof; ++c) q_i[c] = q(offset + c);
+    if (K::project(q_i, section_bounds(model, i))) {
       changed = true;
-    } else if (x > hi) {
-      x = hi;
-      changed = true;
+      for (int c = 0; c < K::kDof; ++c) q(offset + c) = q_i[c];
     }
-  };
-  for (int i = 0; i < model.n; ++i) {
-    const S kappa_lim = curvature_limit(model, i);
-    const S L = model.lengths[i];
-    switch (model.chart) {
-      case Chart::paper: {
-        S& kappa = q(i * d);
-        S& beta = q(i * d + 1);
-        clamp(beta, -model.beta_max[i], model.beta_max[i]);
-        // Feasible |kappa| for this beta: [|beta| / s_max, min(kappa_lim, |beta| / s_min)], sign of beta.
-        if (beta == S(0)) break;  // outside the chart; forward_kinematics reports it
-        const S b = abs(beta);
-        if (b > kappa_lim * model.s_max[i]) {
-          beta = copysign(kappa_lim * model.s_max[i], beta);
-          changed = true;
-        }
-        const S lo = abs(beta) / model.s_max[i];
-        const S hi = std::min(kappa_lim, abs(beta) / model.s_min[i]);
-        S k = (kappa * beta > S(0)) ? abs(kappa) : S(0);  // opposite signs mean s < 0: push to s_min side
-        if (!(kappa * beta > S(0))) {
-          k = hi;
-          changed = true;
-        }
-        clamp(k, lo, hi);
-        if (k > S(0)) kappa = copysign(k, beta);
-        break;
-      }
-      case Chart::inextensible: {
-        const S b_lim = std::min(model.beta_max[i], kappa_lim * L);
-        clamp(q(i * d), -b_lim, b_lim);
-        break;
-      }
-      case Chart::exponential:
-      case Chart::exponential_extensible: {
-        if (model.chart == Chart::exponential_extensible) clamp(q(i * d + 2), model.s_min[i], model.s_max[i]);
-        const S s = model.chart == Chart::exponential_extensible ? q(i * d + 2) : L;
-        const S b_lim = std::min(model.beta_max[i], kappa_lim * s);
-        const S b = sqrt(q(i * d) * q(i * d) + q(i * d + 1) * q(i * d + 1));
-        if (b > b_lim) {
-          q(i * d) *= b_lim / b;
-          q(i * d + 1) *= b_lim / b;
-          changed = true;
-        }
-        break;
-      }
-    }
-  }
+  });
   return changed;
 }
 
@@ -98,7 +55,7 @@ bool project_to_limits(const Model<S, N>& model, Eigen::MatrixBase<Derived>& q) 
 template <typename S, int N, typename Visit>
 void for_each_section_limit(const Model<S, N>& model, const KinematicsData<S, N>& kin, int i, Visit&& visit) {
   const SectionState<S>& st = kin.sections[i];
-  if (is_extensible(model.chart)) {
+  if (is_extensible(model.charts[i])) {
     visit(st.s - model.s_min[i], model.lengths[i], Vec3<S>(S(1), S(0), S(0)));
     if (std::isfinite(model.s_max[i])) visit(model.s_max[i] - st.s, model.lengths[i], Vec3<S>(S(-1), S(0), S(0)));
   }
@@ -113,7 +70,7 @@ void for_each_section_limit(const Model<S, N>& model, const KinematicsData<S, N>
 }
 
 /// Gradient a = dg/dq_i of a section limit from its gradient in natural coordinates (the
-/// section's own d values; the other entries of dg/dq are 0).
+/// section's own d = model.section_dof(i) values; the other entries of dg/dq are 0).
 template <typename S>
 Vec3<S> section_limit_gradient(const SectionState<S>& st, const Vec3<S>& grad_xi, int d) {
   Vec3<S> a = Vec3<S>::Zero();

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "ccr/chart.hpp"
+#include "ccr/section_kinds.hpp"
 #include "ccr/status.hpp"
 #include "ccr/types.hpp"
 #include "ccr/validation.hpp"
@@ -48,11 +48,22 @@ struct SectionLimits {
   S s_max = std::numeric_limits<S>::infinity();      ///< arc length <= s_max [m] (extensible charts)
 };
 
+/// A rigid spacer: a straight rigid link between the end disk of section `after` and the
+/// start of section after + 1, through which the cables run straight. No variables.
+template <typename S>
+struct SpacerSpec {
+  int after = 1;     ///< the section it follows, numbered from 1 (1..n-1)
+  S length = S(0);   ///< its length along the end tangent of that section [m]
+};
+
 /// Set-up description of a robot. Every field has a usable default except lengths.
 template <typename S>
 struct RobotSpec {
   std::vector<S> lengths;                                 ///< nominal (rest) arc length L0 of each section [m]
-  Chart chart = Chart::paper;                             ///< joint variables
+  Chart chart = Chart::paper;                             ///< the kind of every section (unless section_charts)
+  std::vector<Chart> section_charts;                      ///< one kind per section, or empty: every section `chart`
+  std::vector<S> plane_angles;                            ///< fixed plane angle of each planar section [rad] (one per section, 0 for the others), or empty: all 0
+  std::vector<SpacerSpec<S>> spacers;                     ///< rigid spacers between sections
   AngleConvention angles = AngleConvention::absolute;     ///< meaning of theta (theta charts only)
   Mat3<S> base_rotation = Mat3<S>::Identity();            ///< world from base, rotation
   Vec3<S> base_position = Vec3<S>::Zero();                ///< world from base, translation [m]
@@ -133,9 +144,15 @@ struct Model {
   static constexpr int kSections = N;
 
   int n = 0;                                        ///< number of sections
-  Chart chart = Chart::paper;                       ///< joint variables
+  Chart chart = Chart::paper;                       ///< the kind of every section when !mixed (else of section 1)
+  bool mixed = false;                               ///< sections of more than one kind (run-time dispatch per section)
+  SectionArray<Chart, N> charts;                    ///< the kind of each section
+  Eigen::Matrix<int, (N == Dynamic ? Dynamic : N + 1), 1> offsets;  ///< q index of each section's first variable; offsets[n] = dof
   AngleConvention angles = AngleConvention::absolute;
   SectionVector<S, N> lengths;                      ///< L0 per section [m]
+  SectionVector<S, N> plane_angle;                  ///< fixed plane angle of each planar section [rad] (0 for the others)
+  SectionVector<S, N> spacer_after;                 ///< length of the rigid spacer after each section [m] (0: none)
+  bool has_spacers = false;                         ///< some spacer_after > 0
   Mat3<S> base_rotation = Mat3<S>::Identity();      ///< world from base
   Vec3<S> base_position = Vec3<S>::Zero();          ///< [m]
   Mat3<S> tool_rotation = Mat3<S>::Identity();      ///< end disk from tool
@@ -166,10 +183,12 @@ struct Model {
   SectionVector<S, N> hole_radius_max;              ///< largest hole radius through each section's disks [m] (0 if none)
   S cable_travel = std::numeric_limits<S>::infinity();
 
-  /// Joint variables per section.
-  int dof_per_section() const { return ccr::dof_per_section(chart); }
-  /// Length m of q.
-  int dof() const { return n * dof_per_section(); }
+  /// Length m of q: the sum of the sections' variable counts.
+  int dof() const { return offsets[n]; }
+  /// Index in q of the first variable of section i (0-based).
+  int offset(int i) const { return offsets[i]; }
+  /// Variables of section i.
+  int section_dof(int i) const { return offsets[i + 1] - offsets[i]; }
 };
 
 namespace detail {
@@ -194,8 +213,11 @@ S angle_distance(S a, S b) {
 
 /// Validates spec and, when it is valid, fills model. Never throws.
 /// Rules: at least one section (exactly N for fixed N); lengths finite and > 0;
-/// base and tool rotations proper rotations, offsets finite; the exponential charts
-/// take absolute angles only; cables: section in 1..n, radius finite and > 0, angle
+/// section_charts none or one per section; relative angles only when every section has a
+/// bending plane (no exponential charts); plane_angles none or one per section, finite, 0
+/// for the sections that are not planar; spacers between sections (after in 1..n-1, one
+/// per junction), of finite length > 0;
+/// base and tool rotations proper rotations, offsets finite; cables: section in 1..n, radius finite and > 0, angle
 /// finite, at most kMaxCablesPerSection * N for fixed N, no two cables in one hole
 /// unless shared_holes; discrete model: disk_gaps >= 1, 0 <= disk_thickness < L0 / disk_gaps;
 /// limits: none or one per section, beta_max > 0, kappa_max > 0, 0 <= s_min < s_max
@@ -213,10 +235,47 @@ BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
   for (int i = 0; i < n; ++i)
     if (!isfinite(spec.lengths[i]) || !(spec.lengths[i] > S(0)))
       return violation({"robot.lengths", i + 1}, "a section length must be finite and > 0 m", num(spec.lengths[i]));
-  if ((spec.chart == Chart::exponential || spec.chart == Chart::exponential_extensible) &&
-      spec.angles == AngleConvention::relative)
-    return violation({"robot.angles"}, "the exponential charts are defined in absolute angles; 'relative' applies to "
-                                       "the paper and inextensible charts only");
+  if (!spec.section_charts.empty() && static_cast<int>(spec.section_charts.size()) != n)
+    return violation({"robot.section_charts"}, "give one chart per section (" + to_string(n) + ") or none",
+                     to_string(spec.section_charts.size()) + " given");
+  auto chart_of = [&spec](int i) { return spec.section_charts.empty() ? spec.chart : spec.section_charts[i]; };
+  for (int i = 0; i < n; ++i) {
+    if (dof_per_section(chart_of(i)) == 0)
+      return violation({"robot.section_charts", i + 1}, "must be one of the charts", to_string(static_cast<int>(chart_of(i))));
+    if (spec.angles == AngleConvention::relative && !has_bending_plane(chart_of(i)))
+      return violation({"robot.angles"}, "the exponential charts are defined in absolute angles; 'relative' applies to "
+                                         "robots whose sections are all of the paper, inextensible and planar charts "
+                                         "(section " + to_string(i + 1) + " is " + ccr::to_string(chart_of(i)) + ")");
+  }
+  if (!spec.plane_angles.empty() && static_cast<int>(spec.plane_angles.size()) != n)
+    return violation({"robot.plane_angles"}, "give one angle per section (" + to_string(n) + ", 0 for the sections "
+                     "that are not planar) or none", to_string(spec.plane_angles.size()) + " given");
+  for (std::size_t i = 0; i < spec.plane_angles.size(); ++i) {
+    const int at = static_cast<int>(i) + 1;
+    if (!isfinite(spec.plane_angles[i])) return violation({"robot.plane_angles", at}, "must be finite");
+    if (spec.plane_angles[i] != S(0) && !has_fixed_plane(chart_of(at - 1)))
+      return violation({"robot.plane_angles", at},
+                       "applies to planar sections only (section " + to_string(at) + " is " +
+                           ccr::to_string(chart_of(at - 1)) + "): give 0",
+                       num(spec.plane_angles[i]));
+  }
+  for (std::size_t k = 0; k < spec.spacers.size(); ++k) {
+    const SpacerSpec<S>& sp = spec.spacers[k];
+    const int at = static_cast<int>(k) + 1;
+    if (sp.after < 1 || sp.after > n - 1)
+      return violation({"robot.spacers", at, ".after"},
+                       n > 1 ? "must be in 1.." + to_string(n - 1) + " (a spacer sits between two sections)"
+                             : std::string("a spacer sits between two sections; this robot has one section"),
+                       to_string(sp.after));
+    if (!isfinite(sp.length) || !(sp.length > S(0)))
+      return violation({"robot.spacers", at, ".length"}, "must be finite and > 0 m", num(sp.length));
+    for (std::size_t j = 0; j < k; ++j)
+      if (spec.spacers[j].after == sp.after)
+        return violation({"robot.spacers", at, ".after"},
+                         "one spacer per junction (spacer " + to_string(j + 1) + " already follows section " +
+                             to_string(sp.after) + ")",
+                         to_string(sp.after));
+  }
   if (!detail::is_rotation(spec.base_rotation)) return violation({"robot.base_rotation"}, "must be a proper rotation matrix");
   if (!spec.base_position.allFinite()) return violation({"robot.base_position"}, "must be finite");
   if (!detail::is_rotation(spec.tool_rotation)) return violation({"robot.tool_rotation"}, "must be a proper rotation matrix");
@@ -280,10 +339,24 @@ BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
 
   Model<S, N> m;
   m.n = n;
-  m.chart = spec.chart;
+  detail::resize(m.charts, n);
+  m.offsets.resize(n + 1);
+  m.offsets[0] = 0;
+  for (int i = 0; i < n; ++i) {
+    m.charts[i] = chart_of(i);
+    m.offsets[i + 1] = m.offsets[i] + dof_per_section(m.charts[i]);
+  }
+  m.chart = m.charts[0];
+  m.mixed = false;
+  for (int i = 1; i < n; ++i) m.mixed = m.mixed || m.charts[i] != m.chart;
   m.angles = spec.angles;
   m.lengths.resize(n);
+  m.plane_angle = SectionVector<S, N>::Zero(n);
+  m.spacer_after = SectionVector<S, N>::Zero(n);
   for (int i = 0; i < n; ++i) m.lengths[i] = spec.lengths[i];
+  for (std::size_t i = 0; i < spec.plane_angles.size(); ++i) m.plane_angle[static_cast<int>(i)] = spec.plane_angles[i];
+  for (const SpacerSpec<S>& sp : spec.spacers) m.spacer_after[sp.after - 1] = sp.length;
+  m.has_spacers = !spec.spacers.empty();
   m.base_rotation = spec.base_rotation;
   m.base_position = spec.base_position;
   m.tool_rotation = spec.tool_rotation;
@@ -303,7 +376,7 @@ BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
     m.cable_section[k] = c.section - 1;
     m.cable_radius[k] = c.radius;
     m.cable_angle[k] = c.angle;
-    m.cable_rest_length[k] = m.lengths.head(c.section).sum();
+    m.cable_rest_length[k] = m.lengths.head(c.section).sum() + m.spacer_after.head(c.section - 1).sum();
     m.cable_rc[k] = c.radius * std::cos(c.angle);
     m.cable_rs[k] = c.radius * std::sin(c.angle);
     for (int i = 0; i < c.section; ++i) m.hole_radius_max[i] = std::max(m.hole_radius_max[i], c.radius);

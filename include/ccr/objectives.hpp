@@ -16,8 +16,8 @@ namespace ccr {
 template <typename S, int N>
 void add_limit_push(const Model<S, N>& model, const KinematicsData<S, N>& kin, const CableData<S, N>& cables,
                     CableTravel<S, N>& travel, S limit_margin, S gain, JointVector<S, N>& q0dot) {
-  const int d = model.dof_per_section();
   for (int i = 0; i < model.n; ++i) {
+    const int d = model.section_dof(i), o = model.offset(i);
     for_each_section_limit(model, kin, i, [&](S g, S scale, const Vec3<S>& grad_xi) {
       const S margin = limit_margin * scale;
       if (!(g < margin)) return;
@@ -25,7 +25,7 @@ void add_limit_push(const Model<S, N>& model, const KinematicsData<S, N>& kin, c
       const S a2 = a.squaredNorm();
       if (!(a2 > S(0))) return;
       const S push = gain * (margin - g) / a2;
-      for (int c = 0; c < d; ++c) q0dot[i * d + c] += push * a[c];
+      for (int c = 0; c < d; ++c) q0dot[o + c] += push * a[c];
     });
   }
   if (!travel_limited(model)) return;

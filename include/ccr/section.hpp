@@ -1,13 +1,16 @@
 #pragma once
 /// \file section.hpp
-/// One constant-curvature section: tip position, end rotation and their
-/// derivatives in natural coordinates xi = (s, u, v), and the chart maps.
+/// One constant-curvature section, whatever its kind: its state at a configuration, its
+/// shape, and the world-frame vectors the chain keeps of it, from which every kind builds
+/// its Jacobian columns (sections/*.hpp; the kinds are listed in section_kinds.hpp).
 ///
-/// With w = (-v, u, 0) the rotation vector of the bend (|w| = beta), the end
-/// frame in the section's base frame is R = exp([w]x) = Rz(theta) Ry(beta) Rz(-theta)
-/// (torsion-free) and the tip is p = s [u g, v g, f] with f = sin(beta)/beta,
-/// g = (1 - cos beta)/beta^2: eq. (2) turned by Rz(theta), written without 1/kappa
-/// so that it is exact at and near straight.
+/// Every kind maps its variables to the natural coordinates xi = (s, u, v): arc length s
+/// and the bending rotation vector (u, v) = bend (cos theta, sin theta), bend the signed
+/// bending angle in the direction theta (absolute, torsion-free; beta = |bend|). With
+/// w = (-v, u, 0) (|w| = beta), the end frame in the section's base frame is
+/// R = exp([w]x) = Rz(theta) Ry(bend) Rz(-theta) (torsion-free) and the tip is
+/// p = s [u g, v g, f] with f = sin(beta)/beta, g = (1 - cos beta)/beta^2: eq. (2) turned
+/// by Rz(theta), written without 1/kappa so that it is exact at and near straight.
 
 #include <cmath>
 
@@ -18,23 +21,28 @@
 
 namespace ccr {
 
-/// Bending angles below this [rad] count as straight for the theta charts (near_singular).
+/// Bending angles below this [rad] count as straight for the kinds whose bending plane is
+/// a variable (paper, inextensible): their theta column vanishes there (near_singular).
 template <typename S>
 constexpr S near_straight_angle() {
   return S(1e-6);
 }
 
-/// What the chain needs of one section at one configuration: its natural coordinates,
-/// arc values and chart derivatives (its shape, R and p, is section_shape()).
+/// What the chain needs of one section at one configuration: its natural coordinates, arc
+/// values, bending direction and chart derivatives (its shape, R and p, is section_shape()).
 template <typename S>
 struct SectionState {
   S s = S(0);      ///< arc length [m]
-  S u = S(0);      ///< beta cos(theta) [rad], theta absolute
-  S v = S(0);      ///< beta sin(theta) [rad]
+  S u = S(0);      ///< bend cos(theta) [rad], theta absolute
+  S v = S(0);      ///< bend sin(theta) [rad]
   S beta = S(0);   ///< bending angle |(u, v)| >= 0 [rad]
-  S theta = S(0);  ///< absolute orientation angle [rad] (theta charts; 0 in the exponential charts)
+  S bend = S(0);   ///< signed bending angle in the direction (cos_t, sin_t) [rad]
+  S cos_t = S(1);  ///< cos(theta) of the bending direction (1 for a straight exponential section)
+  S sin_t = S(0);  ///< sin(theta)
+  S theta = S(0);  ///< absolute bending-plane angle [rad] (kinds with a plane; 0 in the exponential kinds)
+  S inv_kappa = S(0);                    ///< 1 / kappa [m] (paper kind only)
   detail::ArcValues<S> fn{};             ///< sin, cos, f, g of beta
-  Mat3<S> dxi_dq = Mat3<S>::Zero();      ///< d(s, u, v) / d(this section's chart variables, absolute theta); dof columns used
+  Mat3<S> dxi_dq = Mat3<S>::Zero();      ///< d(s, u, v) / d(this section's variables, absolute theta); dof columns used
 };
 
 /// A section's end frame R (torsion-free) and tip p [m], both in its base frame.
@@ -44,21 +52,28 @@ struct SectionShape {
   Vec3<S> p;
 };
 
-/// Sets the natural coordinates and the arc values (no chart data); beta = |(u, v)|.
+/// Sets the natural coordinates and the arc values of a section bent by `bend` in the
+/// direction (ct, st_) (no chart data).
 template <typename S>
-CCR_ALWAYS_INLINE void evaluate_section(S s, S u, S v, S beta, SectionState<S>& st) {
+CCR_ALWAYS_INLINE void evaluate_section(S s, S bend, S ct, S sn, SectionState<S>& st) {
+  using std::abs;
   st.s = s;
-  st.u = u;
-  st.v = v;
-  st.beta = beta;
-  st.fn = detail::arc_values(beta);
+  st.bend = bend;
+  st.cos_t = ct;
+  st.sin_t = sn;
+  st.u = bend * ct;
+  st.v = bend * sn;
+  st.beta = abs(bend);
+  st.fn = detail::arc_values(st.beta);
 }
 
-/// The same, beta computed from (u, v).
+/// The same from (s, u, v): beta = |(u, v)|, the direction (u, v) / beta (x at straight).
 template <typename S>
 void evaluate_section(S s, S u, S v, SectionState<S>& st) {
   using std::sqrt;
-  evaluate_section(s, u, v, sqrt(u * u + v * v), st);
+  const S beta = sqrt(u * u + v * v);
+  if (beta > S(0)) evaluate_section(s, beta, u / beta, v / beta, st);
+  else evaluate_section(s, S(0), S(1), S(0), st);
 }
 
 /// R = exp([w]x) and p = s (g u, g v, f) of an evaluated section (see the file comment).
@@ -81,84 +96,88 @@ CCR_ALWAYS_INLINE SectionShape<S> section_shape(const SectionState<S>& st) {
   return shape;
 }
 
-/// Derivatives of the tip (dp_dxi) and the spatial angular velocity (dw_dxi) with
-/// respect to (s, u, v), columns in that order, both in the section's base frame.
-/// dw_dxi = J_l(w) dw/dxi with the left Jacobian J_l = I + g [w]x + c2 [w]x^2.
+/// World-frame vectors of one section, kept by the forward kinematics for the Jacobians,
+/// padded to 4 (fourth component 0): the bending axis a = Rb Rz(theta) y (= d(omega)/d(bend)),
+/// the end's own velocity per unit bend rate (its kind's: at fixed s or at fixed kappa), the
+/// turn d(omega)/d(theta) (or per unit bend theta, kinds without a theta variable), the
+/// chord from the section's start to its end [m], its end position [m], and the end's own
+/// speed along a per unit of that turn (turn_gain [m]).
 template <typename S>
-void section_derivatives(const SectionState<S>& st, Mat3<S>& dp_dxi, Mat3<S>& dw_dxi) {
-  const detail::ArcFunctions<S> fn = detail::arc_functions(st.beta, st.fn);
-  const S u = st.u, v = st.v, s = st.s;
-  const S g = fn.g, c2 = fn.c2, df = fn.df, dg = fn.dg;
-  dp_dxi << u * g, s * (g + u * u * dg), s * u * v * dg,  //
-      v * g, s * u * v * dg, s * (g + v * v * dg),        //
-      fn.f, s * u * df, s * v * df;
-  dw_dxi << S(0), -c2 * u * v, S(-1) + c2 * u * u,  //
-      S(0), S(1) - c2 * v * v, c2 * u * v,           //
-      S(0), -g * v, g * u;
-}
+struct SectionGeometry {
+  Vec4<S> axis, bend_velocity, turn, chord, end;
+  S turn_gain;
+};
 
-/// Maps one section's chart variables q_i (dof_per_section(C) values) to natural
-/// coordinates, evaluates the section and fills dxi_dq. theta_abs is the absolute
-/// angle for the theta charts (the caller sums relative angles), L0 the nominal length.
-/// Returns invalid_input outside the chart (paper: kappa = 0 or s = beta/kappa <= 0;
-/// exponential_extensible: s <= 0; any non-finite value) without touching st,
-/// near_singular at most near_straight_angle() from straight for the theta charts.
-/// The chart is a template parameter so that the per-step code knows its structure.
-template <Chart C, typename S>
-CCR_ALWAYS_INLINE Status set_section_from_chart(const S* q_i, S theta_abs, S L0, SectionState<S>& st) {
-  using std::abs;
-  using std::isfinite;
-  if constexpr (has_theta(C)) {
-    constexpr bool paper = C == Chart::paper;
-    const S beta = paper ? q_i[1] : q_i[0];
-    const S s = paper ? beta / q_i[0] : L0;
-    // s in (0, inf) also rejects kappa = 0 and NaN.
-    if (!(s > S(0)) || !isfinite(s) || !isfinite(beta) || !isfinite(theta_abs)) return Status::invalid_input;
-    const S inv_kappa = paper ? S(1) / q_i[0] : S(0);
-    S st_, ct;
-    detail::sincos(theta_abs, st_, ct);
-    const S b = abs(beta);
-    evaluate_section(s, beta * ct, beta * st_, b, st);
-    st.theta = theta_abs;
-    Mat3<S>& D = st.dxi_dq;
-    constexpr int c = paper ? 1 : 0;  // the beta column
-    if (paper) {
-      D(0, 0) = -s * inv_kappa;
-      D(1, 0) = S(0);
-      D(2, 0) = S(0);
-    }
-    D(0, c) = inv_kappa;
-    D(1, c) = ct;
-    D(2, c) = st_;
-    D(0, c + 1) = S(0);
-    D(1, c + 1) = -st.v;
-    D(2, c + 1) = st.u;
-    if (!paper) D.col(2).setZero();
-    return b <= near_straight_angle<S>() ? Status::near_singular : Status::ok;
-  } else {
-    constexpr bool ext = C == Chart::exponential_extensible;
-    const S s = ext ? q_i[2] : L0;
-    if (!isfinite(q_i[0]) || !isfinite(q_i[1]) || !isfinite(s) || !(s > S(0))) return Status::invalid_input;
-    evaluate_section(s, q_i[0], q_i[1], st);
-    st.theta = S(0);
-    st.dxi_dq << S(0), S(0), S(1),  //
-        S(1), S(0), S(0),           //
-        S(0), S(1), S(0);
-    return Status::ok;
-  }
-}
-
-/// The same with the chart chosen at run time.
+/// World-frame tool velocity (dx) and angular velocity (dw), padded, per unit rate of one
+/// variable of a section.
 template <typename S>
-Status set_section_from_chart(Chart chart, const S* q_i, S theta_abs, S L0, SectionState<S>& st) {
-  switch (chart) {
-    case Chart::paper: return set_section_from_chart<Chart::paper>(q_i, theta_abs, L0, st);
-    case Chart::inextensible: return set_section_from_chart<Chart::inextensible>(q_i, theta_abs, L0, st);
-    case Chart::exponential: return set_section_from_chart<Chart::exponential>(q_i, theta_abs, L0, st);
-    case Chart::exponential_extensible:
-      return set_section_from_chart<Chart::exponential_extensible>(q_i, theta_abs, L0, st);
+struct SectionColumn {
+  Vec4<S> dx, dw;
+};
+
+namespace detail {
+
+/// What a kind keeps of its section (SectionKind::keep), from the frame vectors of the
+/// chain at hand: e = Rb Rz(theta) x the bending direction and b2 = Rb z the tangent at
+/// the section's start, z_end the tangent at its end (world, padded).
+template <typename S>
+struct KeptVectors {
+  /// The end's velocity per unit bend at fixed s: s ((f - g) e + bend (c2 - g) b2).
+  static CCR_ALWAYS_INLINE Vec4<S> bend_velocity(const SectionState<S>& st, const Vec4<S>& e, const Vec4<S>& b2) {
+    return (st.s * (st.fn.f - st.fn.g)) * e + (st.s * st.bend * (arc_c2(st.beta, st.fn) - st.fn.g)) * b2;
   }
-  return Status::invalid_input;
+  /// The end's velocity per unit bend at fixed kappa (s = bend / kappa): along its tangent by 1 / kappa.
+  static CCR_ALWAYS_INLINE Vec4<S> bend_velocity_at_fixed_curvature(const SectionState<S>& st, const Vec4<S>& z_end) {
+    return st.inv_kappa * z_end;
+  }
+  /// d(omega)/d(theta) = Rb (z - R z) = g bend^2 b2 - sin(bend) e, with turn_gain s g bend.
+  static CCR_ALWAYS_INLINE void turn(const SectionState<S>& st, const Vec4<S>& e, const Vec4<S>& b2,
+                                     SectionGeometry<S>& geo) {
+    const S g_bend = st.fn.g * st.bend;
+    geo.turn = (g_bend * st.bend) * b2 - (st.fn.f * st.bend) * e;
+    geo.turn_gain = st.s * g_bend;
+  }
+  /// The same per unit bend, regular at straight: g bend b2 - f e, with turn_gain s g.
+  static CCR_ALWAYS_INLINE void turn_per_bend(const SectionState<S>& st, const Vec4<S>& e, const Vec4<S>& b2,
+                                              SectionGeometry<S>& geo) {
+    geo.turn = (st.fn.g * st.bend) * b2 - st.fn.f * e;
+    geo.turn_gain = st.s * st.fn.g;
+  }
+};
+
+/// The columns a kind combines from what it kept, for the lever from the section's end to
+/// the tool point (world, padded).
+template <typename S>
+struct Columns {
+  /// d/d(bend): the end's own velocity and the turn about the bending axis.
+  static CCR_ALWAYS_INLINE SectionColumn<S> bend(const SectionGeometry<S>& geo, const Vec4<S>& lever) {
+    return {geo.bend_velocity + geo.axis.cross3(lever), geo.axis};
+  }
+  /// d/d(theta) (or per unit bend theta): the turn of the bending plane.
+  static CCR_ALWAYS_INLINE SectionColumn<S> turn(const SectionGeometry<S>& geo, const Vec4<S>& lever) {
+    return {geo.turn_gain * geo.axis + geo.turn.cross3(lever), geo.turn};
+  }
+  /// d/d(s) at fixed (bend, theta): the chord grows, no turn.
+  static CCR_ALWAYS_INLINE SectionColumn<S> arc(const SectionState<S>& st, const SectionGeometry<S>& geo) {
+    return {geo.chord / st.s, Vec4<S>::Zero()};
+  }
+};
+
+}  // namespace detail
+
+/// The natural-coordinate derivatives of a section whose variables include (bend, theta)
+/// at columns b and b + 1 (theta absolute): d(u, v)/d(bend) = (cos, sin), d(u, v)/d(theta) = (-v, u).
+template <typename S>
+CCR_ALWAYS_INLINE void set_bend_columns(SectionState<S>& st, int b, bool with_theta) {
+  Mat3<S>& D = st.dxi_dq;
+  D(0, b) = S(0);
+  D(1, b) = st.cos_t;
+  D(2, b) = st.sin_t;
+  if (with_theta) {
+    D(0, b + 1) = S(0);
+    D(1, b + 1) = -st.v;
+    D(2, b + 1) = st.u;
+  }
 }
 
 }  // namespace ccr

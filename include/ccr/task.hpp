@@ -53,20 +53,20 @@ struct TaskData {
   Matrix gram = Matrix::Zero();     ///< J J^T, lower triangle
 };
 
-/// Fills task.J, task.error and task.gram at kin (a valid forward kinematics of chart C)
+/// Fills task.J, task.error and task.gram at kin (a valid forward kinematics, layout L)
 /// for the desired point and, for the orientation tasks, the options' target direction or
 /// rotation. Direction: rows -[z]x J_w (z_dot = w x z, rank 2), error z_d - z; pose: rows
 /// J_w, error (1/2) sum_k R e_k x R_d e_k.
-template <Chart C, typename S, int N, Task T>
+template <typename L, typename S, int N, Task T>
 CCR_FLATTEN void evaluate_task(const Model<S, N>& model, const KinematicsData<S, N>& kin,
                                const PathPoint<S>& desired, const SolverOptions<S>& options, TaskData<S, N, T>& task) {
-  constexpr int M = N == Dynamic ? Dynamic : dof_per_section(C) * N;
+  constexpr int M = L::template joints<N>();
   if constexpr (T == Task::position) {
     auto J = task.template jacobian<M>();
     // J J^T accumulated while each column is in registers: diagonal (xx, yy, zz) and the
     // products with the column rotated, (xy, yz, zx).
     Vec4<S> diagonal = Vec4<S>::Zero(), off_diagonal = Vec4<S>::Zero();
-    detail::tip_jacobians_in<C>(model, kin, J, static_cast<decltype(J)*>(nullptr), [&](const Vec4<S>& c) {
+    detail::tip_jacobians_in<L>(model, kin, J, static_cast<decltype(J)*>(nullptr), [&](const Vec4<S>& c) {
       diagonal += c.cwiseProduct(c);
       off_diagonal += c.cwiseProduct(Vec4<S>(c[1], c[2], c[0], c[3]));  // c[3] = 0: a lane permutation
     });
@@ -78,7 +78,7 @@ CCR_FLATTEN void evaluate_task(const Model<S, N>& model, const KinematicsData<S,
     A(2, 1) = off_diagonal[1];
     A(2, 2) = diagonal[2];
   } else {
-    detail::tip_jacobians_in<C>(model, kin, task.J_x, &task.J_w);
+    detail::tip_jacobians_in<L>(model, kin, task.J_x, &task.J_w);
     task.J.template topRows<3>() = task.J_x;
   }
   task.error.template head<3>() = desired.position - kin.op_tip;
@@ -96,12 +96,12 @@ CCR_FLATTEN void evaluate_task(const Model<S, N>& model, const KinematicsData<S,
   if constexpr (T != Task::position) task.gram = task.template gram_of_jacobian<M>();
 }
 
-/// evaluate_task with the model's chart chosen at run time.
+/// evaluate_task with the model's layout chosen at run time.
 template <typename S, int N, Task T>
 void evaluate_task(const Model<S, N>& model, const KinematicsData<S, N>& kin, const PathPoint<S>& desired,
                    const SolverOptions<S>& options, TaskData<S, N, T>& task) {
-  dispatch_chart(model.chart, 0, [&](auto chart) {
-    evaluate_task<decltype(chart)::value>(model, kin, desired, options, task);
+  dispatch_layout(model, 0, [&](auto layout) {
+    evaluate_task<decltype(layout)>(model, kin, desired, options, task);
     return 0;
   });
 }

@@ -1,0 +1,68 @@
+#pragma once
+/// \file layout.hpp
+/// How the chain's kernels see the sections of a model: all of one kind, known at compile
+/// time (Uniform<C>: offsets and loop bounds constant for fixed N, no dispatch), or of
+/// several kinds (Mixed: the kind of each section chosen at run time, one switch per
+/// section and kernel). dispatch_layout picks one for a model; every per-step kernel is
+/// written once against both.
+
+#include "ccr/model.hpp"
+
+namespace ccr {
+
+/// Every section of kind C.
+template <Chart C>
+struct Uniform {
+  static constexpr int kDof = SectionKind<C>::kDof;
+  /// The joint count for N sections at compile time (Dynamic for N = Dynamic).
+  template <int N>
+  static constexpr int joints() {
+    return N == Dynamic ? Dynamic : kDof * N;
+  }
+  /// Index in q of section i's first variable.
+  template <typename M>
+  static CCR_ALWAYS_INLINE int offset(const M&, int i) {
+    return i * kDof;
+  }
+  /// f(SectionKind<C>{}) for section i.
+  template <typename M, typename F>
+  static CCR_ALWAYS_INLINE void visit(const M&, int, F&& f) {
+    f(SectionKind<C>{});
+  }
+};
+
+/// Sections of several kinds.
+struct Mixed {
+  template <int N>
+  static constexpr int joints() {
+    return Dynamic;
+  }
+  template <typename M>
+  static CCR_ALWAYS_INLINE int offset(const M& model, int i) {
+    return model.offsets[i];
+  }
+  /// f(SectionKind<C>{}) for C the kind of section i.
+  template <typename M, typename F>
+  static CCR_ALWAYS_INLINE void visit(const M& model, int i, F&& f) {
+    dispatch_chart(model.charts[i], 0, [&](auto c) {
+      f(SectionKind<decltype(c)::value>{});
+      return 0;
+    });
+  }
+};
+
+/// f(Uniform<C>{}) when every section of model is of kind C, else f(Mixed{}).
+template <typename S, int N, typename R, typename F>
+R dispatch_layout(const Model<S, N>& model, R fallback, F&& f) {
+  if (model.mixed) return f(Mixed{});
+  return dispatch_chart(model.chart, fallback, [&](auto c) { return f(Uniform<decltype(c)::value>{}); });
+}
+
+/// f(i, SectionKind<C>{}) for every section i, C its kind (run-time dispatch; for code
+/// outside the per-step kernels).
+template <typename S, int N, typename F>
+void for_each_section(const Model<S, N>& model, F&& f) {
+  for (int i = 0; i < model.n; ++i) Mixed::visit(model, i, [&](auto kind) { f(i, kind); });
+}
+
+}  // namespace ccr

@@ -1,0 +1,66 @@
+#pragma once
+/// \file section_kinds.hpp
+/// Every kind of section (sections/*.hpp) and their properties by run-time chart, each
+/// read from its SectionKind through dispatch_chart.
+
+#include "ccr/chart.hpp"
+#include "ccr/sections/exponential.hpp"
+#include "ccr/sections/inextensible.hpp"
+#include "ccr/sections/paper.hpp"
+#include "ccr/sections/planar.hpp"
+
+namespace ccr {
+
+/// Variables of a section of this chart.
+constexpr int dof_per_section(Chart chart) {
+  return dispatch_chart(chart, 0, [](auto c) { return SectionKind<decltype(c)::value>::kDof; });
+}
+
+/// True when the chart has a variable bending-plane angle theta (the angle convention applies to it).
+constexpr bool has_theta(Chart chart) {
+  return dispatch_chart(chart, false, [](auto c) { return SectionKind<decltype(c)::value>::kThetaColumn >= 0; });
+}
+
+/// True when the chart bends in a fixed plane given by the model (the planar kinds).
+constexpr bool has_fixed_plane(Chart chart) {
+  return dispatch_chart(chart, false, [](auto c) { return SectionKind<decltype(c)::value>::kFixedPlane; });
+}
+
+/// True when the chart's bending plane is an angle, variable or fixed: the sections that
+/// relative angles can chain (every kind but the exponential ones).
+constexpr bool has_bending_plane(Chart chart) { return has_theta(chart) || has_fixed_plane(chart); }
+
+/// True when the arc length is a variable.
+constexpr bool is_extensible(Chart chart) {
+  return dispatch_chart(chart, false, [](auto c) { return SectionKind<decltype(c)::value>::kExtensible; });
+}
+
+/// Name as used in scenario files and Python ("paper", "inextensible", ...).
+constexpr const char* to_string(Chart chart) {
+  return dispatch_chart(chart, "unknown", [](auto c) { return SectionKind<decltype(c)::value>::kName; });
+}
+
+/// One line on the chart's variables and units.
+constexpr const char* chart_summary(Chart chart) {
+  return dispatch_chart(chart, "", [](auto c) { return SectionKind<decltype(c)::value>::kSummary; });
+}
+
+/// Name of variable k (0-based) of a section of this chart ("kappa", "beta", ...).
+constexpr const char* variable_name(Chart chart, int k) {
+  return dispatch_chart(chart, "", [k](auto c) { return SectionKind<decltype(c)::value>::kVariables[k]; });
+}
+
+/// Unit of variable k of a section of this chart ("1/m", "rad", "m").
+constexpr const char* variable_unit(Chart chart, int k) {
+  return dispatch_chart(chart, "", [k](auto c) { return SectionKind<decltype(c)::value>::kUnits[k]; });
+}
+
+/// The chart's calc (SectionKind::calc) with the chart chosen at run time: a section's
+/// state from its variables q_i, theta_abs its absolute plane angle, L0 its nominal length.
+template <typename S>
+Status set_section_from_chart(Chart chart, const S* q_i, S theta_abs, S L0, SectionState<S>& st) {
+  return dispatch_chart(chart, Status::invalid_input,
+                        [&](auto c) { return SectionKind<decltype(c)::value>::calc(q_i, theta_abs, L0, st); });
+}
+
+}  // namespace ccr

@@ -1,0 +1,101 @@
+#pragma once
+/// \file sections/exponential.hpp
+/// The exponential sections: variables (u, v) = bend (cos theta, sin theta) [rad], the
+/// bending rotation vector itself, with the arc length fixed at L0 (exponential) or free as
+/// a third variable s [m] (exponential_extensible). Regular everywhere (for s > 0).
+
+#include "ccr/sections/section_kind.hpp"
+
+namespace ccr {
+
+namespace detail {
+
+/// The exponential kinds, Extensible choosing whether s is a variable.
+template <Chart C, bool Extensible>
+struct ExponentialKind {
+  static constexpr Chart kChart = C;
+  static constexpr int kDof = Extensible ? 3 : 2;
+  static constexpr bool kExtensible = Extensible;
+  static constexpr int kThetaColumn = -1;
+  static constexpr bool kFixedPlane = false;
+
+  template <typename S>
+  static CCR_ALWAYS_INLINE Status calc(const S* q, S, S L0, SectionState<S>& st) {
+    const S s = Extensible ? q[2] : L0;
+    if (!finite_values(q[0], q[1], s) || !(s > S(0))) return Status::invalid_input;
+    evaluate_section(s, q[0], q[1], st);
+    st.theta = S(0);
+    st.dxi_dq << S(0), S(0), S(1),  //
+        S(1), S(0), S(0),           //
+        S(0), S(1), S(0);
+    return Status::ok;
+  }
+
+  /// u = bend cos, v = bend sin: d/du = cos d/d(bend) - sin d/d(theta) / bend, d/dv likewise.
+  template <typename S>
+  static CCR_ALWAYS_INLINE void keep(const SectionState<S>& st, const Vec4<S>& e, const Vec4<S>& b2, const Vec4<S>&,
+                                     SectionGeometry<S>& geo) {
+    geo.bend_velocity = KeptVectors<S>::bend_velocity(st, e, b2);
+    KeptVectors<S>::turn_per_bend(st, e, b2, geo);
+  }
+
+  template <typename S>
+  static CCR_ALWAYS_INLINE void columns(const SectionState<S>& st, const SectionGeometry<S>& geo, const Vec4<S>& lever,
+                                        SectionColumn<S>* out) {
+    const SectionColumn<S> b = Columns<S>::bend(geo, lever), t = Columns<S>::turn(geo, lever);
+    const S c = st.cos_t, s = st.sin_t;
+    out[0] = SectionColumn<S>{c * b.dx - s * t.dx, c * b.dw - s * t.dw};
+    out[1] = SectionColumn<S>{s * b.dx + c * t.dx, s * b.dw + c * t.dw};
+    if constexpr (Extensible) out[2] = Columns<S>::arc(st, geo);
+  }
+
+  /// s within [s_min, s_max] (extensible), then |(u, v)| <= min(beta_max, kappa_lim s) radially.
+  template <typename S>
+  static bool project(S* q, const SectionBounds<S>& b) {
+    using std::sqrt;
+    bool changed = Extensible && clamp_to(q[2], b.s_min, b.s_max);
+    const S s = Extensible ? q[2] : b.L0;
+    const S lim = std::min(b.beta_max, b.kappa_lim * s);
+    const S beta = sqrt(q[0] * q[0] + q[1] * q[1]);
+    if (beta > lim) {
+      q[0] *= lim / beta;
+      q[1] *= lim / beta;
+      changed = true;
+    }
+    return changed;
+  }
+
+  template <typename S>
+  static void from_natural(S s, S u, S v, S, S* q) {
+    q[0] = u;
+    q[1] = v;
+    if constexpr (Extensible) q[2] = s;
+  }
+
+  template <typename S>
+  static void bent_start(S L0, S* q) {
+    q[0] = S(0.1);
+    q[1] = S(0);
+    if constexpr (Extensible) q[2] = L0;
+  }
+};
+
+}  // namespace detail
+
+template <>
+struct SectionKind<Chart::exponential> : detail::ExponentialKind<Chart::exponential, false> {
+  static constexpr const char* kName = "exponential";
+  static constexpr const char* kVariables[kDof] = {"u", "v"};
+  static constexpr const char* kUnits[kDof] = {"rad", "rad"};
+  static constexpr const char* kSummary = "(u, v) = beta (cos theta, sin theta) [rad], arc length fixed at L0";
+};
+
+template <>
+struct SectionKind<Chart::exponential_extensible> : detail::ExponentialKind<Chart::exponential_extensible, true> {
+  static constexpr const char* kName = "exponential_extensible";
+  static constexpr const char* kVariables[kDof] = {"u", "v", "s"};
+  static constexpr const char* kUnits[kDof] = {"rad", "rad", "m"};
+  static constexpr const char* kSummary = "(u [rad], v [rad], s [m]): exponential with a free arc length";
+};
+
+}  // namespace ccr

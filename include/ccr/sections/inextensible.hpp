@@ -1,0 +1,71 @@
+#pragma once
+/// \file sections/inextensible.hpp
+/// The inextensible section: variables (bend [rad], theta [rad]), arc length fixed at L0.
+/// The theta column vanishes at straight.
+
+#include "ccr/detail/sincos.hpp"
+#include "ccr/sections/section_kind.hpp"
+
+namespace ccr {
+
+template <>
+struct SectionKind<Chart::inextensible> {
+  static constexpr Chart kChart = Chart::inextensible;
+  static constexpr const char* kName = "inextensible";
+  static constexpr int kDof = 2;
+  static constexpr bool kExtensible = false;
+  static constexpr int kThetaColumn = 1;
+  static constexpr bool kFixedPlane = false;
+  static constexpr const char* kVariables[kDof] = {"beta", "theta"};
+  static constexpr const char* kUnits[kDof] = {"rad", "rad"};
+  static constexpr const char* kSummary = "(beta [rad], theta [rad]), arc length fixed at L0";
+
+  template <typename S>
+  static CCR_ALWAYS_INLINE Status calc(const S* q, S theta_abs, S L0, SectionState<S>& st) {
+    const S bend = q[0];
+    if (!detail::finite_values(bend, theta_abs, L0)) return Status::invalid_input;
+    S sn, ct;
+    detail::sincos(theta_abs, sn, ct);
+    evaluate_section(L0, bend, ct, sn, st);
+    st.theta = theta_abs;
+    set_bend_columns(st, 0, true);
+    st.dxi_dq.col(2).setZero();
+    return st.beta <= near_straight_angle<S>() ? Status::near_singular : Status::ok;
+  }
+
+  template <typename S>
+  static CCR_ALWAYS_INLINE void keep(const SectionState<S>& st, const Vec4<S>& e, const Vec4<S>& b2, const Vec4<S>&,
+                                     SectionGeometry<S>& geo) {
+    geo.bend_velocity = detail::KeptVectors<S>::bend_velocity(st, e, b2);
+    detail::KeptVectors<S>::turn(st, e, b2, geo);
+  }
+
+  template <typename S>
+  static CCR_ALWAYS_INLINE void columns(const SectionState<S>&, const SectionGeometry<S>& geo, const Vec4<S>& lever,
+                                        SectionColumn<S>* out) {
+    out[0] = detail::Columns<S>::bend(geo, lever);
+    out[1] = detail::Columns<S>::turn(geo, lever);
+  }
+
+  /// |bend| <= min(beta_max, kappa_lim L0).
+  template <typename S>
+  static bool project(S* q, const SectionBounds<S>& b) {
+    const S lim = std::min(b.beta_max, b.kappa_lim * b.L0);
+    return detail::clamp_to(q[0], -lim, lim);
+  }
+
+  template <typename S>
+  static void from_natural(S, S u, S v, S theta_out, S* q) {
+    using std::sqrt;
+    q[0] = sqrt(u * u + v * v);
+    q[1] = theta_out;
+  }
+
+  template <typename S>
+  static void bent_start(S, S* q) {
+    q[0] = S(0.1);
+    q[1] = S(0);
+  }
+};
+
+}  // namespace ccr
