@@ -148,6 +148,8 @@ void bind_model(py::module_& m) {
       .value("inextensible", ccr::Chart::inextensible, "(beta [rad], theta [rad]), arc length fixed at L0.")
       .value("exponential", ccr::Chart::exponential, "(u, v) = beta (cos theta, sin theta) [rad], arc length L0.")
       .value("exponential_extensible", ccr::Chart::exponential_extensible, "(u [rad], v [rad], s [m]).")
+      .value("planar", ccr::Chart::planar, "(beta [rad]) in a fixed plane (plane_angles), arc length L0.")
+      .value("planar_extensible", ccr::Chart::planar_extensible, "(beta [rad], s [m]) in a fixed plane.")
       .finalize();
   py::native_enum<ccr::AngleConvention>(m, "AngleConvention", "enum.Enum",
                                         "How theta is written (ccr::AngleConvention).")
@@ -172,13 +174,37 @@ void bind_model(py::module_& m) {
   robot.def(py::init([](py::object lengths, py::object chart, py::object angles, py::object cables,
                         py::object cable_model, py::object disk_gaps, py::object disk_thickness, py::object shared_holes,
                         py::object base_rotation, py::object base_position, py::object tool_rotation,
-                        py::object tool_offset, py::object limits, py::object cable_travel, py::object dynamic) {
+                        py::object tool_offset, py::object limits, py::object cable_travel, py::object dynamic,
+                        py::object section_charts, py::object plane_angles, py::object spacers) {
               ccr::RobotSpec<double> spec;
               const Array l = to_array(lengths, "lengths");
               if (l.ndim() != 1) fail("lengths: expected shape (n,), got " + shape_string(l));
               require_finite(l, "lengths");
               spec.lengths.assign(l.data(), l.data() + l.size());
               spec.chart = chart_arg(chart);
+              if (!section_charts.is_none()) {
+                int k = 0;
+                for (py::handle c : section_charts)
+                  spec.section_charts.push_back(chart_arg(c, "section_charts[" + std::to_string(k++) + "]"));
+              }
+              if (!plane_angles.is_none()) {
+                const Array a = to_array(plane_angles, "plane_angles");
+                if (a.ndim() != 1) fail("plane_angles: expected shape (n,), got " + shape_string(a));
+                require_finite(a, "plane_angles");
+                spec.plane_angles.assign(a.data(), a.data() + a.size());
+              }
+              if (!spacers.is_none()) {
+                int k = 0;
+                for (py::handle sp : spacers) {
+                  const std::string where = "spacers[" + std::to_string(k++) + "]";
+                  if (!py::isinstance<py::sequence>(sp) || py::len(sp) != 2)
+                    fail(where + ": expected (after, length): the section it follows (from 1) and its length [m], got " +
+                         py::repr(sp).cast<std::string>());
+                  const py::sequence pair = py::reinterpret_borrow<py::sequence>(sp);
+                  spec.spacers.push_back({int_arg(pair[0], where + ".after", 1, 1 << 20),
+                                          scalar_arg(pair[1], where + ".length")});
+                }
+              }
               spec.angles = angles_arg(angles);
               spec.cables = cables_from_python(cables);
               spec.cable_model = cable_model_arg(cable_model);
@@ -198,15 +224,56 @@ void bind_model(py::module_& m) {
             py::arg("disk_thickness") = 0.0, py::arg("shared_holes") = false, py::arg("base_rotation") = py::none(),
             py::arg("base_position") = py::none(), py::arg("tool_rotation") = py::none(),
             py::arg("tool_offset") = py::none(), py::arg("limits") = py::none(),
-            py::arg("cable_travel") = std::numeric_limits<double>::infinity(), py::arg("dynamic") = false);
+            py::arg("cable_travel") = std::numeric_limits<double>::infinity(), py::arg("dynamic") = false,
+            py::arg("section_charts") = py::none(), py::arg("plane_angles") = py::none(), py::arg("spacers") = py::none());
 
   robot.def_property_readonly("n", &Robot::n, "Number of sections.")
-      .def_property_readonly("dof", &Robot::dof, "Length m of the joint vector q (2 or 3 per section).")
+      .def_property_readonly("dof", &Robot::dof, "Length m of the joint vector q: the sum of the sections' variable counts.")
       .def_property_readonly(
-          "dof_per_section", [](const Robot& r) { return ccr::dof_per_section(r.spec().chart); },
-          "Joint variables per section (3 for paper and exponential_extensible, else 2).")
+          "dof_per_section",
+          [](const Robot& r) {
+            const int d = ccr::dof_per_section(r.spec().section_chart(0));
+            for (int i = 1; i < r.n(); ++i)
+              if (ccr::dof_per_section(r.spec().section_chart(i)) != d)
+                fail("dof_per_section: the sections have different variable counts; see section_dofs");
+            return d;
+          },
+          "Joint variables per section when all sections have the same count (else CcrError; see section_dofs).")
+      .def_property_readonly(
+          "section_dofs",
+          [](const Robot& r) {
+            py::list out;
+            for (int i = 0; i < r.n(); ++i) out.append(ccr::dof_per_section(r.spec().section_chart(i)));
+            return py::tuple(out);
+          },
+          "Joint variables of each section, a tuple of n ints (q holds them section after section).")
       .def_property_readonly("chart", [](const Robot& r) { return ccr::to_string(r.spec().chart); },
-                             "Chart name: 'paper', 'inextensible', 'exponential' or 'exponential_extensible'.")
+                             "Chart name of every section without its own (section_charts): 'paper', 'inextensible', "
+                             "'exponential', 'exponential_extensible', 'planar' or 'planar_extensible'.")
+      .def_property_readonly(
+          "section_charts",
+          [](const Robot& r) {
+            py::list out;
+            for (int i = 0; i < r.n(); ++i) out.append(ccr::to_string(r.spec().section_chart(i)));
+            return py::tuple(out);
+          },
+          "Chart name of each section, a tuple of n strings.")
+      .def_property_readonly(
+          "plane_angles",
+          [](const Robot& r) {
+            std::vector<double> a;
+            for (int i = 0; i < r.n(); ++i) a.push_back(r.spec().plane_angle(i));
+            return section_vector_numpy(a.data(), r.n());
+          },
+          "Fixed plane angle of each section, shape (n,) [rad] (planar sections; 0 for the others).")
+      .def_property_readonly(
+          "spacers",
+          [](const Robot& r) {
+            py::list out;
+            for (const auto& sp : r.spec().spacers) out.append(py::make_tuple(sp.after, sp.length));
+            return out;
+          },
+          "Rigid spacers as (after, length [m]) pairs: after section `after` (from 1).")
       .def_property_readonly("angles", [](const Robot& r) { return ccr::to_string(r.spec().angles); },
                              "Angle convention: 'absolute' or 'relative'.")
       .def_property_readonly(
@@ -260,6 +327,12 @@ void bind_model(py::module_& m) {
       .def("__repr__", [](const Robot& r) {
         const auto& s = r.spec();
         std::string out = "Robot(lengths=" + repr_vector(s.lengths) + ", chart='" + ccr::to_string(s.chart) + "'";
+        if (!s.section_charts.empty()) {
+          out += ", section_charts=(";
+          for (int i = 0; i < r.n(); ++i) out += std::string(i ? ", " : "") + "'" + ccr::to_string(s.section_chart(i)) + "'";
+          out += ")";
+        }
+        if (!s.spacers.empty()) out += ", spacers=" + std::to_string(s.spacers.size());
         if (ccr::has_theta(s.chart)) out += std::string(", angles='") + ccr::to_string(s.angles) + "'";
         out += ", cables=" + std::to_string(s.cables.size());
         if (!s.cables.empty()) out += std::string(" (") + ccr::to_string(s.cable_model) + ")";

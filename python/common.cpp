@@ -28,7 +28,7 @@ std::string repr_of(py::handle obj) {
 }
 
 template <typename E>
-E enum_arg(py::handle obj, const char* what, std::initializer_list<std::pair<const char*, E>> table) {
+E enum_arg(py::handle obj, const std::string& what, const std::vector<std::pair<std::string, E>>& table) {
   if (py::isinstance<py::str>(obj)) {
     const std::string name = obj.cast<std::string>();
     for (const auto& entry : table)
@@ -41,7 +41,7 @@ E enum_arg(py::handle obj, const char* what, std::initializer_list<std::pair<con
   }
   std::string names;
   for (const auto& entry : table) names += std::string(names.empty() ? "" : ", ") + "'" + entry.first + "'";
-  fail(std::string(what) + ": expected one of " + names + ", got " + repr_of(obj));
+  fail(what + ": expected one of " + names + ", got " + repr_of(obj));
 }
 
 }  // namespace
@@ -196,12 +196,10 @@ Array joints_batch_arg(const Robot& robot, py::handle obj, const std::string& na
   return a;
 }
 
-ccr::Chart chart_arg(py::handle obj) {
-  return enum_arg<ccr::Chart>(obj, "chart",
-                              {{"paper", ccr::Chart::paper},
-                               {"inextensible", ccr::Chart::inextensible},
-                               {"exponential", ccr::Chart::exponential},
-                               {"exponential_extensible", ccr::Chart::exponential_extensible}});
+ccr::Chart chart_arg(py::handle obj, const std::string& name) {
+  std::vector<std::pair<std::string, ccr::Chart>> charts;
+  for (const ccr::Chart c : ccr::kCharts) charts.push_back({ccr::to_string(c), c});
+  return enum_arg<ccr::Chart>(obj, name, charts);
 }
 
 ccr::AngleConvention angles_arg(py::handle obj) {
@@ -262,21 +260,12 @@ void fallback_row(const ccr::RobotSpec<double>& spec, ccr::Task task, const ccr:
   out.push_back(rec.t);
   for (const ccr::Vec3<double>* v : {&rec.xd, &rec.xd_dot, &rec.x, &rec.e})
     for (int a = 0; a < 3; ++a) out.push_back((*v)[a]);
-  const int d = ccr::dof_per_section(spec.chart);
+  int offset = 0;
   for (int i = 0; i < static_cast<int>(spec.lengths.size()); ++i) {
-    const double* q = rec.q.data() + i * d;
     const double s = rec.s[i];
     double kappa = 0.0, beta = 0.0, theta = 0.0;
-    switch (spec.chart) {
-      case ccr::Chart::paper: kappa = q[0], beta = q[1], theta = q[2]; break;
-      case ccr::Chart::inextensible: beta = q[0], theta = q[1], kappa = beta / s; break;
-      case ccr::Chart::exponential:
-      case ccr::Chart::exponential_extensible:
-        beta = std::hypot(q[0], q[1]);
-        theta = beta > 0.0 ? std::atan2(q[1], q[0]) : 0.0;
-        kappa = beta / s;
-        break;
-    }
+    ccr::written_bending(spec.section_chart(i), rec.q.data() + offset, s, spec.plane_angle(i), kappa, beta, theta);
+    offset += ccr::dof_per_section(spec.section_chart(i));
     out.insert(out.end(), {kappa, beta, theta, s});
   }
   for (Eigen::Index j = 0; j < rec.delta.size(); ++j)

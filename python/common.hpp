@@ -80,7 +80,7 @@ class Robot {
   const ccr::RobotSpec<double>& spec() const { return data_->spec; }
   const std::shared_ptr<const RobotData>& data() const { return data_; }
   int n() const { return static_cast<int>(data_->spec.lengths.size()); }
-  int dof() const { return n() * ccr::dof_per_section(data_->spec.chart); }
+  int dof() const { return data_->spec.dof(); }
   int cable_count() const { return static_cast<int>(data_->spec.cables.size()); }
   /// True when the model is the ccr::Dynamic instantiation.
   bool is_dynamic() const { return data_->model.index() + 1 == std::variant_size_v<ModelVariant>; }
@@ -138,24 +138,25 @@ Array joints_batch_arg(const Robot& robot, py::handle obj, const std::string& na
 /// Explains why forward kinematics rejected a finite q (which section, which chart rule).
 template <typename M>
 std::string explain_invalid_configuration(const M& model, const double* q, const std::string& name) {
-  const int d = model.dof_per_section();
-  const std::string chart = ccr::to_string(model.chart);
-  for (int i = 0; i < model.n; ++i) {
-    const double* qi = q + i * d;
+  std::string why;
+  ccr::for_each_section(model, [&](int i, auto kind) {
+    using K = decltype(kind);
+    const double* qi = q + model.offset(i);
     const std::string where = name + ": section " + std::to_string(i + 1);
-    if (model.chart == ccr::Chart::paper) {
+    if (!why.empty()) return;
+    if constexpr (K::kChart == ccr::Chart::paper) {
       if (qi[0] == 0.0)
-        return where + " has kappa = 0; the paper chart (kappa, beta, theta) does not contain straight "
-                       "sections (use a small kappa, or the inextensible or exponential chart)";
-      if (!(qi[1] / qi[0] > 0.0))
-        return where + " has arc length beta/kappa = " + std::to_string(qi[1] / qi[0]) +
-               " m; the paper chart needs beta/kappa > 0 (kappa and beta of the same sign, beta != 0)";
-    } else if (model.chart == ccr::Chart::exponential_extensible) {
-      if (!(qi[2] > 0.0))
-        return where + " has arc length s = " + std::to_string(qi[2]) + " m; it must be > 0";
+        why = where + " has kappa = 0; the paper chart (kappa, beta, theta) does not contain straight "
+                      "sections (use a small kappa, or the inextensible or exponential chart)";
+      else if (!(qi[1] / qi[0] > 0.0))
+        why = where + " has arc length beta/kappa = " + std::to_string(qi[1] / qi[0]) +
+              " m; the paper chart needs beta/kappa > 0 (kappa and beta of the same sign, beta != 0)";
+    } else if constexpr (K::kExtensible) {
+      if (!(qi[K::kDof - 1] > 0.0))
+        why = where + " has arc length s = " + std::to_string(qi[K::kDof - 1]) + " m; it must be > 0";
     }
-  }
-  return name + ": configuration outside the " + chart + " chart";
+  });
+  return why.empty() ? name + ": configuration outside the " + ccr::to_string(model.chart) + " chart" : why;
 }
 
 /// Forward kinematics at q (model.dof() doubles, already checked finite) into a new
@@ -277,7 +278,7 @@ py::dict options_dict(const ccr::SolverOptions<double>& options, ccr::Task task)
 // Enums from strings
 
 /// Parses a chart name or a pyccr.Chart member.
-ccr::Chart chart_arg(py::handle obj);
+ccr::Chart chart_arg(py::handle obj, const std::string& name = "chart");
 ccr::AngleConvention angles_arg(py::handle obj);
 ccr::CableModel cable_model_arg(py::handle obj);
 ccr::Task task_arg(py::handle obj);

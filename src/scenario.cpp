@@ -116,25 +116,25 @@ Mat3<double> rpy_to_rotation(const Vec3<double>& rpy) {
       .toRotationMatrix();
 }
 
-/// Joint variable names of a chart, per section (for messages and the JSON).
-std::vector<std::string> joint_names(Chart chart) {
-  switch (chart) {
-    case Chart::paper: return {"kappa", "beta", "theta"};
-    case Chart::inextensible: return {"beta", "theta"};
-    case Chart::exponential: return {"u", "v"};
-    case Chart::exponential_extensible: return {"u", "v", "s"};
-  }
-  return {};
+/// The chart names, in the enum's order (scenario files and messages).
+std::vector<std::string> chart_names() {
+  std::vector<std::string> names;
+  for (const Chart c : kCharts) names.push_back(to_string(c));
+  return names;
 }
 
-std::vector<std::string> joint_units(Chart chart) {
-  switch (chart) {
-    case Chart::paper: return {"1/m", "rad", "rad"};
-    case Chart::inextensible: return {"rad", "rad"};
-    case Chart::exponential: return {"rad", "rad"};
-    case Chart::exponential_extensible: return {"rad", "rad", "m"};
-  }
-  return {};
+/// The chart of a name from chart_names().
+Chart chart_named(const std::string& name) {
+  for (const Chart c : kCharts)
+    if (name == to_string(c)) return c;
+  return Chart::paper;
+}
+
+/// The variables of a section of this chart, as "kappa, beta, theta".
+std::string variable_list(Chart chart) {
+  std::string out;
+  for (int c = 0; c < dof_per_section(chart); ++c) out += std::string(c ? ", " : "") + variable_name(chart, c);
+  return out;
 }
 
 // ---------------------------------------------------------------------------
@@ -142,9 +142,11 @@ std::vector<std::string> joint_units(Chart chart) {
 
 const std::vector<std::string> kTopKeys = {"name", "description", "robot", "cables", "limits", "path", "solver", "output"};
 const std::vector<std::string> kRobotKeys = {"lengths",        "chart",          "angles",
+                                             "section_charts", "plane_angles",   "plane_angles_deg", "spacers",
                                              "base_position",  "base_rotation",  "base_rotation_rpy",
                                              "base_rotation_rpy_deg",            "tool_offset",
                                              "tool_rotation",  "tool_rotation_rpy", "tool_rotation_rpy_deg"};
+const std::vector<std::string> kSpacerKeys = {"after", "length"};
 const std::vector<std::string> kCableCommonKeys = {"layout", "model", "disk_gaps", "disk_thickness"};
 const std::vector<std::string> kCableListKeys = {"section", "radius", "angle", "angle_deg"};
 const std::vector<std::string> kLimitKeys = {"beta_max",    "beta_max_deg",  "kappa_max",  "s_min",
@@ -421,6 +423,7 @@ class Parser {
   const toml::table* output_ = nullptr;
   std::vector<std::size_t> cable_order_;  // explicit list: the list index of each model cable
   std::string base_rotation_key_, tool_rotation_key_, target_rotation_key_;
+  std::string plane_angles_key_;  ///< "robot.plane_angles_deg" when the file gave degrees
 };
 
 void Parser::fail_library(const BuildResult& result) const {
@@ -448,7 +451,9 @@ void Parser::fail_library(const BuildResult& result) const {
       index = 0;
     }
   } else if (index > 0) {
-    key = field.head;
+    key = field.head == "robot.plane_angles" && !plane_angles_key_.empty() ? plane_angles_key_ : field.head;
+  } else if (key == "robot.plane_angles" && !plane_angles_key_.empty()) {
+    key = plane_angles_key_;
   } else if (key == "robot.base_rotation" && !base_rotation_key_.empty()) {
     key = base_rotation_key_;
   } else if (key == "robot.tool_rotation" && !tool_rotation_key_.empty()) {
@@ -497,12 +502,38 @@ void Parser::parse_robot(Scenario& sc) {
   if (!lengths) fail("robot.lengths", robot_, "required: the nominal arc length L0 of each section [m], e.g. [0.3, 0.5, 0.7]");
   r.lengths = numbers("robot.lengths", *lengths);
   if (r.lengths.empty()) fail("robot.lengths", lengths, "at least one section is required");
-  if (const toml::node* n = node_at(robot_, "chart")) {
-    const std::string c = choice("robot.chart", *n, {"paper", "inextensible", "exponential", "exponential_extensible"});
-    r.chart = c == "paper" ? Chart::paper
-              : c == "inextensible" ? Chart::inextensible
-              : c == "exponential" ? Chart::exponential
-                                   : Chart::exponential_extensible;
+  if (const toml::node* n = node_at(robot_, "chart")) r.chart = chart_named(choice("robot.chart", *n, chart_names()));
+  if (const toml::node* n = node_at(robot_, "section_charts")) {
+    const toml::array& a = array("robot.section_charts", *n);
+    for (std::size_t k = 0; k < a.size(); ++k)
+      r.section_charts.push_back(chart_named(choice("robot.section_charts[" + std::to_string(k + 1) + "]", a[k], chart_names())));
+  }
+  const toml::node* planes = node_at(robot_, "plane_angles");
+  const toml::node* planes_deg = node_at(robot_, "plane_angles_deg");
+  if (planes && planes_deg) fail("robot.plane_angles_deg", planes_deg, "give robot.plane_angles [rad] or robot.plane_angles_deg [deg], not both");
+  if (planes) r.plane_angles = numbers("robot.plane_angles", *planes);
+  if (planes_deg) {
+    plane_angles_key_ = "robot.plane_angles_deg";
+    for (const double deg : numbers("robot.plane_angles_deg", *planes_deg)) r.plane_angles.push_back(deg * kDeg);
+  }
+  if (const toml::node* n = node_at(robot_, "spacers")) {
+    const toml::array& a = array("robot.spacers", *n);
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      const std::string key = "robot.spacers[" + std::to_string(k + 1) + "]";
+      if (!a[k].is_table()) fail_type(key, a[k], "a table {after = 1, length = 0.05}");
+      const toml::table& e = *a[k].as_table();
+      check_keys(e, key, kSpacerKeys);
+      SpacerSpec<double> sp;
+      const toml::node* after = e.get("after");
+      if (!after) fail(key + ".after", &a[k], "required: the section the spacer follows, from 1");
+      const long long at = integer(key + ".after", *after);
+      if (at < 1 || at > 1000000) fail(key + ".after", after, "must be a section number (got " + repr(*after) + ")");
+      sp.after = static_cast<int>(at);
+      const toml::node* length = e.get("length");
+      if (!length) fail(key + ".length", &a[k], "required: the spacer's length [m]");
+      sp.length = number(key + ".length", *length);
+      r.spacers.push_back(sp);
+    }
   }
   if (const toml::node* n = node_at(robot_, "angles"))
     r.angles = choice("robot.angles", *n, {"absolute", "relative"}) == "absolute" ? AngleConvention::absolute
@@ -853,47 +884,43 @@ void Parser::parse_solver_options(Scenario& sc, const Model<double, Dynamic>& mo
 }
 
 void Parser::parse_q0(Scenario& sc, const Model<double, Dynamic>& model) {
-  const int d = model.dof_per_section();
-  const std::vector<std::string> names = joint_names(model.chart);
   const toml::node* n = node_at(solver_, "q0");
   if (!n) {
-    // Default: every section bent by 0.1 rad at theta = 0, at its nominal length.
+    // Default: every section slightly bent (SectionKind::bent_start), at its nominal length.
     sc.q0.resize(model.dof());
-    for (int i = 0; i < model.n; ++i) {
-      const double L = model.lengths[i];
-      double* q = sc.q0.data() + i * d;
-      switch (model.chart) {
-        case Chart::paper: q[0] = 0.1 / L, q[1] = 0.1, q[2] = 0; break;
-        case Chart::inextensible: q[0] = 0.1, q[1] = 0; break;
-        case Chart::exponential: q[0] = 0.1, q[1] = 0; break;
-        case Chart::exponential_extensible: q[0] = 0.1, q[1] = 0, q[2] = L; break;
-      }
-    }
+    for_each_section(model, [&](int i, auto kind) {
+      decltype(kind)::bent_start(model.lengths[i], sc.q0.data() + model.offset(i));
+    });
     return;
   }
   const std::vector<double> q = numbers("solver.q0", *n);
   std::string layout;
-  for (std::size_t c = 0; c < names.size(); ++c) layout += (c ? ", " : "") + names[c];
+  if (!model.mixed) {
+    layout = variable_list(model.chart) + " per section, chart \"" + to_string(model.chart) + "\"";
+  } else {
+    for (int i = 0; i < model.n; ++i)
+      layout += (i ? "; " : "") + std::string("section ") + std::to_string(i + 1) + ": " + variable_list(model.charts[i]);
+  }
   if (static_cast<int>(q.size()) != model.dof())
-    fail("solver.q0", n, "must have " + std::to_string(model.dof()) + " values (" + layout + " per section, chart \"" +
-                             to_string(model.chart) + "\"), got " + std::to_string(q.size()));
+    fail("solver.q0", n, "must have " + std::to_string(model.dof()) + " values (" + layout + "), got " +
+                             std::to_string(q.size()));
   for (std::size_t k = 0; k < q.size(); ++k)
     if (!std::isfinite(q[k])) fail("solver.q0", n, "value " + std::to_string(k + 1) + " must be finite (got " + short_double(q[k]) + ")");
   sc.q0 = Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size()));
-  // Inside the chart, section by section (the paper chart: s = beta / kappa > 0).
-  double theta_abs = 0;
-  for (int i = 0; i < model.n; ++i) {
-    const double* qi = sc.q0.data() + i * d;
-    if (has_theta(model.chart)) theta_abs = model.angles == AngleConvention::relative ? theta_abs + qi[d - 1] : qi[d - 1];
+  // Inside each section's chart (the paper chart: s = beta / kappa > 0).
+  AngleChain<double> angles{model.angles == AngleConvention::relative};
+  for_each_section(model, [&](int i, auto kind) {
+    using K = decltype(kind);
+    const double* qi = sc.q0.data() + model.offset(i);
     SectionState<double> st;
-    if (set_section_from_chart(model.chart, qi, theta_abs, model.lengths[i], st) == Status::invalid_input) {
-      const std::string rule = model.chart == Chart::paper
+    if (K::calc(qi, angles.template next<K>(qi, model.plane_angle[i]), model.lengths[i], st) == Status::invalid_input) {
+      const std::string rule = K::kChart == Chart::paper
                                    ? "the arc length s = beta / kappa must be finite and > 0 (kappa != 0, with the sign of beta)"
                                    : "the arc length s must be > 0";
-      fail("solver.q0", n, "section " + std::to_string(i + 1) + " is outside the \"" + to_string(model.chart) +
+      fail("solver.q0", n, "section " + std::to_string(i + 1) + " is outside the \"" + to_string(K::kChart) +
                                "\" chart: " + rule);
     }
-  }
+  });
 }
 
 void Parser::parse_output(Scenario& sc) {
@@ -1196,13 +1223,27 @@ std::string scenario_json(const Scenario& sc) {
   w.key("sections").value(n);
   w.key("lengths_m").numbers(r.lengths);
   w.key("chart").value(to_string(r.chart));
+  w.key("section_charts").begin_array(true);
+  for (int i = 0; i < n; ++i) w.value(to_string(model.charts[i]));
+  w.end_array();
+  w.key("plane_angles_rad").numbers(to_vector(model.plane_angle));
+  w.key("spacers").begin_array();
+  for (const SpacerSpec<double>& sp : r.spacers) {
+    w.begin_object();
+    w.key("after").value(sp.after);
+    w.key("length_m").value(sp.length);
+    w.end_object();
+  }
+  w.end_array();
   w.key("angles").value(to_string(r.angles));
-  w.key("dof_per_section").value(model.dof_per_section());
+  w.key("dof").value(model.dof());
   w.key("joint_variables").begin_array(true);
-  for (const std::string& s : joint_names(r.chart)) w.value(s);
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < model.section_dof(i); ++c) w.value(variable_name(model.charts[i], c) + std::to_string(i + 1));
   w.end_array();
   w.key("joint_units").begin_array(true);
-  for (const std::string& s : joint_units(r.chart)) w.value(s);
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < model.section_dof(i); ++c) w.value(variable_unit(model.charts[i], c));
   w.end_array();
   w.key("base_position_m").numbers(to_vector(r.base_position));
   w.key("base_rotation");

@@ -32,26 +32,12 @@ std::vector<int> cable_indices(const RobotSpec<double>& robot) {
   return out;
 }
 
-/// kappa [1/m], beta [rad], theta [rad] of section i from a record, in the run's chart and convention.
+/// kappa [1/m], beta [rad], theta [rad] of section i from a record, as written (ccr::written_bending).
 void section_values(const RobotSpec<double>& robot, const Record& rec, int i, double& kappa, double& beta,
                     double& theta) {
-  const int d = dof_per_section(robot.chart);
-  const double* q = rec.q.data() + i * d;
-  const double s = rec.s[i];
-  switch (robot.chart) {
-    case Chart::paper:
-      kappa = q[0], beta = q[1], theta = q[2];
-      return;
-    case Chart::inextensible:
-      beta = q[0], theta = q[1], kappa = beta / s;
-      return;
-    case Chart::exponential:
-    case Chart::exponential_extensible:
-      beta = std::hypot(q[0], q[1]);
-      theta = beta > 0 ? std::atan2(q[1], q[0]) : 0.0;
-      kappa = beta / s;
-      return;
-  }
+  int offset = 0;
+  for (int k = 0; k < i; ++k) offset += dof_per_section(robot.section_chart(k));
+  written_bending(robot.section_chart(i), rec.q.data() + offset, rec.s[i], robot.plane_angle(i), kappa, beta, theta);
 }
 
 bool has_orientation_column(const Scenario& sc) { return sc.task != Task::position; }
@@ -173,7 +159,7 @@ struct Accumulator {
       sum.s_min[j] = std::min(sum.s_min[j], s);
       sum.s_max[j] = std::max(sum.s_max[j], s);
       LimitHits& h = sum.limit_hits[j];
-      if (is_extensible(model.chart)) {
+      if (is_extensible(model.charts[i])) {
         if (s <= model.s_min[i] * (1 + tol)) ++h.s_min;
         if (std::isfinite(model.s_max[i]) && s >= model.s_max[i] * (1 - tol)) ++h.s_max;
       }
@@ -240,8 +226,8 @@ void run_task(const Scenario& sc, const Model<double, Dynamic>& model, RunSummar
   const Status status = run.status();
   sum.steps = calls > 0 ? calls - 1 : 0;
   if (status == Status::invalid_input) {
-    std::string why = "a configuration left the \"" + std::string(to_string(model.chart)) + "\" chart or became non-finite";
-    if (model.chart == Chart::paper)
+    std::string why = "a configuration left a section's chart or became non-finite";
+    if (std::find(model.charts.begin(), model.charts.end(), Chart::paper) != model.charts.end())
       why += " (e.g. an arc length s = beta / kappa reached zero or a section became straight; limits.s_min_ratio keeps "
              "arc lengths away from zero)";
     throw RunError(status, sc.source + ": the run failed: the solver reported invalid_input in the step after t = " +
@@ -371,6 +357,20 @@ std::string sidecar_json(const Scenario& sc, const RunSummary& sum, const std::s
   w.end_object();
 
   w.key("chart").value(to_string(r.chart));
+  w.key("section_charts").begin_array(true);
+  for (int i = 0; i < static_cast<int>(r.lengths.size()); ++i) w.value(to_string(r.section_chart(i)));
+  w.end_array();
+  w.key("plane_angles_rad").begin_array(true);
+  for (int i = 0; i < static_cast<int>(r.lengths.size()); ++i) w.value(r.plane_angle(i));
+  w.end_array();
+  w.key("spacers").begin_array();
+  for (const SpacerSpec<double>& sp : r.spacers) {
+    w.begin_object();
+    w.key("after").value(sp.after);
+    w.key("length_m").value(sp.length);
+    w.end_object();
+  }
+  w.end_array();
   w.key("angles").value(to_string(r.angles));
   w.key("angle_note")
       .value(!has_theta(r.chart)

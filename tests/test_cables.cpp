@@ -184,6 +184,7 @@ Eigen::VectorXd make_q(Chart chart, Regime regime, const std::vector<double>& L0
       beta = -beta;  // bent the other way: the same shape as (|beta|, theta + pi)
     }
     switch (chart) {
+      default: break;  // the planar kinds: tests/test_section_kinds.cpp
       case Chart::paper: q.segment(3 * i, 3) << beta / s, beta, theta; break;
       case Chart::inextensible: q.segment(2 * i, 2) << beta, theta; break;
       case Chart::exponential: q.segment(2 * i, 2) << beta * std::cos(theta), beta * std::sin(theta); break;
@@ -498,7 +499,7 @@ double fd_step(Chart chart, int col, double value, double L0) {
 template <int N>
 void check_jacobian(Robot<N>& robot, const Eigen::VectorXd& q, Deviation& used, Deviation& rel) {
   REQUIRE(robot.eval(q) != Status::invalid_input);
-  const int m = robot.model.dof(), nc = robot.model.cable_count, d = robot.model.dof_per_section();
+  const int m = robot.model.dof(), nc = robot.model.cable_count, d = ccr::dof_per_section(robot.model.chart);
   Eigen::MatrixXd J(nc, m);
   REQUIRE(ccr::cable_jacobian(robot.model, *robot.kin, *robot.cd, J) != Status::invalid_input);
   // Lower block-triangular: exactly zero beyond the cable's own section.

@@ -148,6 +148,7 @@ VecX random_q(const ccr::RobotSpec<double>& spec, std::mt19937& g, Regime regime
     const double theta = uniform(g, -kPi, kPi);
     double* qi = q.data() + i * d;
     switch (spec.chart) {
+      default: break;  // the planar kinds: tests/test_section_kinds.cpp
       case Chart::paper: {
         const double s = uniform(g, 0.5, 1.5) * L;
         qi[0] = beta / s;
@@ -488,6 +489,7 @@ TEST_CASE("Chain: with absolute angles ccr's tip equals eqs. (8)-(9) fed with th
           const double* qi = q.data() + d * i;
           double beta = 0, theta = 0, s = spec.lengths[i];
           switch (chart) {
+            default: break;  // the planar kinds: tests/test_section_kinds.cpp
             case Chart::paper: beta = qi[1], theta = qi[2], s = qi[1] / qi[0]; break;
             case Chart::inextensible: beta = qi[0], theta = qi[1]; break;
             case Chart::exponential_extensible: s = qi[2]; [[fallthrough]];
@@ -805,6 +807,7 @@ TEST_CASE("Exactness near straight: tip at bending 1e-8 equals a long double ref
           s[i] = spec.lengths[i];
           double* qi = q.data() + i * d;
           switch (chart) {
+            default: break;  // the planar kinds: tests/test_section_kinds.cpp
             case Chart::paper:
               qi[0] = beta[i] / s[i];
               qi[1] = beta[i];
@@ -1023,7 +1026,7 @@ TEST_CASE("Invalid input: forward_kinematics reports invalid_input and writes no
     const ccr::Model<double, Dyn> dyn = build<Dyn>(spec);
     const VecX good = random_q(spec, g, Regime::random);
     const int m = model.dof();
-    const int d = model.dof_per_section();
+    const int d = ccr::dof_per_section(model.chart);
     INFO(name(setup));
     // Wrong sizes.
     expect_invalid(model, good, VecX(good.head(m - 1)), "short q");

@@ -44,7 +44,7 @@ double bend(std::mt19937& rng) {
 template <int N>
 ccr::JointVector<double, N> random_q(const ccr::Model<double, N>& m, std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const int d = m.dof_per_section();
+  const int d = ccr::dof_per_section(m.chart);
   ccr::JointVector<double, N> q(m.dof());
   for (int i = 0; i < m.n; ++i) {
     const double beta = bend(rng);
@@ -138,7 +138,7 @@ TEST_CASE("sweep: FK, Jacobians and cables are finite and consistent over random
       // J predicts a small step to first order: |x(q + h dq) - x(q) - h J dq| = O(h^2).
       // In the paper chart, kappa and beta near straight are tiny: step them relative to themselves.
       ccr::JointVector<double, 3> dq(fixed.dof());
-      const int d = fixed.dof_per_section();
+      const int d = ccr::dof_per_section(fixed.chart);
       for (int c = 0; c < dq.size(); ++c) {
         const bool relative_scale = combo.chart == ccr::Chart::paper && c % d != d - 1;
         dq[c] = normal(rng) * (relative_scale ? std::abs(q[c]) : 1.0);

@@ -98,9 +98,8 @@ CCR_ALWAYS_INLINE void chain_section(const SectionState<S>& st, int i, Vec4<S>& 
   const Vec4<S> e_bent = cos_b * e - sin_b * b2;
   const Vec4<S> z_end = sin_b * e + cos_b * b2;
   SectionGeometry<S>& geo = data.geometry[i];
-  geo.axis = a;
   geo.chord = (st.s * st.fn.g * st.bend) * e + (st.s * st.fn.f) * b2;
-  K::keep(st, e, b2, z_end, geo);
+  K::keep(st, e, a, b0, b1, b2, z_end, geo);
   base += geo.chord;
   geo.end = base;
   b0 = ct * e_bent - sn * a;

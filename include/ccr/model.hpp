@@ -76,6 +76,17 @@ struct RobotSpec {
   S disk_thickness = S(0);                                ///< disk thickness [m] (discrete model)
   std::vector<SectionLimits<S>> limits;                   ///< one per section, or empty for the defaults
   S cable_travel = std::numeric_limits<S>::infinity();    ///< |Delta L| <= cable_travel for every cable [m]
+
+  /// The kind of section i (0-based): section_charts[i], or chart when that is empty.
+  Chart section_chart(int i) const { return section_charts.empty() ? chart : section_charts[static_cast<std::size_t>(i)]; }
+  /// The fixed plane angle of section i (0-based) [rad]: plane_angles[i], or 0 when that is empty.
+  S plane_angle(int i) const { return plane_angles.empty() ? S(0) : plane_angles[static_cast<std::size_t>(i)]; }
+  /// Length m of q: the sum of the sections' variable counts (0 for an invalid chart).
+  int dof() const {
+    int m = 0;
+    for (int i = 0; i < static_cast<int>(lengths.size()); ++i) m += dof_per_section(section_chart(i));
+    return m;
+  }
 };
 
 /// Cable angles of the paper: 0, +2pi/3, -2pi/3 (cables 1, 2, 3 of a section, eqs. 19-23).
@@ -238,7 +249,7 @@ BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
   if (!spec.section_charts.empty() && static_cast<int>(spec.section_charts.size()) != n)
     return violation({"robot.section_charts"}, "give one chart per section (" + to_string(n) + ") or none",
                      to_string(spec.section_charts.size()) + " given");
-  auto chart_of = [&spec](int i) { return spec.section_charts.empty() ? spec.chart : spec.section_charts[i]; };
+  auto chart_of = [&spec](int i) { return spec.section_chart(i); };
   for (int i = 0; i < n; ++i) {
     if (dof_per_section(chart_of(i)) == 0)
       return violation({"robot.section_charts", i + 1}, "must be one of the charts", to_string(static_cast<int>(chart_of(i))));

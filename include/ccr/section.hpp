@@ -97,15 +97,18 @@ CCR_ALWAYS_INLINE SectionShape<S> section_shape(const SectionState<S>& st) {
 }
 
 /// World-frame vectors of one section, kept by the forward kinematics for the Jacobians,
-/// padded to 4 (fourth component 0): the bending axis a = Rb Rz(theta) y (= d(omega)/d(bend)),
-/// the end's own velocity per unit bend rate (its kind's: at fixed s or at fixed kappa), the
-/// turn d(omega)/d(theta) (or per unit bend theta, kinds without a theta variable), the
-/// chord from the section's start to its end [m], its end position [m], and the end's own
-/// speed along a per unit of that turn (turn_gain [m]).
+/// padded to 4 (fourth component 0): the chord from the section's start to its end [m], its
+/// end position [m], and three vectors and a number that its kind keeps for its columns
+/// (SectionKind::keep). The kinds that bend in a plane angle (paper, inextensible, planar)
+/// keep the bending axis a = Rb Rz(theta) y (= d(omega)/d(bend)), the end's own velocity
+/// per unit bend rate (their own: at fixed s or at fixed kappa), the turn d(omega)/d(theta)
+/// and the end's speed along a per unit turn [m] (detail::PolarKept); the exponential kinds
+/// keep their start frame's columns b0, b1, b2 (sections/exponential.hpp).
 template <typename S>
 struct SectionGeometry {
-  Vec4<S> axis, bend_velocity, turn, chord, end;
-  S turn_gain;
+  Vec4<S> kept[3];
+  S kept_gain;
+  Vec4<S> chord, end;
 };
 
 /// World-frame tool velocity (dx) and angular velocity (dw), padded, per unit rate of one
@@ -117,11 +120,12 @@ struct SectionColumn {
 
 namespace detail {
 
-/// What a kind keeps of its section (SectionKind::keep), from the frame vectors of the
-/// chain at hand: e = Rb Rz(theta) x the bending direction and b2 = Rb z the tangent at
-/// the section's start, z_end the tangent at its end (world, padded).
+/// What the kinds with a plane angle keep (SectionGeometry): kept[0] the bending axis a,
+/// kept[1] the end's own velocity per unit bend, kept[2] the turn, kept_gain its gain; from
+/// the frame vectors of the chain at hand: e = Rb Rz(theta) x the bending direction and
+/// b2 = Rb z the tangent at the section's start, z_end the tangent at its end (world, padded).
 template <typename S>
-struct KeptVectors {
+struct PolarKept {
   /// The end's velocity per unit bend at fixed s: s ((f - g) e + bend (c2 - g) b2).
   static CCR_ALWAYS_INLINE Vec4<S> bend_velocity(const SectionState<S>& st, const Vec4<S>& e, const Vec4<S>& b2) {
     return (st.s * (st.fn.f - st.fn.g)) * e + (st.s * st.bend * (arc_c2(st.beta, st.fn) - st.fn.g)) * b2;
@@ -130,38 +134,32 @@ struct KeptVectors {
   static CCR_ALWAYS_INLINE Vec4<S> bend_velocity_at_fixed_curvature(const SectionState<S>& st, const Vec4<S>& z_end) {
     return st.inv_kappa * z_end;
   }
-  /// d(omega)/d(theta) = Rb (z - R z) = g bend^2 b2 - sin(bend) e, with turn_gain s g bend.
-  static CCR_ALWAYS_INLINE void turn(const SectionState<S>& st, const Vec4<S>& e, const Vec4<S>& b2,
-                                     SectionGeometry<S>& geo) {
+  /// The axis, the given bend velocity and d(omega)/d(theta) = Rb (z - R z) =
+  /// g bend^2 b2 - sin(bend) e with gain s g bend.
+  static CCR_ALWAYS_INLINE void keep(const SectionState<S>& st, const Vec4<S>& a, const Vec4<S>& velocity,
+                                     const Vec4<S>& e, const Vec4<S>& b2, SectionGeometry<S>& geo) {
     const S g_bend = st.fn.g * st.bend;
-    geo.turn = (g_bend * st.bend) * b2 - (st.fn.f * st.bend) * e;
-    geo.turn_gain = st.s * g_bend;
+    geo.kept[0] = a;
+    geo.kept[1] = velocity;
+    geo.kept[2] = (g_bend * st.bend) * b2 - (st.fn.f * st.bend) * e;
+    geo.kept_gain = st.s * g_bend;
   }
-  /// The same per unit bend, regular at straight: g bend b2 - f e, with turn_gain s g.
-  static CCR_ALWAYS_INLINE void turn_per_bend(const SectionState<S>& st, const Vec4<S>& e, const Vec4<S>& b2,
-                                              SectionGeometry<S>& geo) {
-    geo.turn = (st.fn.g * st.bend) * b2 - st.fn.f * e;
-    geo.turn_gain = st.s * st.fn.g;
+  /// d/d(bend): the end's own velocity and the turn about the bending axis, for the lever
+  /// from the section's end to the tool point (world, padded).
+  static CCR_ALWAYS_INLINE SectionColumn<S> bend(const SectionGeometry<S>& geo, const Vec4<S>& lever) {
+    return {geo.kept[1] + geo.kept[0].cross3(lever), geo.kept[0]};
+  }
+  /// d/d(theta): the turn of the bending plane.
+  static CCR_ALWAYS_INLINE SectionColumn<S> turn(const SectionGeometry<S>& geo, const Vec4<S>& lever) {
+    return {geo.kept_gain * geo.kept[0] + geo.kept[2].cross3(lever), geo.kept[2]};
   }
 };
 
-/// The columns a kind combines from what it kept, for the lever from the section's end to
-/// the tool point (world, padded).
+/// d/d(s) at fixed (bend, theta), any kind: the chord grows, no turn.
 template <typename S>
-struct Columns {
-  /// d/d(bend): the end's own velocity and the turn about the bending axis.
-  static CCR_ALWAYS_INLINE SectionColumn<S> bend(const SectionGeometry<S>& geo, const Vec4<S>& lever) {
-    return {geo.bend_velocity + geo.axis.cross3(lever), geo.axis};
-  }
-  /// d/d(theta) (or per unit bend theta): the turn of the bending plane.
-  static CCR_ALWAYS_INLINE SectionColumn<S> turn(const SectionGeometry<S>& geo, const Vec4<S>& lever) {
-    return {geo.turn_gain * geo.axis + geo.turn.cross3(lever), geo.turn};
-  }
-  /// d/d(s) at fixed (bend, theta): the chord grows, no turn.
-  static CCR_ALWAYS_INLINE SectionColumn<S> arc(const SectionState<S>& st, const SectionGeometry<S>& geo) {
-    return {geo.chord / st.s, Vec4<S>::Zero()};
-  }
-};
+CCR_ALWAYS_INLINE SectionColumn<S> arc_column(const SectionState<S>& st, const SectionGeometry<S>& geo) {
+  return {geo.chord / st.s, Vec4<S>::Zero()};
+}
 
 }  // namespace detail
 

@@ -3,6 +3,8 @@
 /// Every kind of section (sections/*.hpp) and their properties by run-time chart, each
 /// read from its SectionKind through dispatch_chart.
 
+#include <cmath>
+
 #include "ccr/chart.hpp"
 #include "ccr/sections/exponential.hpp"
 #include "ccr/sections/inextensible.hpp"
@@ -61,6 +63,32 @@ template <typename S>
 Status set_section_from_chart(Chart chart, const S* q_i, S theta_abs, S L0, SectionState<S>& st) {
   return dispatch_chart(chart, Status::invalid_input,
                         [&](auto c) { return SectionKind<decltype(c)::value>::calc(q_i, theta_abs, L0, st); });
+}
+
+/// The bending of a section as files and tables write it, from its variables q_i (chart
+/// `chart`), its arc length s [m] and its fixed plane angle: kappa [1/m], beta [rad] (signed
+/// where the chart's is) and theta [rad] (the chart's angle variable, as the model's convention
+/// writes it; the fixed plane angle of a planar section; atan2(v, u) of an exponential one,
+/// absolute, 0 at straight).
+template <typename S>
+void written_bending(Chart chart, const S* q_i, S s, S plane, S& kappa, S& beta, S& theta) {
+  using std::atan2;
+  using std::hypot;
+  dispatch_chart(chart, 0, [&](auto c) {
+    using K = SectionKind<decltype(c)::value>;
+    if constexpr (K::kThetaColumn >= 0) {
+      beta = q_i[K::kThetaColumn - 1];
+      theta = q_i[K::kThetaColumn];
+    } else if constexpr (K::kFixedPlane) {
+      beta = q_i[0];
+      theta = plane;
+    } else {
+      beta = hypot(q_i[0], q_i[1]);
+      theta = beta > S(0) ? atan2(q_i[1], q_i[0]) : S(0);
+    }
+    kappa = K::kChart == Chart::paper ? q_i[0] : beta / s;
+    return 0;
+  });
 }
 
 }  // namespace ccr

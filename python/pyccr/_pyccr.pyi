@@ -31,6 +31,8 @@ class Chart(enum.Enum):
     inextensible = 1
     exponential = 2
     exponential_extensible = 3
+    planar = 4
+    planar_extensible = 5
 
 class AngleConvention(enum.Enum):
     absolute = 0
@@ -81,7 +83,18 @@ class Robot:
         limits: Optional[Dict[str, ArrayLike]] = None,
         cable_travel: float = ...,
         dynamic: bool = False,
+        section_charts: Optional[Sequence[Union[str, Chart]]] = None,
+        plane_angles: Optional[ArrayLike] = None,
+        spacers: Optional[Sequence[Tuple[int, float]]] = None,
     ) -> None: ...
+    @property
+    def section_charts(self) -> Tuple[str, ...]: ...
+    @property
+    def section_dofs(self) -> Tuple[int, ...]: ...
+    @property
+    def plane_angles(self) -> NDArray[np.float64]: ...
+    @property
+    def spacers(self) -> List[Tuple[int, float]]: ...
     @property
     def n(self) -> int: ...
     @property

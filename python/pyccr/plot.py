@@ -216,6 +216,9 @@ def robot_from_sidecar(sidecar: dict):
         base_position=_vector(scenario_robot.get("base_position_m"), None),
         tool_rotation=_matrix(scenario_robot.get("tool_rotation"), None),
         tool_offset=_vector(scenario_robot.get("tool_offset_m"), None),
+        section_charts=sidecar.get("section_charts"),
+        plane_angles=sidecar.get("plane_angles_rad"),
+        spacers=[(int(sp["after"]), float(sp["length_m"])) for sp in sidecar.get("spacers") or []] or None,
     )
 
 
@@ -223,20 +226,24 @@ def configurations(run: Dict[str, np.ndarray], robot) -> np.ndarray:
     """Joint vectors q (rows, m) of a run, rebuilt from its kappa/beta/theta/s columns in
     the robot's chart and angle convention (the inverse of the CSV's section columns)."""
     rows = len(run["t_s"])
-    d = robot.dof_per_section
-    q = np.empty((rows, robot.n * d))
-    for i in range(1, robot.n + 1):
+    q = np.empty((rows, robot.dof))
+    j = 0
+    for i, (chart, d) in enumerate(zip(robot.section_charts, robot.section_dofs), start=1):
         kappa, beta = run[f"kappa{i}_1pm"], run[f"beta{i}_rad"]
         theta, s = run[f"theta{i}_rad"], run[f"s{i}_m"]
-        j = (i - 1) * d
-        if robot.chart == "paper":
+        if chart == "paper":
             q[:, j], q[:, j + 1], q[:, j + 2] = kappa, beta, theta
-        elif robot.chart == "inextensible":
+        elif chart == "inextensible":
             q[:, j], q[:, j + 1] = beta, theta
+        elif chart in ("planar", "planar_extensible"):
+            q[:, j] = beta  # theta holds the fixed plane angle
+            if chart == "planar_extensible":
+                q[:, j + 1] = s
         else:
             q[:, j], q[:, j + 1] = beta * np.cos(theta), beta * np.sin(theta)
-            if robot.chart == "exponential_extensible":
+            if chart == "exponential_extensible":
                 q[:, j + 2] = s
+        j += d
     return q
 
 

@@ -84,6 +84,7 @@ inline std::vector<Natural> natural_coordinates(ccr::Chart chart, ccr::AngleConv
     double beta = 0.0, theta = 0.0;
     bool theta_chart = true;
     switch (chart) {
+      default: break;  // the planar kinds: tests/test_section_kinds.cpp
       case ccr::Chart::paper:
         x.s = q[at + 1] / q[at];
         beta = q[at + 1];

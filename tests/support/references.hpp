@@ -82,6 +82,7 @@ inline std::vector<ReferenceArc> reference_arcs(ccr::Chart chart, ccr::AngleConv
   for (int i = 0; i < n; ++i) {
     const double* qi = q.data() + i * d;
     switch (chart) {
+      default: break;  // the planar kinds: tests/test_section_kinds.cpp
       case ccr::Chart::paper:
       case ccr::Chart::inextensible: {
         const bool paper = chart == ccr::Chart::paper;

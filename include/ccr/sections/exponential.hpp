@@ -32,21 +32,35 @@ struct ExponentialKind {
   }
 
   /// u = bend cos, v = bend sin: d/du = cos d/d(bend) - sin d/d(theta) / bend, d/dv likewise.
+  /// Its start frame's columns b0, b1, b2 (FrameKept): u and v mix bending and turning,
+  /// so its columns come from the derivatives in natural coordinates, exact at straight.
   template <typename S>
-  static CCR_ALWAYS_INLINE void keep(const SectionState<S>& st, const Vec4<S>& e, const Vec4<S>& b2, const Vec4<S>&,
-                                     SectionGeometry<S>& geo) {
-    geo.bend_velocity = KeptVectors<S>::bend_velocity(st, e, b2);
-    KeptVectors<S>::turn_per_bend(st, e, b2, geo);
+  static CCR_ALWAYS_INLINE void keep(const SectionState<S>&, const Vec4<S>&, const Vec4<S>&, const Vec4<S>& b0,
+                                     const Vec4<S>& b1, const Vec4<S>& b2, const Vec4<S>&, SectionGeometry<S>& geo) {
+    geo.kept[0] = b0;
+    geo.kept[1] = b1;
+    geo.kept[2] = b2;
   }
 
+  /// Columns u, v (and s): the tip's and the turn's derivatives in natural coordinates in the
+  /// section's start frame (dp/dxi and J_l(w) dw/dxi, J_l = I + g [w]x + c2 [w]x^2),
+  /// turned into the world by the kept frame, plus the turn about the lever.
   template <typename S>
   static CCR_ALWAYS_INLINE void columns(const SectionState<S>& st, const SectionGeometry<S>& geo, const Vec4<S>& lever,
                                         SectionColumn<S>* out) {
-    const SectionColumn<S> b = Columns<S>::bend(geo, lever), t = Columns<S>::turn(geo, lever);
-    const S c = st.cos_t, s = st.sin_t;
-    out[0] = SectionColumn<S>{c * b.dx - s * t.dx, c * b.dw - s * t.dw};
-    out[1] = SectionColumn<S>{s * b.dx + c * t.dx, s * b.dw + c * t.dw};
-    if constexpr (Extensible) out[2] = Columns<S>::arc(st, geo);
+    const ArcFunctions<S> fn = arc_functions(st.beta, st.fn);
+    const S u = st.u, v = st.v, s = st.s;
+    const Vec4<S>& b0 = geo.kept[0];
+    const Vec4<S>& b1 = geo.kept[1];
+    const Vec4<S>& b2 = geo.kept[2];
+    // d/du: dp = s (g + u^2 dg, u v dg, u df), dw = (-c2 u v, 1 - c2 v^2, -g v); d/dv likewise.
+    const Vec4<S> dw_u = (-fn.c2 * u * v) * b0 + (S(1) - fn.c2 * v * v) * b1 - (fn.g * v) * b2;
+    const Vec4<S> dw_v = (S(-1) + fn.c2 * u * u) * b0 + (fn.c2 * u * v) * b1 + (fn.g * u) * b2;
+    const Vec4<S> dp_u = (s * (fn.g + u * u * fn.dg)) * b0 + (s * u * v * fn.dg) * b1 + (s * u * fn.df) * b2;
+    const Vec4<S> dp_v = (s * u * v * fn.dg) * b0 + (s * (fn.g + v * v * fn.dg)) * b1 + (s * v * fn.df) * b2;
+    out[0] = SectionColumn<S>{dp_u + dw_u.cross3(lever), dw_u};
+    out[1] = SectionColumn<S>{dp_v + dw_v.cross3(lever), dw_v};
+    if constexpr (Extensible) out[2] = arc_column(st, geo);
   }
 
   /// s within [s_min, s_max] (extensible), then |(u, v)| <= min(beta_max, kappa_lim s) radially.

@@ -34,17 +34,16 @@ struct SectionKind<Chart::inextensible> {
   }
 
   template <typename S>
-  static CCR_ALWAYS_INLINE void keep(const SectionState<S>& st, const Vec4<S>& e, const Vec4<S>& b2, const Vec4<S>&,
-                                     SectionGeometry<S>& geo) {
-    geo.bend_velocity = detail::KeptVectors<S>::bend_velocity(st, e, b2);
-    detail::KeptVectors<S>::turn(st, e, b2, geo);
+  static CCR_ALWAYS_INLINE void keep(const SectionState<S>& st, const Vec4<S>& e, const Vec4<S>& a, const Vec4<S>&,
+                                     const Vec4<S>&, const Vec4<S>& b2, const Vec4<S>&, SectionGeometry<S>& geo) {
+    detail::PolarKept<S>::keep(st, a, detail::PolarKept<S>::bend_velocity(st, e, b2), e, b2, geo);
   }
 
   template <typename S>
   static CCR_ALWAYS_INLINE void columns(const SectionState<S>&, const SectionGeometry<S>& geo, const Vec4<S>& lever,
                                         SectionColumn<S>* out) {
-    out[0] = detail::Columns<S>::bend(geo, lever);
-    out[1] = detail::Columns<S>::turn(geo, lever);
+    out[0] = detail::PolarKept<S>::bend(geo, lever);
+    out[1] = detail::PolarKept<S>::turn(geo, lever);
   }
 
   /// |bend| <= min(beta_max, kappa_lim L0).

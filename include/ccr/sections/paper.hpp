@@ -43,18 +43,18 @@ struct SectionKind<Chart::paper> {
   }
 
   template <typename S>
-  static CCR_ALWAYS_INLINE void keep(const SectionState<S>& st, const Vec4<S>& e, const Vec4<S>& b2,
-                                     const Vec4<S>& z_end, SectionGeometry<S>& geo) {
-    geo.bend_velocity = detail::KeptVectors<S>::bend_velocity_at_fixed_curvature(st, z_end);
-    detail::KeptVectors<S>::turn(st, e, b2, geo);
+  static CCR_ALWAYS_INLINE void keep(const SectionState<S>& st, const Vec4<S>& e, const Vec4<S>& a, const Vec4<S>& b0,
+                                     const Vec4<S>& b1, const Vec4<S>& b2, const Vec4<S>& z_end, SectionGeometry<S>& geo) {
+    (void)b0, (void)b1;
+    detail::PolarKept<S>::keep(st, a, detail::PolarKept<S>::bend_velocity_at_fixed_curvature(st, z_end), e, b2, geo);
   }
 
   template <typename S>
   static CCR_ALWAYS_INLINE void columns(const SectionState<S>& st, const SectionGeometry<S>& geo, const Vec4<S>& lever,
                                         SectionColumn<S>* out) {
     out[0] = SectionColumn<S>{-st.inv_kappa * geo.chord, Vec4<S>::Zero()};  // kappa at fixed bend scales the chord
-    out[1] = detail::Columns<S>::bend(geo, lever);
-    out[2] = detail::Columns<S>::turn(geo, lever);
+    out[1] = detail::PolarKept<S>::bend(geo, lever);
+    out[2] = detail::PolarKept<S>::turn(geo, lever);
   }
 
   /// bend within beta_max and kappa_lim s_max, then |kappa| within [|bend| / s_max,

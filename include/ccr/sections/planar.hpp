@@ -37,16 +37,17 @@ struct PlanarKind {
   }
 
   template <typename S>
-  static CCR_ALWAYS_INLINE void keep(const SectionState<S>& st, const Vec4<S>& e, const Vec4<S>& b2, const Vec4<S>&,
-                                     SectionGeometry<S>& geo) {
-    geo.bend_velocity = KeptVectors<S>::bend_velocity(st, e, b2);
+  static CCR_ALWAYS_INLINE void keep(const SectionState<S>& st, const Vec4<S>& e, const Vec4<S>& a, const Vec4<S>&,
+                                     const Vec4<S>&, const Vec4<S>& b2, const Vec4<S>&, SectionGeometry<S>& geo) {
+    geo.kept[0] = a;
+    geo.kept[1] = PolarKept<S>::bend_velocity(st, e, b2);
   }
 
   template <typename S>
   static CCR_ALWAYS_INLINE void columns(const SectionState<S>& st, const SectionGeometry<S>& geo, const Vec4<S>& lever,
                                         SectionColumn<S>* out) {
-    out[0] = Columns<S>::bend(geo, lever);
-    if constexpr (Extensible) out[1] = Columns<S>::arc(st, geo);
+    out[0] = PolarKept<S>::bend(geo, lever);
+    if constexpr (Extensible) out[1] = arc_column(st, geo);
   }
 
   /// s within [s_min, s_max] (extensible), then |bend| <= min(beta_max, kappa_lim s).

@@ -13,10 +13,12 @@
 ///                                 plane angle, from the angle convention, angles.hpp);
 ///                                 invalid_input outside its regular set, near_singular
 ///                                 where its columns degenerate;
-///   keep(st, e, b2, z_end, geo)   what the Jacobians need of it, into its SectionGeometry,
-///                                 while the forward kinematics has the frame at hand;
+///   keep(st, e, a, b0, b1, b2, z_end, geo)  what its Jacobian columns need, into its
+///                                 SectionGeometry, while the forward kinematics has the
+///                                 frame at hand (section.hpp: the start frame b0, b1, b2,
+///                                 the bending direction e and axis a, the end tangent);
 ///   columns(st, geo, lever, out)  its Jacobian columns into out[0..kDof), by the chain
-///                                 rule from what it kept (detail::Columns, section.hpp);
+///                                 rule from what it kept (detail::PolarKept, section.hpp);
 ///   project(q_i, bounds)          its variables onto the hard limits; true if changed;
 ///   from_natural(s, u, v, theta_out, q_i)  its variables from natural coordinates (the
 ///                                 inverse cable map); theta_out the plane angle in the
