@@ -59,7 +59,7 @@ class ActiveSet {
       if (!accumulate) basis.count = 0;
       for_each_section_limit(model, kin, i, [&](S g, S scale, const Vec3<S>& grad_xi) {
         if (!(g <= S(1e-7) * scale)) return;
-        Vec3<S> a = section_limit_gradient(kin.sections[i], grad_xi, d);
+        Vec3<S> a = section_limit_gradient(model, kin.sections[i], i, grad_xi);
         S rate_g = S(0);
         for (int c = 0; c < d; ++c) rate_g += a[c] * qdot[o + c];
         if (!(rate_g < S(0))) return;

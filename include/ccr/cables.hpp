@@ -157,7 +157,7 @@ Status cable_jacobian(const Model<S, N>& model, const KinematicsData<S, N>& kin,
         const Vec3<S> grad = detail::cable_section_gradient(cd, st, i, rc, rs);
         for (int col = 0; col < K::kDof; ++col) {
           S& entry = J(j, model.offset(i) + col);
-          entry = grad.dot(st.dxi_dq.col(col));
+          entry = grad.dot(K::natural_column(st, col));
           if (col == K::kThetaColumn) turns.template turn<K>(entry);
         }
         turns.template passed<K>(S(0));
@@ -185,7 +185,8 @@ Status cable_length_rates(const Model<S, N>& model, const KinematicsData<S, N>& 
       S rate[K::kDof];
       for (int col = 0; col < K::kDof; ++col) rate[col] = qdot(model.offset(i) + col);
       const S theta_rate = angle_rates.template next<K>(rate, S(0));  // a fixed plane does not turn
-      for (int col = 0; col < K::kDof; ++col) xi_dot += st.dxi_dq.col(col) * (col == K::kThetaColumn ? theta_rate : rate[col]);
+      for (int col = 0; col < K::kDof; ++col)
+        xi_dot += K::natural_column(st, col) * (col == K::kThetaColumn ? theta_rate : rate[col]);
     });
     const S D = cd.D[i], T = cd.T[i], k = cd.k[i];
     const S u = st.u, v = st.v, s = st.s;
@@ -229,7 +230,7 @@ Status cable_jacobian_transpose_times(const Model<S, N>& model, const Kinematics
       using K = decltype(kind);
       for (int col = 0; col < K::kDof; ++col) {
         S& entry = out[model.offset(i) + col];
-        entry = grad.dot(st.dxi_dq.col(col));
+        entry = grad.dot(K::natural_column(st, col));
         if (col == K::kThetaColumn) turns.template turn<K>(entry);
       }
       turns.template passed<K>(S(0));

@@ -69,12 +69,15 @@ void for_each_section_limit(const Model<S, N>& model, const KinematicsData<S, N>
   }
 }
 
-/// Gradient a = dg/dq_i of a section limit from its gradient in natural coordinates (the
-/// section's own d = model.section_dof(i) values; the other entries of dg/dq are 0).
-template <typename S>
-Vec3<S> section_limit_gradient(const SectionState<S>& st, const Vec3<S>& grad_xi, int d) {
+/// Gradient a = dg/dq_i of a limit of section i from its gradient in natural coordinates
+/// (the section's own model.section_dof(i) values; the other entries of dg/dq are 0).
+template <typename S, int N>
+Vec3<S> section_limit_gradient(const Model<S, N>& model, const SectionState<S>& st, int i, const Vec3<S>& grad_xi) {
   Vec3<S> a = Vec3<S>::Zero();
-  for (int c = 0; c < d; ++c) a[c] = grad_xi.dot(st.dxi_dq.col(c));
+  Mixed::visit(model, i, [&](auto kind) {
+    using K = decltype(kind);
+    for (int c = 0; c < K::kDof; ++c) a[c] = grad_xi.dot(K::natural_column(st, c));
+  });
   return a;
 }
 

@@ -21,7 +21,7 @@ void add_limit_push(const Model<S, N>& model, const KinematicsData<S, N>& kin, c
     for_each_section_limit(model, kin, i, [&](S g, S scale, const Vec3<S>& grad_xi) {
       const S margin = limit_margin * scale;
       if (!(g < margin)) return;
-      const Vec3<S> a = section_limit_gradient(kin.sections[i], grad_xi, d);
+      const Vec3<S> a = section_limit_gradient(model, kin.sections[i], i, grad_xi);
       const S a2 = a.squaredNorm();
       if (!(a2 > S(0))) return;
       const S push = gain * (margin - g) / a2;

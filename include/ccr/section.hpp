@@ -29,7 +29,8 @@ constexpr S near_straight_angle() {
 }
 
 /// What the chain needs of one section at one configuration: its natural coordinates, arc
-/// values, bending direction and chart derivatives (its shape, R and p, is section_shape()).
+/// values and bending direction (its shape, R and p, is section_shape(); the derivatives of
+/// its natural coordinates by its variables, its kind's natural_column()).
 template <typename S>
 struct SectionState {
   S s = S(0);      ///< arc length [m]
@@ -42,7 +43,6 @@ struct SectionState {
   S theta = S(0);  ///< absolute bending-plane angle [rad] (kinds with a plane; 0 in the exponential kinds)
   S inv_kappa = S(0);                    ///< 1 / kappa [m] (paper kind only)
   detail::ArcValues<S> fn{};             ///< sin, cos, f, g of beta
-  Mat3<S> dxi_dq = Mat3<S>::Zero();      ///< d(s, u, v) / d(this section's variables, absolute theta); dof columns used
 };
 
 /// A section's end frame R (torsion-free) and tip p [m], both in its base frame.
@@ -163,19 +163,14 @@ CCR_ALWAYS_INLINE SectionColumn<S> arc_column(const SectionState<S>& st, const S
 
 }  // namespace detail
 
-/// The natural-coordinate derivatives of a section whose variables include (bend, theta)
-/// at columns b and b + 1 (theta absolute): d(u, v)/d(bend) = (cos, sin), d(u, v)/d(theta) = (-v, u).
+/// d(s, u, v)/d(bend) = (0, cos, sin) and d(s, u, v)/d(theta) = (0, -v, u) (theta absolute).
 template <typename S>
-CCR_ALWAYS_INLINE void set_bend_columns(SectionState<S>& st, int b, bool with_theta) {
-  Mat3<S>& D = st.dxi_dq;
-  D(0, b) = S(0);
-  D(1, b) = st.cos_t;
-  D(2, b) = st.sin_t;
-  if (with_theta) {
-    D(0, b + 1) = S(0);
-    D(1, b + 1) = -st.v;
-    D(2, b + 1) = st.u;
-  }
+CCR_ALWAYS_INLINE Vec3<S> bend_natural_column(const SectionState<S>& st) {
+  return Vec3<S>(S(0), st.cos_t, st.sin_t);
+}
+template <typename S>
+CCR_ALWAYS_INLINE Vec3<S> turn_natural_column(const SectionState<S>& st) {
+  return Vec3<S>(S(0), -st.v, st.u);
 }
 
 }  // namespace ccr

@@ -25,10 +25,13 @@ struct ExponentialKind {
     if (!finite_values(q[0], q[1], s) || !(s > S(0))) return Status::invalid_input;
     evaluate_section(s, q[0], q[1], st);
     st.theta = S(0);
-    st.dxi_dq << S(0), S(0), S(1),  //
-        S(1), S(0), S(0),           //
-        S(0), S(1), S(0);
     return Status::ok;
+  }
+
+  /// d(s, u, v)/dq_c: the unit vectors of u, v (and s).
+  template <typename S>
+  static CCR_ALWAYS_INLINE Vec3<S> natural_column(const SectionState<S>&, int c) {
+    return Vec3<S>::Unit(c == 2 ? 0 : c + 1);
   }
 
   /// u = bend cos, v = bend sin: d/du = cos d/d(bend) - sin d/d(theta) / bend, d/dv likewise.

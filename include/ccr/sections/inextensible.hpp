@@ -28,9 +28,13 @@ struct SectionKind<Chart::inextensible> {
     detail::sincos(theta_abs, sn, ct);
     evaluate_section(L0, bend, ct, sn, st);
     st.theta = theta_abs;
-    set_bend_columns(st, 0, true);
-    st.dxi_dq.col(2).setZero();
     return st.beta <= near_straight_angle<S>() ? Status::near_singular : Status::ok;
+  }
+
+  /// d(s, u, v)/dq_c: bend, theta.
+  template <typename S>
+  static CCR_ALWAYS_INLINE Vec3<S> natural_column(const SectionState<S>& st, int c) {
+    return c == 0 ? bend_natural_column(st) : turn_natural_column(st);
   }
 
   template <typename S>

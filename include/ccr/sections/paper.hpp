@@ -33,13 +33,15 @@ struct SectionKind<Chart::paper> {
     evaluate_section(s, bend, ct, sn, st);
     st.theta = theta_abs;
     st.inv_kappa = inv_kappa;
-    Mat3<S>& D = st.dxi_dq;
-    D(0, 0) = -s * inv_kappa;
-    D(1, 0) = S(0);
-    D(2, 0) = S(0);
-    set_bend_columns(st, 1, true);
-    D(0, 1) = inv_kappa;
     return st.beta <= near_straight_angle<S>() ? Status::near_singular : Status::ok;
+  }
+
+  /// d(s, u, v)/dq_c: kappa at fixed bend (s = bend / kappa), bend at fixed kappa, theta.
+  template <typename S>
+  static CCR_ALWAYS_INLINE Vec3<S> natural_column(const SectionState<S>& st, int c) {
+    if (c == 0) return Vec3<S>(-st.s * st.inv_kappa, S(0), S(0));
+    if (c == 1) return Vec3<S>(st.inv_kappa, st.cos_t, st.sin_t);
+    return turn_natural_column(st);
   }
 
   template <typename S>

@@ -31,9 +31,13 @@ struct PlanarKind {
     detail::sincos(plane, sn, ct);
     evaluate_section(s, q[0], ct, sn, st);
     st.theta = plane;
-    set_bend_columns(st, 0, false);
-    if constexpr (Extensible) st.dxi_dq.col(1) = Vec3<S>(S(1), S(0), S(0));
     return Status::ok;
+  }
+
+  /// d(s, u, v)/dq_c: bend in the fixed plane (and s).
+  template <typename S>
+  static CCR_ALWAYS_INLINE Vec3<S> natural_column(const SectionState<S>& st, int c) {
+    return c == 0 ? bend_natural_column(st) : Vec3<S>::UnitX();
   }
 
   template <typename S>

@@ -13,6 +13,7 @@
 ///                                 plane angle, from the angle convention, angles.hpp);
 ///                                 invalid_input outside its regular set, near_singular
 ///                                 where its columns degenerate;
+///   natural_column(st, c)         d(s, u, v)/d(its variable c), theta absolute (cables, limits);
 ///   keep(st, e, a, b0, b1, b2, z_end, geo)  what its Jacobian columns need, into its
 ///                                 SectionGeometry, while the forward kinematics has the
 ///                                 frame at hand (section.hpp: the start frame b0, b1, b2,
