@@ -81,6 +81,7 @@ class ClikSolver {
     gain_is_scalar_ = gain_ == TaskMatrix::Identity() * gain_(0, 0);
     if (options.q_rest.size() == model.dof()) q_rest_ = options.q_rest;
     travel_limited_ = travel_limited(model);
+    has_secondary_ = options.rest_gain > S(0) || options.limit_gain > S(0);
     active_set_passes_ = options.active_set_passes > 0 ? options.active_set_passes : model.dof();
     reset();
   }
@@ -177,7 +178,7 @@ class ClikSolver {
   /// choose_damping (a step's first stage, or rate()) it also decides the task singularity
   /// and lambda, which the step's later stages reuse.
   template <typename L>
-  Status rate_in(const PathPoint<S>& desired, const Joints& q, Joints& qdot, bool choose_damping) {
+  CCR_ALWAYS_INLINE Status rate_in(const PathPoint<S>& desired, const Joints& q, Joints& qdot, bool choose_damping) {
     constexpr int M = L::template joints<N>();
     desired_ = desired;
     if (!detail::all_finite(desired_.position) || !detail::all_finite(desired_.velocity)) return Status::invalid_input;
@@ -201,7 +202,7 @@ class ClikSolver {
       }
     }
     q0dot_is_zero_ =
-        !secondary_objective(*model_, kin_, cables_, travel_, options_, q_rest_, q, q0dot_);
+        !has_secondary_ || !secondary_objective(*model_, kin_, cables_, travel_, options_, q_rest_, q, q0dot_);
     bool limited = false;
     if (!clamped_damped_solve<M>(lambda_, v, qdot, limited)) return Status::invalid_input;
     if (limited) status = worst(status, Status::limit_active);
@@ -387,6 +388,7 @@ class ClikSolver {
   bool task_singular_ = false;   ///< the task's sigma_min below singular_threshold at the step's start
   Joints q_rest_, q0dot_, k1_, k2_, k3_, k4_, stage_, start_, scratch_;
   bool q0dot_is_zero_ = true;    ///< no secondary objective: q0dot_ is 0 and its term is skipped
+  bool has_secondary_ = false;   ///< a rest or limit gain > 0 (fixed at construction)
   typename Task_::Jacobian J_free_;  ///< task_.J before clamping (clamped_damped_solve)
   Joints q0dot_free_;            ///< q0dot_ before clamping
   Vec3<S> step_desired_ = Vec3<S>::Zero();   ///< desired position at the step's start [m]

@@ -249,14 +249,15 @@ Status tip_jacobians(const Model<S, N>& model, const KinematicsData<S, N>& data,
 }
 
 /// Paper frame (eqs. 8-11: T1 T1y ... Ti Tiy) of the end of section i (0-based): the
-/// torsion-free frame turned about its tangent by the absolute angle Theta_i.
-/// In the exponential charts Theta_i = atan2(v, u) (0 at straight); a planar section's is its plane angle.
+/// torsion-free frame turned about its tangent by the absolute angle Theta_i of its bending
+/// direction (cos, sin): in the exponential charts Theta_i = atan2(v, u) (0 at straight), a
+/// planar section's is its plane angle.
 template <typename S, int N>
-Mat3<S> paper_frame_rotation(const Model<S, N>& model, const KinematicsData<S, N>& data, int i) {
-  using std::atan2;
+Mat3<S> paper_frame_rotation(const Model<S, N>&, const KinematicsData<S, N>& data, int i) {
   const SectionState<S>& st = data.sections[i];
-  const S theta = has_bending_plane(model.charts[i]) ? st.theta : (st.beta > S(0) ? atan2(st.v, st.u) : S(0));
-  return data.oRs[i] * Eigen::AngleAxis<S>(theta, Vec3<S>::UnitZ()).toRotationMatrix();
+  Mat3<S> Rz;
+  Rz << st.cos_t, -st.sin_t, S(0), st.sin_t, st.cos_t, S(0), S(0), S(0), S(1);
+  return data.oRs[i] * Rz;
 }
 
 /// Homogeneous 4x4 world-from-disk transforms along the backbone at the last

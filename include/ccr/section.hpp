@@ -40,7 +40,6 @@ struct SectionState {
   S bend = S(0);   ///< signed bending angle in the direction (cos_t, sin_t) [rad]
   S cos_t = S(1);  ///< cos(theta) of the bending direction (1 for a straight exponential section)
   S sin_t = S(0);  ///< sin(theta)
-  S theta = S(0);  ///< absolute bending-plane angle [rad] (kinds with a plane; 0 in the exponential kinds)
   S inv_kappa = S(0);                    ///< 1 / kappa [m] (paper kind only)
   detail::ArcValues<S> fn{};             ///< sin, cos, f, g of beta
 };

@@ -24,7 +24,6 @@ struct ExponentialKind {
     const S s = Extensible ? q[2] : L0;
     if (!finite_values(q[0], q[1], s) || !(s > S(0))) return Status::invalid_input;
     evaluate_section(s, q[0], q[1], st);
-    st.theta = S(0);
     return Status::ok;
   }
 

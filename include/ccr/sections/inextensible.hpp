@@ -27,7 +27,6 @@ struct SectionKind<Chart::inextensible> {
     S sn, ct;
     detail::sincos(theta_abs, sn, ct);
     evaluate_section(L0, bend, ct, sn, st);
-    st.theta = theta_abs;
     return st.beta <= near_straight_angle<S>() ? Status::near_singular : Status::ok;
   }
 

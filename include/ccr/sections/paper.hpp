@@ -31,7 +31,6 @@ struct SectionKind<Chart::paper> {
     S sn, ct;
     detail::sincos(theta_abs, sn, ct);
     evaluate_section(s, bend, ct, sn, st);
-    st.theta = theta_abs;
     st.inv_kappa = inv_kappa;
     return st.beta <= near_straight_angle<S>() ? Status::near_singular : Status::ok;
   }

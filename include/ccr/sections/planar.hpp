@@ -30,7 +30,6 @@ struct PlanarKind {
     S sn, ct;
     detail::sincos(plane, sn, ct);
     evaluate_section(s, q[0], ct, sn, st);
-    st.theta = plane;
     return Status::ok;
   }
 
