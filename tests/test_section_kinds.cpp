@@ -416,7 +416,7 @@ TEST_CASE("the solver tracks with a mixed robot with spacers, allocation-free pe
   ccr::Model<double, 4> model;
   REQUIRE(ccr::make_model(spec, model).status == ccr::Status::ok);
   ccr::SolverOptions<double> options;
-  options.gain = 20.0 * Eigen::Matrix3d::Identity();
+  options.gain = 20.0 * Eigen::Matrix<double, 6, 6>::Identity();
   ccr::ClikSolver<double, 4> solver(model, options);
   REQUIRE(solver.setup().status == ccr::Status::ok);
   std::mt19937 rng(16);

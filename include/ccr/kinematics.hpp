@@ -83,27 +83,31 @@ CCR_ALWAYS_INLINE void store_frame(const Vec4<S>& b0, const Vec4<S>& b1, const V
 }
 
 /// Chains section i of kind K (st evaluated) onto its start frame, columns b0, b1, b2 at
-/// `base` (world, padded): the end frame Rb Rz(theta) Ry(bend) Rz(-theta) is taken as plane
-/// rotations of Rb's columns (e = Rb Rz(theta) e_x is the bending direction,
-/// a = Rb Rz(theta) e_y the bending axis), the chord is s (g bend e + f b2). Writes
+/// `base` (world, padded): the end frame Rb Rz(theta) Ry(bend) Rz(-theta) is taken as a
+/// rotation of Rb's columns in the bending plane (e = Rb Rz(theta) e_x is the bending
+/// direction, a = Rb Rz(theta) e_y the bending axis), the chord is s (g bend e + f b2). Writes
 /// data.oRs[i], data.ops[i] and data.geometry[i] (K::keep), and leaves the end frame in
 /// b0, b1, b2, base.
 template <typename K, typename S, int N>
 CCR_ALWAYS_INLINE void chain_section(const SectionState<S>& st, int i, Vec4<S>& b0, Vec4<S>& b1, Vec4<S>& b2,
                                      Vec4<S>& base, KinematicsData<S, N>& data) {
   const S ct = st.cos_t, sn = st.sin_t;
-  const S sin_b = st.fn.f * st.bend, cos_b = st.fn.cos_b;
+  const S g_bend = st.fn.g * st.bend;
+  const S sin_b = st.fn.f * st.bend, one_minus_cos = g_bend * st.bend;  // 1 - cos(bend), no cancellation
   const Vec4<S> e = ct * b0 + sn * b1;
   const Vec4<S> a = ct * b1 - sn * b0;
-  const Vec4<S> e_bent = cos_b * e - sin_b * b2;
-  const Vec4<S> z_end = sin_b * e + cos_b * b2;
+  // The end frame as the start frame plus what the bend changes (exact to round-off relative
+  // to the change, so near straight too): with d = (1 - cos) e + sin b2, the bending plane's
+  // columns lose d in the direction e, and z gains sin e - (1 - cos) z.
+  const Vec4<S> d = one_minus_cos * e + sin_b * b2;
+  const Vec4<S> z_end = b2 + (sin_b * e - one_minus_cos * b2);
   SectionGeometry<S>& geo = data.geometry[i];
-  geo.chord = (st.s * st.fn.g * st.bend) * e + (st.s * st.fn.f) * b2;
+  geo.chord = (st.s * g_bend) * e + (st.s * st.fn.f) * b2;
   K::keep(st, e, a, b0, b1, b2, z_end, geo);
   base += geo.chord;
   geo.end = base;
-  b0 = ct * e_bent - sn * a;
-  b1 = sn * e_bent + ct * a;
+  b0 -= ct * d;
+  b1 -= sn * d;
   b2 = z_end;
   store_frame(b0, b1, b2, base, data.oRs[i], data.ops[i]);
 }
