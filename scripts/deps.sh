@@ -23,6 +23,10 @@ CCR_APT_TEST=(
   git python3-dev catch2 valgrind clang clang-14 libclang-rt-14-dev
 )
 CCR_PIP_TEST=(pytest hypothesis scikit-build-core pybind11 cmeel-eigen)
+# Optional test packages: installed when the platform has them (MuJoCo publishes wheels
+# for x86-64 and aarch64 Linux only); a failure is a note, and the tests that need one
+# skip saying why (tests/python/test_mujoco.py: the MJCF export read by MuJoCo).
+CCR_PIP_TEST_OPTIONAL=(mujoco)
 # -----------------------------------------------------------------------------
 
 ccr_deps_main() {
@@ -30,10 +34,10 @@ ccr_deps_main() {
   local root job="${1:-test}"
   root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
   export DEBIAN_FRONTEND=noninteractive
-  local apt=("${CCR_APT_RUN[@]}") pip=("${CCR_PIP_RUN[@]}")
+  local apt=("${CCR_APT_RUN[@]}") pip=("${CCR_PIP_RUN[@]}") optional=()
   case "$job" in
     run) ;;
-    test) apt+=("${CCR_APT_TEST[@]}") pip+=("${CCR_PIP_TEST[@]}") ;;
+    test) apt+=("${CCR_APT_TEST[@]}") pip+=("${CCR_PIP_TEST[@]}") optional+=("${CCR_PIP_TEST_OPTIONAL[@]}") ;;
     *)
       echo "deps.sh: unknown job '$job' (run or test)" >&2
       return 2
@@ -88,10 +92,15 @@ ccr_deps_main() {
 
   # One stamp per job: a venv made for run.sh gets the test set when test.sh first runs.
   local stamp="$venv/.ccr-requirements-$job.sha256" want
-  want="$(printf '%s\n' "${pip[@]}" | sha256sum | cut -d' ' -f1)"
+  want="$(printf '%s\n' "${pip[@]}" "optional:" "${optional[@]}" | sha256sum | cut -d' ' -f1)"
   if [[ ! -f "$stamp" || "$(cat "$stamp")" != "$want" ]]; then
     echo "deps.sh: installing Python packages into $venv: ${pip[*]}"
     "$venv/bin/python" -m pip install --disable-pip-version-check --no-input -q "${pip[@]}"
+    for pkg in "${optional[@]}"; do
+      if ! "$venv/bin/python" -m pip install --disable-pip-version-check --no-input -q "$pkg"; then
+        echo "deps.sh: note: the optional test package $pkg could not be installed here; the tests that need it skip"
+      fi
+    done
     echo "$want" >"$stamp"
   fi
 }

@@ -545,14 +545,15 @@ duration = 0.05
   CHECK(c[13 + 8 + 4] == "dL1_2_m");
   CHECK(c[13 + 8 + 8] == "dL2_1_m");
   CHECK(sc.t_end == Approx(0.05));  // default: the end of the line
-  // A shared hole names the list entries.
+  // A shared hole names both cables, numbered from 1 as in the list, and the list's line.
   const std::string bad = error_of([] {
     ccr::io::parse_scenario_text(
         "[robot]\nlengths = [0.3]\n[cables]\nlayout = \"explicit\"\n"
         "list = [{section = 1, radius = 0.01, angle = 0}, {section = 1, radius = 0.01, angle_deg = 0}]\n",
         "e.toml");
   });
-  CHECK(bad.find("cables.list[1] and cables.list[2] share a hole") != std::string::npos);
+  CHECK(bad.find("cable 1 and cable 2 (numbered from 1) share a hole") != std::string::npos);
+  CHECK(bad.find("e.toml: line 5: ") == 0);
 }
 
 TEST_CASE("unreachable start and failed runs throw RunError", "[io][run]") {

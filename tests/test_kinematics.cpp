@@ -1168,7 +1168,7 @@ TEST_CASE("make_model rejects bad specs with a message naming the field", "[kine
     spec.shared_holes = false;
     expect_reject(spec, "share a hole");
     spec.cables = {{1, 0.01, 0.5}, {2, 0.01, 0.5 + 2 * kPi}};
-    expect_reject(spec, "share a hole");
+    expect_reject(spec, "cable 1 and cable 2 (numbered from 1) share a hole");
     // ... accepted when the spec says so (the idealised paper layout).
     spec.cables = ccr::paper_cables<double>(3, 0.01);
     spec.shared_holes = true;
@@ -1212,7 +1212,15 @@ void expect_no_allocation(const ccr::RobotSpec<double>& spec, std::mt19937& g) {
   ccr::CableJacobian<double, N> Jl(c, m);
   ccr::CableVector<double, N> rates(c);
   ccr::JointVector<double, N> jt(m);
-  Status s[6];
+  // Disk frames and holes: inline storage for fixed N (at most 10 gaps per section, both
+  // faces of every cable's holes), heap storage sized here for Dynamic.
+  constexpr int kMaxDisks = N == Dyn ? Dyn : 1 + N * 10;
+  constexpr int kMaxHoles = N == Dyn ? Dyn : 2 * ccr::kMaxCablesPerSection * N * (1 + N * 10);
+  REQUIRE(ccr::disk_count(model) <= (N == Dyn ? ccr::disk_count(model) : kMaxDisks));
+  ccr::DiskRotations<double, kMaxDisks> disk_R(3 * ccr::disk_count(model), 3);
+  ccr::DiskPositions<double, kMaxDisks> disk_p(ccr::disk_count(model), 3);
+  ccr::HolePositions<double, kMaxHoles> holes(ccr::hole_count(model), 3), holes_alone(ccr::hole_count(model), 3);
+  Status s[9];
   std::size_t allocations = 0;
   {
     ccr_test::AllocationGuard guard;
@@ -1223,9 +1231,16 @@ void expect_no_allocation(const ccr::RobotSpec<double>& spec, std::mt19937& g) {
       s[3] = ccr::cable_jacobian(model, kin, cab, Jl);
       s[4] = ccr::cable_length_rates(model, kin, cab, qdot, rates);
       s[5] = ccr::cable_jacobian_transpose_times(model, kin, cab, y, jt);
+      s[6] = ccr::disk_frames(model, kin, disk_R, disk_p, holes);
+      s[7] = ccr::disk_frames(model, kin, disk_R, disk_p);
+      s[8] = ccr::hole_positions(model, kin, holes_alone);
     }
     allocations = guard.count();
   }
+  CHECK(disk_p.allFinite());
+  CHECK(holes.allFinite());
+  CHECK(holes == holes_alone);
+  CHECK((disk_p.row(ccr::disk_count(model) - 1).transpose() - kin.ops[model.n - 1]).norm() <= 1e-14);
   INFO("N = " << N << ", chart " << ccr::to_string(spec.chart));
   CHECK(allocations == 0);
   for (const Status st : s) CHECK(st != Status::invalid_input);
@@ -1239,7 +1254,7 @@ void expect_no_allocation(const ccr::RobotSpec<double>& spec, std::mt19937& g) {
 
 }  // namespace
 
-TEST_CASE("No allocation: kinematics and cable calls on fixed-N and Dynamic models", "[kinematics][realtime]") {
+TEST_CASE("No allocation: kinematics, disk and cable calls on fixed-N and Dynamic models", "[kinematics][realtime]") {
   std::mt19937 g = make_rng(11);
   const ccr::RobotSpec<double> paper = ccr::paper_robot<double>();
   expect_no_allocation<3>(paper, g);
@@ -1332,4 +1347,144 @@ TEST_CASE("sample_backbone and frames_as_rows: layout, section ends, chords, ref
   REQUIRE(ccr::forward_kinematics(model, data, random_q(spec, g, Regime::random)) == Status::ok);
   CHECK(ccr::sample_backbone(model, data, 0).empty());
   CHECK(ccr::frames_as_rows(std::vector<Eigen::Matrix4d>{}).rows() == 0);
+}
+
+// ===========================================================================
+// 10. Disk frames and hole positions (disks.hpp).
+
+namespace {
+
+/// Disk frames and holes of one robot at q against the integrated backbone (the reference
+/// frames at arc fractions k / m are the disks), the holes against p + R (r cos sigma,
+/// r sin sigma, z) written here, and the discrete model's cable lengths against the spans
+/// between the holes' faces.
+template <int N>
+void check_disks(const ccr::RobotSpec<double>& spec, const VecX& q, double& dev_frames, double& dev_holes,
+                 double& dev_length) {
+  const ccr::Model<double, N> model = build<N>(spec);
+  ccr::KinematicsData<double, N> kin(model);
+  ccr::CableData<double, N> cab(model);
+  const int m = spec.disk_gaps, n = model.n, c_count = model.cable_count;
+  const double t = spec.cable_model == ccr::CableModel::discrete ? spec.disk_thickness : 0.0;
+  const int faces = t > 0 ? 2 : 1;
+  const int disks = 1 + n * m;
+  REQUIRE(ccr::disk_count(model) == disks);
+  REQUIRE(ccr::hole_faces(model) == faces);
+  int holes_total = 0;
+  for (const ccr::CableSpec<double>& c : spec.cables) holes_total += faces * (1 + c.section * m);
+  REQUIRE(ccr::hole_count(model) == holes_total);
+
+  ccr::DiskRotations<double> R(3 * disks, 3);
+  ccr::DiskPositions<double> P(disks, 3);
+  ccr::HolePositions<double> H(holes_total, 3);
+  // Before any forward_kinematics, and with wrong sizes: invalid_input, nothing written.
+  R.setConstant(7.0);
+  CHECK(ccr::disk_frames(model, kin, R, P, H) == Status::invalid_input);
+  CHECK((R.array() == 7.0).all());
+  const Status fs = ccr::forward_kinematics(model, kin, q);
+  REQUIRE(fs != Status::invalid_input);
+  ccr::DiskPositions<double> P_short(disks - 1, 3);
+  ccr::HolePositions<double> H_long(holes_total + 1, 3);
+  CHECK(ccr::disk_frames(model, kin, R, P_short) == Status::invalid_input);
+  CHECK(ccr::hole_positions(model, kin, H_long) == Status::invalid_input);
+  CHECK((R.array() == 7.0).all());
+
+  CHECK(ccr::disk_frames(model, kin, R, P, H) == fs);
+  const std::vector<ccr_test::Frame> ref =
+      ccr_test::reference_backbone(spec, ccr_test::reference_arcs(spec, q), m);
+  REQUIRE(ref.size() == static_cast<std::size_t>(disks));
+  for (int d = 0; d < disks; ++d) {
+    const ccr_test::Frame& f = ref[static_cast<std::size_t>(d)];
+    const double e = std::max((R.block<3, 3>(3 * d, 0) - f.R).cwiseAbs().maxCoeff(), (P.row(d).transpose() - f.p).norm());
+    dev_frames = std::max(dev_frames, e);
+    CHECK(e <= 1e-11);
+  }
+  // The same frames as sample_backbone at disk_gaps per section, and the calls agree.
+  const std::vector<Eigen::Matrix4d> sampled = ccr::sample_backbone(model, kin, m);
+  REQUIRE(sampled.size() == static_cast<std::size_t>(disks));
+  for (int d = 0; d < disks; ++d) {
+    CHECK(sampled[static_cast<std::size_t>(d)].topLeftCorner<3, 3>() == Mat3(R.block<3, 3>(3 * d, 0)));
+    CHECK(sampled[static_cast<std::size_t>(d)].topRightCorner<3, 1>() == Vec3(P.row(d).transpose()));
+  }
+  ccr::HolePositions<double> H2(holes_total, 3);
+  CHECK(ccr::hole_positions(model, kin, H2) == fs);
+  CHECK(H2 == H);
+
+  // Holes: cable by cable, base disk to end disk, faces -t/2 then +t/2.
+  int row = 0;
+  for (int c = 0; c < c_count; ++c) {
+    const ccr::CableSpec<double>& cable = spec.cables[static_cast<std::size_t>(c)];
+    REQUIRE(ccr::hole_row(model, c) == row);
+    REQUIRE(ccr::cable_disk_count(model, c) == 1 + cable.section * m);
+    const Vec3 local(cable.radius * std::cos(cable.angle), cable.radius * std::sin(cable.angle), 0.0);
+    for (int d = 0; d <= cable.section * m; ++d) {
+      const ccr_test::Frame& f = ref[static_cast<std::size_t>(d)];
+      for (int face = 0; face < faces; ++face) {
+        const double z = faces == 1 ? 0.0 : (face == 0 ? -t / 2 : t / 2);
+        const Vec3 expected = f.p + f.R * (local + Vec3(0, 0, z));
+        const double e = (H.row(row + faces * d + face).transpose() - expected).norm();
+        dev_holes = std::max(dev_holes, e);
+        CHECK(e <= 1e-11);
+      }
+    }
+    row += faces * (1 + cable.section * m);
+  }
+  REQUIRE(row == holes_total);
+
+  // The discrete model's lengths: from each disk's exit face to the next disk's entry face,
+  // plus t per gap; equivalently the path through every hole point less one bore t.
+  if (spec.cable_model == ccr::CableModel::discrete) {
+    REQUIRE(ccr::cable_lengths(model, kin, cab) != Status::invalid_input);
+    for (int c = 0; c < c_count; ++c) {
+      const int first = ccr::hole_row(model, c), gaps = ccr::cable_disk_count(model, c) - 1;
+      double spans = 0.0, path = 0.0;
+      for (int d = 0; d < gaps; ++d) {
+        const Vec3 exit_face = H.row(first + faces * d + faces - 1).transpose();
+        const Vec3 entry_face = H.row(first + faces * (d + 1)).transpose();
+        spans += (entry_face - exit_face).norm() + t;
+      }
+      for (int k = first; k + 1 < first + faces * (gaps + 1); ++k) path += (H.row(k + 1) - H.row(k)).norm();
+      const double e = std::max(std::abs(spans - cab.length[c]), std::abs(path - t - cab.length[c]));
+      dev_length = std::max(dev_length, e);
+      INFO("cable " << c + 1 << ": length " << cab.length[c] << " m, from the holes " << spans << " m");
+      CHECK(e <= 1e-12);
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("disk_frames and hole_positions: the integrated backbone's disks, holes at p + R (r cos, r sin, +-t/2)",
+          "[kinematics][disks]") {
+  std::mt19937 g = make_rng(13);
+  double dev_frames = 0, dev_holes = 0, dev_length = 0;
+  for (const Setup& setup : all_setups())
+    for (const Regime regime : {Regime::random, Regime::near_straight, Regime::straight}) {
+      if (regime == Regime::straight && setup.chart == Chart::paper) continue;  // not in the chart
+      for (const double t : {0.0, 0.004}) {
+        for (const ccr::CableModel cable_model : {ccr::CableModel::discrete, ccr::CableModel::continuous}) {
+          ccr::RobotSpec<double> spec = make_spec(setup, 3, true);
+          spec.cables = ccr::constant_disk_cables<double>(3, 0.01);
+          spec.cables.push_back({2, 0.013, 0.3});  // a fourth cable on section 2, out of section order
+          std::swap(spec.cables.front(), spec.cables.back());
+          spec.cable_model = cable_model;
+          spec.disk_gaps = 5;
+          spec.disk_thickness = t;
+          const VecX q = random_q(spec, g, regime);
+          INFO(name(setup) << ", " << to_string(regime) << ", t = " << t << ", " << ccr::to_string(cable_model));
+          check_disks<3>(spec, q, dev_frames, dev_holes, dev_length);
+          check_disks<Dyn>(spec, q, dev_frames, dev_holes, dev_length);
+        }
+      }
+    }
+  // One gap per section, and a section with a single disk gap: the section ends only.
+  ccr::RobotSpec<double> one = make_spec({Chart::inextensible, AngleConvention::relative}, 2, false);
+  one.cables = ccr::varied_disk_cables<double>({0.01, 0.006});
+  one.cable_model = ccr::CableModel::discrete;
+  one.disk_gaps = 1;
+  one.disk_thickness = 0.01;
+  check_disks<2>(one, random_q(one, g, Regime::random), dev_frames, dev_holes, dev_length);
+  record("disk_frames vs integrated backbone", dev_frames);
+  record("hole_positions vs p + R (r cos sigma, r sin sigma, +-t/2) on the integrated backbone [m]", dev_holes);
+  record("discrete cable length vs spans between hole faces [m]", dev_length);
 }

@@ -1,11 +1,12 @@
 #pragma once
 /// \file ccr.hpp
-/// The real-time core of ccr, for users: models, chain kinematics, cables, paths and the CLIK solver.
+/// The real-time core of ccr, for users: models, chain kinematics, disks and holes, cables, paths and the CLIK solver.
 /// No file I/O; compiles with -fno-exceptions -fno-rtti, with float and double.
 
 #include "ccr/cables.hpp"
 #include "ccr/chart.hpp"
 #include "ccr/clik.hpp"
+#include "ccr/disks.hpp"
 #include "ccr/ik.hpp"
 #include "ccr/limits.hpp"
 #include "ccr/recorder.hpp"

@@ -1,7 +1,8 @@
 #pragma once
 /// \file kinematics.hpp
-/// Forward kinematics of the backbone chain (eqs. 8-11, in torsion-free frames),
-/// the analytic tip Jacobians, backbone sampling and frame export.
+/// Forward kinematics of the backbone chain (eqs. 8-11, in torsion-free frames) and
+/// the analytic tip Jacobians. (The disk frames, hole positions and backbone sampling
+/// built on them: disks.hpp.)
 ///
 /// World frame o; section i (1-based in the docs, 0-based in code) starts at the
 /// end disk of section i-1 (the base for i = 1) and ends at its own end disk.
@@ -346,46 +347,6 @@ Mat3<S> paper_frame_rotation(const Model<S, N>& model, const KinematicsData<S, N
   const SectionState<S>& st = data.sections[i];
   const S theta = has_theta(model.chart) ? st.theta : (st.beta > S(0) ? atan2(st.v, st.u) : S(0));
   return data.oRs[i] * Eigen::AngleAxis<S>(theta, Vec3<S>::UnitZ()).toRotationMatrix();
-}
-
-/// Homogeneous 4x4 world-from-disk transforms along the backbone at the last
-/// forward_kinematics: the base, then per_section frames per section at arc
-/// fractions k / per_section (k = 1..per_section, so each section's end disk is
-/// included), all torsion-free. Set-up / plotting use: allocates the result.
-template <typename S, int N>
-std::vector<Mat4<S>> sample_backbone(const Model<S, N>& model, const KinematicsData<S, N>& data, int per_section) {
-  std::vector<Mat4<S>> frames;
-  if (per_section < 1 || data.status == Status::invalid_input) return frames;
-  frames.reserve(static_cast<std::size_t>(1 + model.n * per_section));
-  auto push = [&frames](const Mat3<S>& R, const Vec3<S>& p) {
-    Mat4<S> T = Mat4<S>::Identity();
-    T.template topLeftCorner<3, 3>() = R;
-    T.template topRightCorner<3, 1>() = p;
-    frames.push_back(T);
-  };
-  push(model.base_rotation, model.base_position);
-  SectionState<S> part;
-  for (int i = 0; i < model.n; ++i) {
-    const SectionState<S>& st = data.sections[i];
-    const Mat3<S>& oR = section_base_rotation(model, data, i);
-    const Vec3<S>& op = section_base_position(model, data, i);
-    for (int k = 1; k <= per_section; ++k) {
-      const S tau = S(k) / S(per_section);
-      evaluate_section(tau * st.s, tau * st.u, tau * st.v, part);
-      const SectionShape<S> shape = section_shape(part);
-      push(oR * shape.R, op + oR * shape.p);
-    }
-  }
-  return frames;
-}
-
-/// Frames as rows of 16 numbers, each 4x4 matrix column-major (the CRVisToolkit format).
-template <typename S>
-MatX<S> frames_as_rows(const std::vector<Mat4<S>>& frames) {
-  MatX<S> rows(static_cast<Eigen::Index>(frames.size()), 16);
-  for (std::size_t k = 0; k < frames.size(); ++k)
-    rows.row(static_cast<Eigen::Index>(k)) = Eigen::Map<const Eigen::Matrix<S, 1, 16>>(frames[k].data());
-  return rows;
 }
 
 }  // namespace ccr

@@ -246,7 +246,7 @@ BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
           const std::string rule = "no two cables may share a hole; only the idealised paper layout may";
           return detail::violation_worded(
               {"cables", a + 1, ""}, rule,
-              "cables[" + to_string(a + 1) + "] and cables[" + to_string(b + 1) + "] share a hole (r = " +
+              "cable " + to_string(a + 1) + " and cable " + to_string(b + 1) + " (numbered from 1) share a hole (r = " +
                   num(ca.radius) + " m, angle = " + num(ca.angle) +
                   " rad) in the disks of section 1; only the idealised paper layout may share holes");
         }

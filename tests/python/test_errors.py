@@ -18,7 +18,8 @@ def test_ccr_error_is_a_value_error():
     [
         (dict(lengths=[0.3, -0.5]), r"robot.lengths\[2\] = -0.500000: a section length must be finite and > 0"),
         (dict(lengths=[]), "at least one section"),
-        (dict(lengths=[0.3], cables=[(1, 0.01, 0.0), (1, 0.01, 2 * math.pi)]), "share a hole"),
+        (dict(lengths=[0.3], cables=[(1, 0.01, 0.0), (1, 0.01, 2 * math.pi)]),
+         r"cable 1 and cable 2 \(numbered from 1\) share a hole"),
         (dict(lengths=[0.3], cables=[(2, 0.01, 0.0)]), r"cables\[1\].section = 2: must be in 1..1"),
         (dict(lengths=[0.3], cables=[(1.5, 0.01, 0.0)]), "must be an integer"),
         (dict(lengths=[0.3], cables=[(1, 0.01)]), r"shape \(k, 3\)"),

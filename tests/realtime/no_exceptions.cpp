@@ -3,7 +3,8 @@
 // Built with -fno-exceptions -fno-rtti and CCR_TEST_SCALAR=float or double (default double):
 // builds the paper's robot with the non-throwing factory into a fixed-size Model<S, 3> and a
 // Model<S, Dynamic>, runs forward_kinematics, tip_jacobians, cable_lengths, cable_jacobian (and
-// the O(n) cable products), and checks that every result is finite and that known values hold:
+// the O(n) cable products), disk_frames with the hole positions, and checks that every result is
+// finite and that known values hold:
 // the straight robot's tip is at (0, 0, 1.5) in the exponential chart, and a bent paper-chart tip
 // equals the paper's chain (eqs. 8-9) evaluated here with plain rotation matrices.
 // Exit code 0 on success; otherwise non-zero with the reason printed.
@@ -97,6 +98,14 @@ void run_all(const ccr::Model<S, N>& model, const Q& q, const char* label, ccr::
   if (ccr::cable_jacobian_transpose_times(model, kin, cab, y, jt) == ccr::Status::invalid_input)
     fail("cable_jacobian_transpose_times failed", where);
   if (!finite(rates) || !finite(jt)) fail("non-finite cable products", where);
+  // Disk frames and holes into inline storage (10 gaps per section: 31 disks, 9 cables).
+  ccr::DiskRotations<S, 31> disk_R(3 * ccr::disk_count(model), 3);
+  ccr::DiskPositions<S, 31> disk_p(ccr::disk_count(model), 3);
+  ccr::HolePositions<S, 9 * 31> holes(ccr::hole_count(model), 3);
+  if (ccr::disk_frames(model, kin, disk_R, disk_p, holes) == ccr::Status::invalid_input) fail("disk_frames failed", where);
+  if (!finite(disk_R) || !finite(disk_p) || !finite(holes)) fail("non-finite disk frames or holes", where);
+  if ((disk_p.row(ccr::disk_count(model) - 1).transpose() - kin.ops[model.n - 1]).norm() > kTol)
+    fail("the last disk is not the end of the last section", where);
   // The O(n) products agree with the explicit matrix.
   const S scale = S(1) + Jl.cwiseAbs().maxCoeff();
   if ((rates - Jl * qdot).cwiseAbs().maxCoeff() > S(10) * kTol * scale) fail("J_l_q qdot disagrees with J_l_q", where);

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "ccr/error.hpp"
-#include "ccr/kinematics.hpp"
+#include "ccr/disks.hpp"
 
 namespace ccr::io {
 
