@@ -178,7 +178,7 @@ def main():
             qa, qb, t = q_start.copy(), q_start.copy(), 0.0
             for _ in range(100):
                 qa = step(t, qa, q0dot)
-                qb, _status = solver.step(t, qb, path)
+                qb = solver.step(t, qb, path).q
                 t += H
             stats["check_max_dq_vs_pyccr"] = float(np.max(np.abs(qa - qb)))
 

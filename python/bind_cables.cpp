@@ -20,9 +20,65 @@ auto checked_cables(const M& model, const double* q, const std::string& name) {
   return std::make_pair(std::move(kin), std::move(cd));
 }
 
+/// Result of Robot.cable_lengths.
+struct CableLengths {
+  py::array_t<double> length, delta, delta_bend;  // (k,) each
+  ccr::Status status = ccr::Status::ok;
+  Convention convention;
+};
+
+/// Result of Robot.configuration_from_cables.
+struct CableConfiguration {
+  py::array_t<double> q;            // (m,)
+  py::array_t<double> arc_lengths;  // (n,)
+  ccr::Status status = ccr::Status::ok;
+  Convention convention;
+};
+
 }  // namespace
+}  // namespace pyccr
+
+PYCCR_CONSTRUCTED_ONLY(pyccr::CableLengths)
+PYCCR_CONSTRUCTED_ONLY(pyccr::CableConfiguration)
+
+namespace pyccr {
 
 void bind_cables(py::module_& m) {
+  py::class_<CableLengths> lengths(m, "CableLengths", "Result of Robot.cable_lengths: one value per cable, in the robot's cable order.");
+  lengths
+      .def_readonly("length", &CableLengths::length, "L_now of each cable, shape (k,) [m].")
+      .def_readonly("delta", &CableLengths::delta,
+                    "Delta L = L_rest - L_now, rest-referenced (what a motor winds; positive = shorter), shape (k,) [m].")
+      .def_readonly("delta_bend", &CableLengths::delta_bend,
+                    "The paper's bending-only change (eq. 23, read with the absolute angles), shape (k,) [m].")
+      .def_readonly("status", &CableLengths::status,
+                    "limit_active when a hole crosses the bending axis (r kappa >= 1), disks collide, or |delta| "
+                    "exceeds cable_travel; else the status of the forward kinematics.")
+      .def("__repr__", [](const CableLengths& r) {
+        return "CableLengths(delta=" + repr_text(r.delta) + ", status=" + ccr::to_string(r.status) + ", " +
+               convention_repr(r.convention) + ")";
+      });
+  def_convention(lengths);
+  def_legacy_mapping(lengths, "Robot.cable_lengths", {"length", "delta", "delta_bend", "status"});
+
+  py::class_<CableConfiguration> configuration(m, "CableConfiguration",
+                                               "Result of Robot.configuration_from_cables (the inverse cable map).");
+  configuration
+      .def_readonly("q", &CableConfiguration::q,
+                    "The configuration, shape (m,), in the robot's chart and angle convention (see angles).")
+      .def_readonly("arc_lengths", &CableConfiguration::arc_lengths,
+                    "The arc length each section needs, shape (n,) [m] (the residual in the fixed-length charts).")
+      .def_readonly("status", &CableConfiguration::status,
+                    "ok; near_singular for a straight section (returned at beta = 1e-6 in the theta charts); "
+                    "unreachable when a fixed-length section would need an arc length off L0.")
+      .def("__repr__", [](const CableConfiguration& r) {
+        return "CableConfiguration(q=" + repr_text(r.q) + ", status=" + ccr::to_string(r.status) + ", " +
+               convention_repr(r.convention) + ")";
+      });
+  def_convention(configuration);
+  def_legacy_tuple(configuration, "Robot.configuration_from_cables",
+                   [](const CableConfiguration& r) { return py::make_tuple(r.q, r.arc_lengths, r.status); });
+
   auto robot = py::reinterpret_borrow<py::class_<Robot>>(m.attr("Robot"));
 
   robot.def(
@@ -32,20 +88,22 @@ void bind_cables(py::module_& m) {
         return self.visit([&](const auto& model) {
           const auto [kin, cd] = checked_cables(model, qa.data(), "q");
           (void)kin;
-          py::dict d;
-          d["length"] = to_numpy(cd.length);
-          d["delta"] = to_numpy(cd.delta);
-          d["delta_bend"] = to_numpy(cd.delta_bend);
-          d["status"] = py::cast(cd.status);
-          return d;
+          CableLengths r;
+          r.length = to_numpy(cd.length);
+          r.delta = to_numpy(cd.delta);
+          r.delta_bend = to_numpy(cd.delta_bend);
+          r.status = cd.status;
+          r.convention = convention_of(self);
+          return r;
         });
       },
       py::arg("q"),
-      R"doc(Cable lengths at q (m,) (eqs. 18-23 generalised). Returns a dict of arrays, each (k,) [m]:
-length (L_now), delta (Delta L = L_rest - L_now, rest-referenced: what a motor winds;
-positive = shorter) and delta_bend (the paper's bending-only change, eq. 23), and
-status (limit_active when a hole crosses the bending axis, r kappa >= 1, disks
-collide, or |delta| exceeds cable_travel).)doc");
+      R"doc(Cable lengths at q (m,) (eqs. 18-23 generalised). Returns a CableLengths with arrays,
+each (k,) [m]: length (L_now), delta (Delta L = L_rest - L_now, rest-referenced: what
+a motor winds; positive = shorter) and delta_bend (the paper's bending-only change,
+eq. 23), and status (limit_active when a hole crosses the bending axis, r kappa >= 1,
+disks collide, or |delta| exceeds cable_travel). result["delta"] still works
+(deprecated).)doc");
 
   robot.def(
       "cable_jacobian",
@@ -107,9 +165,12 @@ generalised forces): shape (m,), in O(n) without forming J_l_q.)doc");
       [](const Robot& self, py::object delta) {
         const py::ssize_t k = self.cable_count(), dof = self.dof();
         const Array da = vector_arg(delta, "delta", k, "k=" + std::to_string(k));
-        py::array_t<double> q = new_array({dof});
-        py::array_t<double> arcs = new_array({static_cast<py::ssize_t>(self.n())});
-        const ccr::Status status = self.visit([&](const auto& model) {
+        CableConfiguration r;
+        r.q = new_array({dof});
+        r.arc_lengths = new_array({static_cast<py::ssize_t>(self.n())});
+        py::array_t<double>& q = r.q;
+        py::array_t<double>& arcs = r.arc_lengths;
+        r.status = self.visit([&](const auto& model) {
           const Eigen::Map<const Eigen::VectorXd> d(da.data(), k);
           Eigen::Map<Eigen::VectorXd> qm(q.mutable_data(), dof);
           ccr::SectionVector<double, sections_of<decltype(model)>> s(model.n);
@@ -117,16 +178,19 @@ generalised forces): shape (m,), in O(n) without forming J_l_q.)doc");
           for (int i = 0; i < model.n; ++i) arcs.mutable_data()[i] = s[i];
           return st;
         });
-        if (status == ccr::Status::invalid_input)
+        if (r.status == ccr::Status::invalid_input)
           fail("delta: no configuration produces these cable changes (the inverse map needs exactly three "
                "cables per section at non-collinear holes, and changes that give every section an arc "
                "length > 0)");
-        return py::make_tuple(q, arcs, py::cast(status));
+        r.convention = convention_of(self);
+        return r;
       },
       py::arg("delta"),
       R"doc(Inverse cable map: the configuration q (m,) that produces the rest-referenced changes
 delta (k,) [m], section by section from the base (closed form; three cables per section).
-Returns (q, arc_lengths (n,) [m], status); a straight section comes back at beta = 1e-6
+Returns a CableConfiguration: q (m,) in the robot's chart and angle convention,
+arc_lengths (n,) [m], status (unpacking it as the old tuple (q, arc_lengths, status)
+still works, deprecated); a straight section comes back at beta = 1e-6
 with Status.near_singular in the theta charts. In the fixed-length charts (inextensible,
 exponential) a common pull that implies an arc length off L0 by more than 1e-6 L0 gives
 Status.unreachable (q is the bending at L0; arc_lengths shows the residual). Raises
@@ -166,8 +230,8 @@ CcrError when no configuration produces delta.)doc");
         return d;
       },
       py::arg("Q"),
-      R"doc(Cable lengths of a batch Q (K, m), computed in C++ without the GIL: dict of length,
-delta, delta_bend, each (K, k) [m], and status (K,) int8 codes of Status.)doc");
+      "Cable lengths of a batch Q (K, m), computed in C++ without the GIL: dict of length, delta, delta_bend, "
+      "each (K, k) [m], and status (K,), " PYCCR_STATUS_CODES ".");
 
   m.def(
       "motor_angles",

@@ -1,6 +1,7 @@
 /// \file bind_frames.cpp
 /// io/toolkit_frames.hpp: the CRVisToolkit frames file, byte for byte what
-/// `ccr_sim --frames` writes (the same code, on the same ccr::Dynamic model).
+/// `ccr_sim --frames` writes (the same code, on the same ccr::Dynamic model); the MJCF
+/// file of pyccr.mjcf. Both written under the rules of ccr/io/output_file.hpp.
 
 #include <cstdio>
 
@@ -9,6 +10,19 @@
 #include "common.hpp"
 
 namespace pyccr {
+
+namespace {
+
+/// Writes text to path under the rules of every output (ccr/io/output_file.hpp): a new file
+/// or a regular file replaced through a temporary one in its folder, never a FIFO or a
+/// device (CcrError otherwise).
+void write_output_text(const std::string& path, const std::string& text) {
+  ccr::io::OutputFile file(path, {});
+  std::fwrite(text.data(), 1, text.size(), file.get());
+  file.commit();
+}
+
+}  // namespace
 
 void bind_frames(py::module_& m) {
   auto robot = py::reinterpret_borrow<py::class_<Robot>>(m.attr("Robot"));
@@ -23,11 +37,7 @@ void bind_frames(py::module_& m) {
             qa.data(), K, self.dof());
         const std::string text =
             ccr::io::toolkit_frames_json(model, std::vector<double>(ta.data(), ta.data() + K), Qm, self.spec().disk_gaps);
-        // Under the rules of every output (ccr/io/output_file.hpp): a new file or a regular
-        // file replaced through a temporary one, never a FIFO or a device.
-        ccr::io::OutputFile file(path, {});
-        std::fwrite(text.data(), 1, text.size(), file.get());
-        file.commit();
+        write_output_text(path, text);
       },
       py::arg("path"), py::arg("Q"), py::arg("t"),
       R"doc(Writes the CRVisToolkit frames file (docs/crvis.md) of the configurations Q (K, m) at
@@ -37,6 +47,25 @@ section), each section starting with its base frame repeated, as rows of 16 numb
 Byte for byte the file `ccr_sim --frames` writes for the same rows, and written as its
 outputs are: only a new file or a regular file is replaced (through a temporary file in
 its folder), anything else raises CcrError.)doc");
+
+  robot.def(
+      "write_mjcf",
+      [](const Robot& self, const std::string& path, py::object q, const std::string& model_name, double disk_radius) {
+        const std::string text = py::module_::import("pyccr.mjcf")
+                                     .attr("mjcf_text")(py::cast(self), q, model_name, disk_radius)
+                                     .cast<std::string>();
+        write_output_text(path, text);
+      },
+      py::arg("path"), py::arg("q"), py::arg("model_name") = "ccr", py::arg("disk_radius") = 0.0,
+      R"doc(Writes an MJCF file (MuJoCo's model format, docs/mujoco.md) of the robot at q (m,): the
+disks of Robot.disks as static bodies in the world frame (a drawn cylinder each, radius
+disk_radius [m] or 1.4 times the largest hole radius, no collisions), the holes as
+sites, and each cable as a spatial tendon cable_{i}_{k} from the base disk to its end
+disk through its holes, in the robot's cable order: MuJoCo's data.ten_length after
+mj_forward is ccr's discrete-model cable length (with disk_gaps and disk_thickness,
+whichever cable model the robot uses). The text is pyccr.mjcf.mjcf_text; the file is
+written as write_frames writes its outputs (CcrError for anything but a new or a
+regular file).)doc");
 }
 
 }  // namespace pyccr

@@ -9,6 +9,14 @@ namespace pyccr {
 
 namespace {
 
+/// A cable list as pyccr.Cable named tuples (section as an int, from 1; radius [m]; angle [rad]).
+py::list cables_to_tuples(const std::vector<ccr::CableSpec<double>>& cables) {
+  const py::object cable = py::module_::import("pyccr._pyccr").attr("Cable");
+  py::list out;
+  for (const ccr::CableSpec<double>& c : cables) out.append(cable(c.section, c.radius, c.angle));
+  return out;
+}
+
 /// (k, 3) rows (section, radius [m], angle [rad]) of a cable list.
 py::array_t<double> cables_to_numpy(const std::vector<ccr::CableSpec<double>>& cables) {
   py::array_t<double> out({static_cast<py::ssize_t>(cables.size()), py::ssize_t(3)});
@@ -85,6 +93,53 @@ std::string repr_vector(const std::vector<double>& v) {
   std::string s = "[";
   for (std::size_t k = 0; k < v.size(); ++k) s += (k ? ", " : "") + py::repr(py::float_(v[k])).cast<std::string>();
   return s + "]";
+}
+
+/// The keyword fields of Robot(...) and Robot.replace(...), in the order they are applied
+/// (limits after lengths, whose count they are checked against).
+const char* const kRobotFields[] = {"lengths",       "chart",        "angles",        "cables",        "cable_model",
+                                    "disk_gaps",     "disk_thickness", "shared_holes",  "base_rotation", "base_position",
+                                    "tool_rotation", "tool_offset",  "limits",        "cable_travel"};
+
+/// Sets one field of spec from its Python value, checked as Robot(...) checks it; None
+/// for a transform or the limits means the default (identity, zero, no limits).
+void set_robot_field(ccr::RobotSpec<double>& spec, const std::string& key, py::handle value) {
+  if (key == "lengths") {
+    const Array l = to_array(value, "lengths");
+    if (l.ndim() != 1) fail("lengths: expected shape (n,), got " + shape_string(l));
+    require_finite(l, "lengths");
+    spec.lengths.assign(l.data(), l.data() + l.size());
+  } else if (key == "chart") {
+    spec.chart = chart_arg(value);
+  } else if (key == "angles") {
+    spec.angles = angles_arg(value);
+  } else if (key == "cables") {
+    spec.cables = cables_from_python(value);
+  } else if (key == "cable_model") {
+    spec.cable_model = cable_model_arg(value);
+  } else if (key == "disk_gaps") {
+    spec.disk_gaps = int_arg(value, "disk_gaps", 1, kMaxDiskGaps);
+  } else if (key == "disk_thickness") {
+    spec.disk_thickness = scalar_arg(value, "disk_thickness");
+  } else if (key == "shared_holes") {
+    spec.shared_holes = bool_arg(value, "shared_holes");
+  } else if (key == "base_rotation") {
+    spec.base_rotation = value.is_none() ? ccr::Mat3<double>::Identity() : mat3_arg(value, "base_rotation");
+  } else if (key == "base_position") {
+    spec.base_position = value.is_none() ? ccr::Vec3<double>::Zero() : vec3_arg(value, "base_position");
+  } else if (key == "tool_rotation") {
+    spec.tool_rotation = value.is_none() ? ccr::Mat3<double>::Identity() : mat3_arg(value, "tool_rotation");
+  } else if (key == "tool_offset") {
+    spec.tool_offset = value.is_none() ? ccr::Vec3<double>::Zero() : vec3_arg(value, "tool_offset");
+  } else if (key == "limits") {
+    spec.limits = limits_from_python(value, static_cast<int>(spec.lengths.size()));
+  } else if (key == "cable_travel") {
+    spec.cable_travel = cable_travel_arg(value);
+  } else {
+    std::string list;
+    for (const char* k : kRobotFields) list += std::string(list.empty() ? "" : ", ") + k;
+    fail("Robot: unknown field '" + key + "' (fields: " + list + ", dynamic)");
+  }
 }
 
 const char* kRobotDoc = R"doc(A cable-driven multi-section continuum robot (immutable).
@@ -168,29 +223,23 @@ void bind_model(py::module_& m) {
       .value("adaptive", ccr::DampingMode::adaptive, "lambda grows below singular_threshold.")
       .finalize();
 
+  m.attr("Cable") = py::module_::import("collections")
+                       .attr("namedtuple")("Cable", py::make_tuple("section", "radius", "angle"),
+                                           py::arg("module") = "pyccr");
+  m.attr("Cable").attr("__doc__") =
+      "One driving cable: section (int, numbered from 1: the section it ends on), radius r [m] and angle sigma "
+      "[rad] of its hole in the torsion-free disk frame (from x, counter-clockwise about z).";
+
   py::class_<Robot> robot(m, "Robot", kRobotDoc);
   robot.def(py::init([](py::object lengths, py::object chart, py::object angles, py::object cables,
                         py::object cable_model, py::object disk_gaps, py::object disk_thickness, py::object shared_holes,
                         py::object base_rotation, py::object base_position, py::object tool_rotation,
                         py::object tool_offset, py::object limits, py::object cable_travel, py::object dynamic) {
               ccr::RobotSpec<double> spec;
-              const Array l = to_array(lengths, "lengths");
-              if (l.ndim() != 1) fail("lengths: expected shape (n,), got " + shape_string(l));
-              require_finite(l, "lengths");
-              spec.lengths.assign(l.data(), l.data() + l.size());
-              spec.chart = chart_arg(chart);
-              spec.angles = angles_arg(angles);
-              spec.cables = cables_from_python(cables);
-              spec.cable_model = cable_model_arg(cable_model);
-              spec.disk_gaps = int_arg(disk_gaps, "disk_gaps", 1, kMaxDiskGaps);
-              spec.disk_thickness = scalar_arg(disk_thickness, "disk_thickness");
-              spec.shared_holes = bool_arg(shared_holes, "shared_holes");
-              if (!base_rotation.is_none()) spec.base_rotation = mat3_arg(base_rotation, "base_rotation");
-              if (!base_position.is_none()) spec.base_position = vec3_arg(base_position, "base_position");
-              if (!tool_rotation.is_none()) spec.tool_rotation = mat3_arg(tool_rotation, "tool_rotation");
-              if (!tool_offset.is_none()) spec.tool_offset = vec3_arg(tool_offset, "tool_offset");
-              spec.limits = limits_from_python(limits, static_cast<int>(spec.lengths.size()));
-              spec.cable_travel = cable_travel_arg(cable_travel);
+              const py::handle values[] = {lengths,       chart,         angles,        cables,      cable_model,
+                                           disk_gaps,     disk_thickness, shared_holes, base_rotation, base_position,
+                                           tool_rotation, tool_offset,   limits,        cable_travel};
+              for (std::size_t k = 0; k < std::size(kRobotFields); ++k) set_robot_field(spec, kRobotFields[k], values[k]);
               return Robot(std::move(spec), bool_arg(dynamic, "dynamic"));
             }),
             py::arg("lengths"), py::arg("chart") = "paper", py::arg("angles") = "absolute",
@@ -199,6 +248,29 @@ void bind_model(py::module_& m) {
             py::arg("base_position") = py::none(), py::arg("tool_rotation") = py::none(),
             py::arg("tool_offset") = py::none(), py::arg("limits") = py::none(),
             py::arg("cable_travel") = std::numeric_limits<double>::infinity(), py::arg("dynamic") = false);
+
+  robot.def(
+      "replace",
+      [](const Robot& self, py::kwargs changes) {
+        ccr::RobotSpec<double> spec = self.spec();
+        bool dynamic = self.is_dynamic() && self.n() <= kMaxFixedSections;  // kept when it was forced
+        for (auto item : changes) {
+          const std::string key = py::str(item.first).cast<std::string>();
+          if (key != "dynamic" &&
+              std::find(std::begin(kRobotFields), std::end(kRobotFields), key) == std::end(kRobotFields))
+            set_robot_field(spec, key, item.second);  // raises, listing the fields
+        }
+        // In the constructor's order, so that limits are checked against the new lengths.
+        for (const char* key : kRobotFields)
+          if (changes.contains(key)) set_robot_field(spec, key, changes[key]);
+        if (changes.contains("dynamic")) dynamic = bool_arg(changes["dynamic"], "dynamic");
+        return Robot(std::move(spec), dynamic);
+      },
+      R"doc(A new Robot with the given fields changed (the keywords of Robot(...), e.g.
+robot.replace(cable_model="discrete", disk_gaps=10)); every other field is kept as it
+is, shared_holes, limits and the transforms included (give limits too when lengths
+changes the section count). The robot itself is immutable. Raises CcrError for an
+unknown field or a spec make_model rejects.)doc");
 
   robot.def_property_readonly("n", &Robot::n, "Number of sections.")
       .def_property_readonly("dof", &Robot::dof, "Length m of the joint vector q (2 or 3 per section).")
@@ -212,8 +284,9 @@ void bind_model(py::module_& m) {
       .def_property_readonly(
           "lengths", [](const Robot& r) { return section_vector_numpy(r.spec().lengths.data(), r.n()); },
           "Nominal section lengths L0, shape (n,) [m].")
-      .def_property_readonly("cables", [](const Robot& r) { return cables_to_numpy(r.spec().cables); },
-                             "Cables as rows (section from 1, radius [m], angle [rad]), shape (k, 3).")
+      .def_property_readonly("cables", [](const Robot& r) { return cables_to_tuples(r.spec().cables); },
+                             "Cables as a list of pyccr.Cable(section, radius, angle) named tuples: section an int "
+                             "(from 1), radius [m], angle [rad]; np.asarray(robot.cables) gives the (k, 3) rows.")
       .def_property_readonly("cable_count", &Robot::cable_count, "Number of cables k.")
       .def_property_readonly(
           "cable_numbers", [](const Robot& r) { return cable_numbers_in_section(r.spec()); },
@@ -259,10 +332,18 @@ void bind_model(py::module_& m) {
                              "True when the model runs on the ccr::Dynamic instantiation (n > 4, or dynamic=True).")
       .def("__repr__", [](const Robot& r) {
         const auto& s = r.spec();
-        std::string out = "Robot(lengths=" + repr_vector(s.lengths) + ", chart='" + ccr::to_string(s.chart) + "'";
-        if (ccr::has_theta(s.chart)) out += std::string(", angles='") + ccr::to_string(s.angles) + "'";
+        // The angle convention always shows: the same q means another robot shape in the other one.
+        std::string out = "Robot(lengths=" + repr_vector(s.lengths) + ", chart='" + ccr::to_string(s.chart) +
+                          "', angles='" + ccr::to_string(s.angles) + "'";
         out += ", cables=" + std::to_string(s.cables.size());
-        if (!s.cables.empty()) out += std::string(" (") + ccr::to_string(s.cable_model) + ")";
+        if (!s.cables.empty()) {
+          out += std::string(" (") + ccr::to_string(s.cable_model);
+          if (s.cable_model == ccr::CableModel::discrete)
+            out += ", disk_gaps=" + std::to_string(s.disk_gaps) + ", disk_thickness=" +
+                   py::repr(py::float_(s.disk_thickness)).cast<std::string>();
+          if (s.shared_holes) out += ", shared_holes";
+          out += ")";
+        }
         out += std::string(", ") + (r.is_dynamic() ? "N=Dynamic" : "N=" + std::to_string(r.n())) + ")";
         return out;
       });

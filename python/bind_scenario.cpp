@@ -275,7 +275,7 @@ Raises CcrError naming the source, the line when known, the key and the rule.)do
         } catch (const ccr::io::RunStopped&) {
           throw py::error_already_set();  // the KeyboardInterrupt (or other signal) PyErr_CheckSignals raised
         }
-        return py::make_tuple(trajectory.to_dict(), summary_dict(summary));
+        return py::make_tuple(trajectory.to_result(convention_of(sc.robot)), summary_dict(summary));
       },
       py::arg("scenario"),
       R"doc(Runs a scenario as ccr_sim does (same solver, same rows). Returns (trajectory, summary):

@@ -29,9 +29,23 @@ using SolverVariant =
 
 /// Result of Solver.solve_to.
 struct IkResultPy {
+  py::array_t<double> q;  // (m,)
   ccr::Status status = ccr::Status::invalid_input;
   int iterations = 0;
   double error = 0.0;
+  Convention convention;
+};
+
+/// Result of Solver.rate (value: qdot) and Solver.step (value: the new q).
+struct RateResult {
+  py::array_t<double> qdot;  // (m,)
+  ccr::Status status = ccr::Status::ok;
+  Convention convention;
+};
+struct StepResult {
+  py::array_t<double> q;  // (m,)
+  ccr::Status status = ccr::Status::ok;
+  Convention convention;
 };
 
 class Solver {
@@ -81,6 +95,8 @@ class Solver {
 }  // namespace pyccr
 
 PYCCR_CONSTRUCTED_ONLY(pyccr::IkResultPy)
+PYCCR_CONSTRUCTED_ONLY(pyccr::RateResult)
+PYCCR_CONSTRUCTED_ONLY(pyccr::StepResult)
 PYCCR_CONSTRUCTED_ONLY(pyccr::Solver)
 
 namespace pyccr {
@@ -139,15 +155,39 @@ callable f(t) -> (position, velocity) works too but takes the GIL per evaluation
 }  // namespace
 
 void bind_solver(py::module_& m) {
-  py::class_<IkResultPy>(m, "IkResult", "Result of Solver.solve_to (ccr::IkResult).")
+  py::class_<IkResultPy> ik(m, "IkResult", "Result of Solver.solve_to (ccr::IkResult) with the configuration reached.");
+  ik.def_readonly("q", &IkResultPy::q, "The configuration reached, shape (m,), in the robot's chart and angle convention.")
       .def_readonly("status", &IkResultPy::status,
                     "ok, limit_active (converged with a limit active), unreachable or invalid_input.")
       .def_readonly("iterations", &IkResultPy::iterations, "Iterations used.")
       .def_readonly("error", &IkResultPy::error, "Final task error norm [m] (and rad for orientation rows).")
       .def("__repr__", [](const IkResultPy& r) {
         return std::string("IkResult(status=") + ccr::to_string(r.status) + ", iterations=" +
-               std::to_string(r.iterations) + ", error=" + py::repr(py::float_(r.error)).cast<std::string>() + ")";
+               std::to_string(r.iterations) + ", error=" + repr_text(py::float_(r.error)) + ", q=" + repr_text(r.q) +
+               ", " + convention_repr(r.convention) + ")";
       });
+  def_convention(ik);
+  def_legacy_tuple(ik, "Solver.solve_to", [](const IkResultPy& r) { return py::make_tuple(r.q, py::cast(r)); });
+
+  py::class_<RateResult> rate(m, "RateResult", "Result of Solver.rate: eq. (17) at one instant.");
+  rate.def_readonly("qdot", &RateResult::qdot, "dq/dt, shape (m,) [units of q per s], in the robot's chart and angle convention.")
+      .def_readonly("status", &RateResult::status, "The status of the evaluation (Status).")
+      .def("__repr__", [](const RateResult& r) {
+        return "RateResult(qdot=" + repr_text(r.qdot) + ", status=" + ccr::to_string(r.status) + ", " +
+               convention_repr(r.convention) + ")";
+      });
+  def_convention(rate);
+  def_legacy_tuple(rate, "Solver.rate", [](const RateResult& r) { return py::make_tuple(r.qdot, r.status); });
+
+  py::class_<StepResult> step(m, "StepResult", "Result of Solver.step: one RK4 step.");
+  step.def_readonly("q", &StepResult::q, "The configuration after the step, shape (m,), in the robot's chart and angle convention.")
+      .def_readonly("status", &StepResult::status, "The step's status (Status).")
+      .def("__repr__", [](const StepResult& r) {
+        return "StepResult(q=" + repr_text(r.q) + ", status=" + ccr::to_string(r.status) + ", " +
+               convention_repr(r.convention) + ")";
+      });
+  def_convention(step);
+  def_legacy_tuple(step, "Solver.step", [](const StepResult& r) { return py::make_tuple(r.q, r.status); });
 
   const ccr::SolverOptions<double> kDefaults;
   py::class_<Solver> solver(m, "Solver", kSolverDoc);
@@ -217,13 +257,13 @@ void bind_solver(py::module_& m) {
               st = s.rate(p, t, qj, qdot);
             }
             if (st == ccr::Status::invalid_input) fail_invalid(s, "rate", qa.data());
-            return py::make_tuple(to_numpy(qdot), py::cast(st));
+            return RateResult{to_numpy(qdot), st, convention_of(self.robot())};
           });
         });
       },
       py::arg("t"), py::arg("q"), py::arg("path"),
-      R"doc(Eq. (17) at time t [s] and configuration q (m,) for path: returns (qdot (m,) [units of q
-per s], status).)doc");
+      R"doc(Eq. (17) at time t [s] and configuration q (m,) for path: returns a RateResult with
+qdot (m,) [units of q per s] and status.)doc");
 
   solver.def(
       "step",
@@ -238,13 +278,13 @@ per s], status).)doc");
               st = s.step(p, t, qj);
             }
             if (st == ccr::Status::invalid_input) fail_invalid(s, "step", qa.data());
-            return py::make_tuple(to_numpy(qj), py::cast(st));
+            return StepResult{to_numpy(qj), st, convention_of(self.robot())};
           });
         });
       },
       py::arg("t"), py::arg("q"), py::arg("path"),
-      R"doc(One RK4 step of size dt from (t [s], q (m,)) along path: returns (q_new (m,), status).
-Every stage is projected onto the hard limits when enforce_limits.)doc");
+      R"doc(One RK4 step of size dt from (t [s], q (m,)) along path: returns a StepResult with the
+new q (m,) and status. Every stage is projected onto the hard limits when enforce_limits.)doc");
 
   solver.def(
       "solve_to",
@@ -259,15 +299,14 @@ Every stage is projected onto the hard limits when enforce_limits.)doc");
             r = ccr::solve_to(s, x, qj);
           }
           if (r.status == ccr::Status::invalid_input) fail_invalid(s, "solve_to", qa.data());
-          IkResultPy out{r.status, r.iterations, r.error};
-          return py::make_tuple(to_numpy(qj), out);
+          return IkResultPy{to_numpy(qj), r.status, r.iterations, r.error, convention_of(self.robot())};
         });
       },
       py::arg("target"), py::arg("q0"),
       R"doc(One-shot IK: damped steps from q0 (m,) toward the tip position target (3,) [m] (and the
 options' orientation target for the orientation tasks) until the error < ik_tolerance.
-Returns (q (m,), IkResult); IkResult.status is unreachable when the error stopped
-decreasing above the tolerance.)doc");
+Returns an IkResult: q (m,), status, iterations, error; status is unreachable when the
+error stopped decreasing above the tolerance.)doc");
 
   solver.def(
       "run",
@@ -320,7 +359,7 @@ decreasing above the tolerance.)doc");
             return 0;
           });
         });
-        return trajectory.to_dict();
+        return trajectory.to_result(convention_of(self.robot()));
       },
       py::arg("path"), py::arg("q0"), py::arg("t0"), py::arg("t_end"), py::arg("record_every") = 1,
       py::arg("start_on_path") = true,
@@ -329,13 +368,16 @@ step and the end. With start_on_path, first solves the one-shot IK to the path's
 (CcrError if unreachable). Computed in C++ without the GIL (a Python callable path
 takes it per evaluation); rows collected in C++ into preallocated arrays.
 
-Returns a dict of 1-D arrays, one per column (one value per row), named exactly like
-the CSV columns of ccr_sim (DESIGN section 6), in CSV order: t_s; xd_m yd_m zd_m; vxd_mps vyd_mps vzd_mps;
-x_m y_m z_m; ex_m ey_m ez_m; per section i: kappa{i}_1pm beta{i}_rad theta{i}_rad
-s{i}_m (theta in the robot's angle convention); per cable k of section i:
-dL{i}_{k}_m (rest-referenced) dLbend{i}_{k}_m (the paper's) vL{i}_{k}_mps
-aL{i}_{k}_mps2; status (int8 codes of Status); then eo_rad (orientation error) for the
-direction and pose tasks.)doc");
+Returns a RunResult: a dict of 1-D arrays, one per column (one value per row), named
+exactly like the CSV columns of ccr_sim (DESIGN section 6), in CSV order: t_s; xd_m yd_m zd_m;
+vxd_mps vyd_mps vzd_mps; x_m y_m z_m; ex_m ey_m ez_m; per section i: kappa{i}_1pm
+beta{i}_rad theta{i}_rad s{i}_m (theta in the robot's angle convention); per cable k of
+section i: dL{i}_{k}_m (rest-referenced) dLbend{i}_{k}_m (the paper's) vL{i}_{k}_mps
+aL{i}_{k}_mps2; status (int8 codes of Status: 0 ok, 1 limit_active, 2 near_singular,
+3 unreachable, 4 invalid_input, 5 cap_reached); then eo_rad (orientation error) for
+the direction and pose tasks. Its attributes q and qdot hold the configurations and
+their rates, shape (rows, m), in the robot's chart and angle convention (chart, angles).
+The last row is at t_end exactly (a last, shorter step when dt does not divide the span).)doc");
 }
 
 py::dict options_dict(const ccr::SolverOptions<double>& o, ccr::Task task) {

@@ -310,10 +310,25 @@ Trajectory::Trajectory(const ccr::RobotSpec<double>& spec, ccr::Task task, std::
   capacity_ = capacity;
   block_ = py::array_t<double>({static_cast<py::ssize_t>(columns_.size()), static_cast<py::ssize_t>(capacity)});
   data_ = block_.mutable_data();
+  const py::ssize_t dof = static_cast<py::ssize_t>(spec.lengths.size()) * ccr::dof_per_section(spec.chart);
+  q_ = py::array_t<double>({static_cast<py::ssize_t>(capacity), dof});
+  qdot_ = py::array_t<double>({static_cast<py::ssize_t>(capacity), dof});
   row_.reserve(columns_.size());
 }
 
 Trajectory::~Trajectory() = default;
+
+Convention convention_of(const ccr::RobotSpec<double>& spec) {
+  return {ccr::to_string(spec.chart), ccr::to_string(spec.angles)};
+}
+
+std::string convention_repr(const Convention& c) { return "chart='" + c.chart + "', angles='" + c.angles + "'"; }
+
+std::string repr_text(py::handle obj) { return py::repr(obj).cast<std::string>(); }
+
+void warn_deprecated(const std::string& message) {
+  if (PyErr_WarnEx(PyExc_DeprecationWarning, message.c_str(), 1) != 0) throw py::error_already_set();
+}
 
 void Trajectory::add_dynamic() {
 #if CCR_PYTHON_HAS_SCENARIOS
@@ -324,11 +339,18 @@ void Trajectory::add_dynamic() {
   if (rows_ < capacity_) {
     double* out = data_ + rows_;
     for (std::size_t c = 0; c < row_.size(); ++c) out[c * capacity_] = row_[c];
+    const Eigen::Index dof = record_.q.size();
+    double* q = q_.mutable_data() + static_cast<Eigen::Index>(rows_) * dof;
+    double* qdot = qdot_.mutable_data() + static_cast<Eigen::Index>(rows_) * dof;
+    for (Eigen::Index k = 0; k < dof; ++k) {
+      q[k] = record_.q[k];
+      qdot[k] = record_.qdot[k];
+    }
   }
   ++rows_;
 }
 
-py::dict Trajectory::to_dict() const {
+py::object Trajectory::to_result(const Convention& convention) const {
   if (rows_ > capacity_)
     fail("internal error: a run produced " + std::to_string(rows_) + " rows, " + std::to_string(capacity_) +
          " were expected");
@@ -346,7 +368,15 @@ py::dict Trajectory::to_dict() const {
           py::array_t<double>({n}, {static_cast<py::ssize_t>(sizeof(double))}, column, block_);
     }
   }
-  return out;
+  // The first n rows of the (capacity, m) blocks, as views.
+  const py::ssize_t dof = q_.shape(1);
+  auto rows_of = [&](const py::array_t<double>& a) {
+    return py::array_t<double>({n, dof}, {dof * static_cast<py::ssize_t>(sizeof(double)),
+                                          static_cast<py::ssize_t>(sizeof(double))},
+                               a.data(), a);
+  };
+  return py::module_::import("pyccr._results")
+      .attr("RunResult")(out, rows_of(q_), rows_of(qdot_), convention.chart, convention.angles);
 }
 
 }  // namespace pyccr

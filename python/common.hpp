@@ -209,6 +209,82 @@ py::array_t<double> to_numpy(const Eigen::MatrixBase<Derived>& m) {
 using RowMajorMap = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
 
 // ---------------------------------------------------------------------------
+// Result objects (one style for every single call: named NumPy fields, a status where the
+// call has one, and the chart and angle convention the numbers are written in)
+
+/// The status codes of the batch calls and runs, for their docstrings.
+#define PYCCR_STATUS_CODES \
+  "int8 codes of Status: 0 ok, 1 limit_active, 2 near_singular, 3 unreachable, 4 invalid_input, 5 cap_reached " \
+  "(pyccr.Status(code) names one)"
+
+/// The chart and angle convention of a robot, as every result object carries them.
+struct Convention {
+  std::string chart;   ///< "paper", "inextensible", "exponential", "exponential_extensible"
+  std::string angles;  ///< "absolute" (torsion-free, physical) or "relative" (the paper's increments)
+};
+
+Convention convention_of(const ccr::RobotSpec<double>& spec);
+inline Convention convention_of(const Robot& robot) { return convention_of(robot.spec()); }
+/// "chart='paper', angles='relative'", for the repr of a result.
+std::string convention_repr(const Convention& c);
+/// repr of a Python object (e.g. an array), for the repr of a result.
+std::string repr_text(py::handle obj);
+
+/// The read-only properties chart and angles of a result class whose struct has a
+/// Convention member named convention.
+template <typename T>
+void def_convention(py::class_<T>& cls) {
+  cls.def_property_readonly(
+         "chart", [](const T& r) { return r.convention.chart; },
+         "The robot's chart: the joint variables q is written in ('paper', 'inextensible', ...).")
+      .def_property_readonly(
+          "angles", [](const T& r) { return r.convention.angles; },
+          "The robot's angle convention: 'absolute' (torsion-free angles) or 'relative' (the paper's "
+          "increments, Theta_i = theta_1 + ... + theta_i).");
+}
+
+/// Issues a DeprecationWarning with message (raises if warnings are errors).
+void warn_deprecated(const std::string& message);
+
+/// The deprecated tuple protocol of a result that used to be returned as a tuple: iteration
+/// (so `a, b = result` still works) and integer indexing, each with a DeprecationWarning
+/// naming the fields to use. items(const T&) returns the old tuple.
+template <typename T, typename Items>
+void def_legacy_tuple(py::class_<T>& cls, const std::string& was, Items items) {
+  const std::string message = was + " returned a tuple before; unpacking or indexing its result is deprecated: read "
+                                    "its named fields";
+  cls.def("__iter__", [message, items](const T& r) {
+    warn_deprecated(message);
+    return py::iter(items(r));
+  });
+  cls.def("__getitem__", [message, items](const T& r, py::ssize_t k) {
+    warn_deprecated(message);
+    const py::tuple t = items(r);
+    const py::ssize_t size = static_cast<py::ssize_t>(t.size());
+    if (k < -size || k >= size) throw py::index_error("index " + std::to_string(k) + " out of range");
+    return py::object(t[static_cast<std::size_t>(k < 0 ? k + size : k)]);
+  });
+}
+
+/// The deprecated mapping protocol of a result that used to be a dict: result["key"],
+/// `key in result` and keys(), the keys being the names of fields (DeprecationWarning on
+/// item access).
+template <typename T>
+void def_legacy_mapping(py::class_<T>& cls, const std::string& was, std::vector<std::string> keys) {
+  const std::string message =
+      was + " returned a dict before; result[\"key\"] is deprecated: read the field result.key";
+  cls.def("__getitem__", [message, keys](py::object self, const std::string& key) {
+    warn_deprecated(message);
+    if (std::find(keys.begin(), keys.end(), key) == keys.end()) throw py::key_error(key);
+    return self.attr(key.c_str());
+  });
+  cls.def("__contains__", [keys](const T&, const std::string& key) {
+    return std::find(keys.begin(), keys.end(), key) != keys.end();
+  });
+  cls.def("keys", [keys](const T&) { return keys; }, "The field names (the keys of the dict this call returned before).");
+}
+
+// ---------------------------------------------------------------------------
 // Paths
 
 /// pyccr.Path and its subclasses (PaperPath, CirclePath, ...): a built-in ccr path.
@@ -328,9 +404,10 @@ class Trajectory {
     add_dynamic();
   }
 
-  /// The dict {column: array (rows,)}: float64 columns, status as int8 codes of Status.
+  /// The run as a pyccr.RunResult (a dict {column: array (rows,)}: float64 columns, status
+  /// as int8 codes of Status; with q and qdot (rows, m) and the convention as attributes).
   /// Raises CcrError if more rows came than the capacity.
-  py::dict to_dict() const;
+  py::object to_result(const Convention& convention) const;
 
  private:
   void add_dynamic();
@@ -339,6 +416,7 @@ class Trajectory {
   std::unique_ptr<Impl> impl_;
   std::vector<std::string> columns_;
   py::array_t<double> block_;  // (columns, capacity), C order: column c is contiguous
+  py::array_t<double> q_, qdot_;  // (capacity, m), C order: one configuration and its rate per row
   double* data_ = nullptr;
   std::size_t capacity_ = 0, rows_ = 0;
   std::vector<double> row_;

@@ -3,7 +3,12 @@ multi-section continuum robots (Python bindings of the C++ library ccr).
 
 Conventions: SI units (m, rad, s); sections and cables numbered from 1; joint vectors
 ``q`` of shape ``(m,)`` in the robot's chart (3 or 2 variables per section) and angle
-convention; world-frame positions and rotations. Every error (bad model, wrong shape,
+convention (``robot.angles``: ``"absolute"``, the default of ``Robot(...)``, or
+``"relative"``, the paper's increments, as ``paper_robot()`` uses; ``repr(robot)`` and
+every result object show it); world-frame positions and rotations, torsion-free frames.
+Single calls return result objects with named NumPy fields (``robot.forward(q)``,
+``robot.cable_lengths(q).delta``, ``robot.configuration_from_cables(delta).q``, ...);
+batch calls return arrays, their statuses as int8 codes of :class:`Status`. Every error (bad model, wrong shape,
 NaN input, bad solver option, bad scenario) raises :class:`CcrError`, a ``ValueError``
 carrying the C++ message.
 
@@ -26,22 +31,29 @@ try:
     from ._pyccr import (
         HAS_SCENARIOS,
         AngleConvention,
+        Cable,
+        CableConfiguration,
+        CableLengths,
         CableModel,
         CcrError,
         Chart,
         CirclePath,
         DampingMode,
+        Disks,
         ForwardResult,
         IkResult,
         LinePath,
         PaperPath,
         Path,
+        RateResult,
         Robot,
         SampledPath,
         Scenario,
         Solver,
         Status,
+        StepResult,
         Task,
+        TipJacobians,
         WaypointPath,
         __version__,
         constant_disk_cables,
@@ -56,6 +68,20 @@ try:
         run_scenario_to_files,
         varied_disk_cables,
     )
+    from ._results import RunResult
+
+    def _status_str(self):
+        """The name (ok, limit_active, ...): print(result.status) shows it, int(status) the code."""
+        return self.name
+
+    def _status_format(self, spec):
+        # Numeric format specs (f"{status:d}") give the code, anything else the name.
+        if spec and spec[-1] in "bcdoxXneEfFgG%":
+            return format(int(self), spec)
+        return format(self.name, spec)
+
+    Status.__str__ = _status_str
+    Status.__format__ = _status_format
 except ModuleNotFoundError as _missing:
     if _missing.name != f"{__name__}._pyccr":
         raise
@@ -75,22 +101,30 @@ except ModuleNotFoundError as _missing:
 __all__ = [
     "HAS_SCENARIOS",
     "AngleConvention",
+    "Cable",
+    "CableConfiguration",
+    "CableLengths",
     "CableModel",
     "CcrError",
     "Chart",
     "CirclePath",
     "DampingMode",
+    "Disks",
     "ForwardResult",
     "IkResult",
     "LinePath",
     "PaperPath",
     "Path",
+    "RateResult",
     "Robot",
+    "RunResult",
     "SampledPath",
     "Scenario",
     "Solver",
     "Status",
+    "StepResult",
     "Task",
+    "TipJacobians",
     "WaypointPath",
     "__version__",
     "constant_disk_cables",

@@ -2,7 +2,7 @@
 
 import enum
 import os
-from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, NamedTuple, Optional, Sequence, Tuple, Union
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -49,19 +49,82 @@ class DampingMode(enum.Enum):
     constant = 0
     adaptive = 1
 
-class ForwardResult:
+class Cable(NamedTuple):
+    section: int  # numbered from 1
+    radius: float  # [m]
+    angle: float  # [rad], torsion-free disk frame
+
+class _Convention:
+    # Every result object carries the chart and angle convention its numbers are written in.
+    @property
+    def chart(self) -> str: ...
+    @property
+    def angles(self) -> str: ...  # "absolute" or "relative"
+
+class ForwardResult(_Convention):
     @property
     def tip_position(self) -> F64: ...  # (3,) [m], world
     @property
-    def tip_rotation(self) -> F64: ...  # (3, 3)
+    def tip_rotation(self) -> F64: ...  # (3, 3), torsion-free (also with relative angles)
     @property
-    def section_rotations(self) -> F64: ...  # (n, 3, 3), torsion-free end-disk frames
+    def section_rotations(self) -> F64: ...  # (n, 3, 3), torsion-free end-disk frames (paper's: paper_frames)
     @property
     def section_positions(self) -> F64: ...  # (n, 3) [m]
     @property
     def arc_lengths(self) -> F64: ...  # (n,) [m]
     @property
     def status(self) -> Status: ...
+
+class TipJacobians(_Convention):
+    @property
+    def J_x_q(self) -> F64: ...  # (3, m)
+    @property
+    def J_w_q(self) -> F64: ...  # (3, m)
+    @property
+    def status(self) -> Status: ...
+
+class Disks(_Convention):
+    @property
+    def rotations(self) -> F64: ...  # (D, 3, 3), D = 1 + n disk_gaps, torsion-free
+    @property
+    def positions(self) -> F64: ...  # (D, 3) [m]
+    @property
+    def frames(self) -> F64: ...  # (D, 4, 4)
+    @property
+    def holes(self) -> Tuple[F64, ...]: ...  # per cable (1 + section disk_gaps, F, 3) [m], F = 2 if t > 0 else 1
+    @property
+    def disk_gaps(self) -> int: ...
+    @property
+    def disk_thickness(self) -> float: ...
+    @property
+    def status(self) -> Status: ...
+
+class CableLengths(_Convention):
+    @property
+    def length(self) -> F64: ...  # (k,) [m]
+    @property
+    def delta(self) -> F64: ...  # (k,) [m], rest-referenced
+    @property
+    def delta_bend(self) -> F64: ...  # (k,) [m], the paper's
+    @property
+    def status(self) -> Status: ...
+    def keys(self) -> List[str]: ...  # deprecated mapping access: result["delta"]
+
+class CableConfiguration(_Convention):
+    @property
+    def q(self) -> F64: ...  # (m,)
+    @property
+    def arc_lengths(self) -> F64: ...  # (n,) [m]
+    @property
+    def status(self) -> Status: ...
+
+class RunResult(Dict[str, NDArray[Any]]):
+    q: F64  # (rows, m)
+    qdot: F64  # (rows, m)
+    chart: str
+    angles: str
+    @property
+    def t(self) -> F64: ...
 
 class Robot:
     def __init__(
@@ -95,7 +158,7 @@ class Robot:
     @property
     def lengths(self) -> F64: ...  # (n,) [m]
     @property
-    def cables(self) -> F64: ...  # (k, 3): section, radius [m], angle [rad]
+    def cables(self) -> List[Cable]: ...  # (section: int, radius [m], angle [rad]) per cable
     @property
     def cable_count(self) -> int: ...
     @property
@@ -124,23 +187,26 @@ class Robot:
     def cable_travel(self) -> float: ...
     @property
     def is_dynamic(self) -> bool: ...
+    def replace(self, **changes: Any) -> "Robot": ...  # a copy with the given fields changed
     # kinematics
     def forward(self, q: ArrayLike) -> ForwardResult: ...
     def tip_position(self, q: ArrayLike) -> F64: ...  # (3,)
     def tip_jacobian(self, q: ArrayLike) -> F64: ...  # (3, m)
-    def tip_jacobians(self, q: ArrayLike) -> Tuple[F64, F64]: ...  # (J_x_q, J_w_q), (3, m) each
+    def tip_jacobians(self, q: ArrayLike) -> TipJacobians: ...
     def tip_positions(self, Q: ArrayLike) -> F64: ...  # (K, m) -> (K, 3)
     def tip_jacobian_batch(self, Q: ArrayLike) -> F64: ...  # (K, m) -> (K, 3, m)
     def backbone(self, q: ArrayLike, per_section: int = 10) -> F64: ...  # (1 + n per_section, 4, 4)
+    def disks(self, q: ArrayLike) -> Disks: ...  # every disk frame and hole (docs/cables.md)
     def write_frames(self, path: str, Q: ArrayLike, t: ArrayLike) -> None: ...  # CRVisToolkit frames file (docs/crvis.md)
+    def write_mjcf(self, path: str, q: ArrayLike, model_name: str = "ccr", disk_radius: float = 0.0) -> None: ...  # docs/mujoco.md
     def paper_frames(self, q: ArrayLike) -> F64: ...  # (n, 4, 4)
     # cables
-    def cable_lengths(self, q: ArrayLike) -> Dict[str, Any]: ...  # length, delta, delta_bend (k,), status
+    def cable_lengths(self, q: ArrayLike) -> CableLengths: ...
     def cable_jacobian(self, q: ArrayLike) -> F64: ...  # (k, m)
     def cable_length_rates(self, q: ArrayLike, qdot: ArrayLike) -> F64: ...  # (k,) [m/s]
     def cable_jacobian_transpose_times(self, q: ArrayLike, y: ArrayLike) -> F64: ...  # (m,)
-    def configuration_from_cables(self, delta: ArrayLike) -> Tuple[F64, F64, Status]: ...
-    def cable_lengths_batch(self, Q: ArrayLike) -> Dict[str, NDArray[Any]]: ...  # (K, k) each, status (K,)
+    def configuration_from_cables(self, delta: ArrayLike) -> CableConfiguration: ...
+    def cable_lengths_batch(self, Q: ArrayLike) -> Dict[str, NDArray[Any]]: ...  # (K, k) each, status (K,) int8 Status codes
 
 def paper_robot(dynamic: bool = False) -> Robot: ...
 def paper_cables(sections: int, radius: float) -> F64: ...
@@ -190,7 +256,21 @@ class SampledPath(Path):
     times: F64
     points: F64
 
-class IkResult:
+class RateResult(_Convention):
+    @property
+    def qdot(self) -> F64: ...  # (m,)
+    @property
+    def status(self) -> Status: ...
+
+class StepResult(_Convention):
+    @property
+    def q(self) -> F64: ...  # (m,)
+    @property
+    def status(self) -> Status: ...
+
+class IkResult(_Convention):
+    @property
+    def q(self) -> F64: ...  # (m,)
     @property
     def status(self) -> Status: ...
     @property
@@ -231,9 +311,9 @@ class Solver:
     def dt(self) -> float: ...
     @property
     def options(self) -> Dict[str, Any]: ...
-    def rate(self, t: float, q: ArrayLike, path: PathLike) -> Tuple[F64, Status]: ...
-    def step(self, t: float, q: ArrayLike, path: PathLike) -> Tuple[F64, Status]: ...
-    def solve_to(self, target: ArrayLike, q0: ArrayLike) -> Tuple[F64, IkResult]: ...
+    def rate(self, t: float, q: ArrayLike, path: PathLike) -> RateResult: ...
+    def step(self, t: float, q: ArrayLike, path: PathLike) -> StepResult: ...
+    def solve_to(self, target: ArrayLike, q0: ArrayLike) -> IkResult: ...
     def run(
         self,
         path: PathLike,
@@ -242,7 +322,7 @@ class Solver:
         t_end: float,
         record_every: int = 1,
         start_on_path: bool = True,
-    ) -> Dict[str, NDArray[Any]]: ...
+    ) -> RunResult: ...
 
 # Scenario files (ccr_io): need toml++ at build time (HAS_SCENARIOS); without it every
 # function below raises CcrError and Scenario is a placeholder.
@@ -278,6 +358,6 @@ def load_scenario(
 ) -> Scenario: ...
 def paper_scenario(overrides: Sequence[str] = ...) -> Scenario: ...
 def paper_scenario_toml() -> str: ...
-def run_scenario(scenario: Scenario) -> Tuple[Dict[str, NDArray[Any]], Dict[str, Any]]: ...
+def run_scenario(scenario: Scenario) -> Tuple[RunResult, Dict[str, Any]]: ...
 def run_scenario_to_files(scenario: Scenario, csv_path: str, json_path: Optional[str] = None,
                           frames_path: Optional[str] = None, frame_count: int = 60) -> Dict[str, Any]: ...

@@ -19,8 +19,8 @@ def test_batch_equals_per_call(rng, paper_robot):
         np.testing.assert_array_equal(J[k], paper_robot.tip_jacobian(Q[k]))
         single = paper_robot.cable_lengths(Q[k])
         for key in ("length", "delta", "delta_bend"):
-            np.testing.assert_array_equal(C[key][k], single[key])
-        assert C["status"][k] == single["status"]
+            np.testing.assert_array_equal(C[key][k], getattr(single, key))
+        assert C["status"][k] == single.status
 
 
 def test_empty_batch(paper_robot):

@@ -19,11 +19,11 @@ def test_eq19_section1_cables():
         q = np.array([beta / L[0], beta, theta, 1e-3, 1e-3 * L[1], 0.0, 1e-3, 1e-3 * L[2], 0.0])
         out = robot.cable_lengths(q)
         expected = r * beta * np.cos(theta - sigma)
-        np.testing.assert_allclose(out["delta"][:3], expected, rtol=1e-12, atol=1e-16)
-        np.testing.assert_allclose(out["delta_bend"][:3], expected, rtol=1e-12, atol=1e-16)
-        np.testing.assert_allclose(out["length"][:3], L[0] - expected, rtol=1e-14)
+        np.testing.assert_allclose(out.delta[:3], expected, rtol=1e-12, atol=1e-16)
+        np.testing.assert_allclose(out.delta_bend[:3], expected, rtol=1e-12, atol=1e-16)
+        np.testing.assert_allclose(out.length[:3], L[0] - expected, rtol=1e-14)
         # Three cables at 120 degrees: their bending-only changes sum to zero.
-        assert abs(out["delta_bend"][:3].sum()) < 1e-16
+        assert abs(out.delta_bend[:3].sum()) < 1e-16
 
 
 def test_continuous_cables_against_numpy(rng):
@@ -42,8 +42,8 @@ def test_continuous_cables_against_numpy(rng):
             for j, (sec, r, sigma) in enumerate(cables):
                 sec = int(sec)
                 bend = np.sum(r * beta[:sec] * np.cos(th[:sec] - sigma))
-                np.testing.assert_allclose(out["delta_bend"][j], bend, rtol=1e-11, atol=1e-15)
-                np.testing.assert_allclose(out["delta"][j], L[:sec].sum() - s[:sec].sum() + bend, rtol=1e-11,
+                np.testing.assert_allclose(out.delta_bend[j], bend, rtol=1e-11, atol=1e-15)
+                np.testing.assert_allclose(out.delta[j], L[:sec].sum() - s[:sec].sum() + bend, rtol=1e-11,
                                            atol=1e-15)
 
 
@@ -52,9 +52,9 @@ def test_discrete_model_approaches_continuous(rng):
     q = random_paper_q(rng, 2, L)
     cont = pyccr.Robot(L, cables=pyccr.varied_disk_cables([0.01, 0.008]))
     disc = pyccr.Robot(L, cables=pyccr.varied_disk_cables([0.01, 0.008]), cable_model="discrete", disk_gaps=2000)
-    np.testing.assert_allclose(disc.cable_lengths(q)["length"], cont.cable_lengths(q)["length"], rtol=1e-6)
+    np.testing.assert_allclose(disc.cable_lengths(q).length, cont.cable_lengths(q).length, rtol=1e-6)
     coarse = pyccr.Robot(L, cables=pyccr.varied_disk_cables([0.01, 0.008]), cable_model="discrete", disk_gaps=3)
-    assert np.all(coarse.cable_lengths(q)["length"] < cont.cable_lengths(q)["length"])  # chords are shorter
+    assert np.all(coarse.cable_lengths(q).length < cont.cable_lengths(q).length)  # chords are shorter
 
 
 @pytest.mark.parametrize("chart", ["paper", "inextensible", "exponential"])
@@ -70,7 +70,7 @@ def test_cable_jacobian_and_products(rng, chart):
     for c in range(robot.dof):
         dq = np.zeros(robot.dof)
         dq[c] = h
-        fd[:, c] = (robot.cable_lengths(q + dq)["length"] - robot.cable_lengths(q - dq)["length"]) / (2 * h)
+        fd[:, c] = (robot.cable_lengths(q + dq).length - robot.cable_lengths(q - dq).length) / (2 * h)
     np.testing.assert_allclose(J, fd, atol=1e-7 * max(1.0, np.abs(J).max()))
     d = robot.dof_per_section
     assert np.all(J[:3, d:] == 0.0)  # section-1 cables do not see sections 2, 3
@@ -89,12 +89,13 @@ def test_configuration_from_cables_round_trip(rng, chart, angles):
         q = random_paper_q(rng, 3, L)
     else:
         q = np.array([[rng.uniform(-1, 1), rng.uniform(-1, 1), l * rng.uniform(0.7, 1.3)] for l in L]).ravel()
-    delta = robot.cable_lengths(q)["delta"]
-    q2, arcs, status = robot.configuration_from_cables(delta)
-    assert status == pyccr.Status.ok
+    delta = robot.cable_lengths(q).delta
+    inverse = robot.configuration_from_cables(delta)
+    q2, arcs = inverse.q, inverse.arc_lengths
+    assert inverse.status == pyccr.Status.ok
     np.testing.assert_allclose(robot.tip_position(q2), robot.tip_position(q), atol=1e-12)
     np.testing.assert_allclose(arcs, robot.forward(q).arc_lengths, rtol=1e-10)
-    np.testing.assert_allclose(robot.cable_lengths(q2)["delta"], delta, atol=1e-13)
+    np.testing.assert_allclose(robot.cable_lengths(q2).delta, delta, atol=1e-13)
 
 
 def test_motor_angles():

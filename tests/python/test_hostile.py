@@ -34,7 +34,8 @@ def bound_classes():
 
 def test_every_bound_class_is_covered():
     expected = {"Robot", "Solver", "ForwardResult", "IkResult", "Path", "PaperPath", "CirclePath", "LinePath",
-                "WaypointPath", "SampledPath"} | ({"Scenario"} if pyccr.HAS_SCENARIOS else set())
+                "WaypointPath", "SampledPath", "TipJacobians", "Disks", "CableLengths", "CableConfiguration",
+                "RateResult", "StepResult"} | ({"Scenario"} if pyccr.HAS_SCENARIOS else set())
     assert expected <= set(bound_classes())
 
 
@@ -216,9 +217,9 @@ def test_paper_robot_carries_the_paper_limits(paper_robot):
     limits = paper_robot.limits
     np.testing.assert_allclose(limits["s_min"], 0.2 * paper_robot.lengths)
     np.testing.assert_allclose(limits["s_max"], 3.0 * paper_robot.lengths)
-    q, result = pyccr.Solver(paper_robot).solve_to([10.0, 10.0, 10.0], Q9)
+    result = pyccr.Solver(paper_robot).solve_to([10.0, 10.0, 10.0], Q9)
     assert result.status == pyccr.Status.unreachable
-    s = paper_robot.forward(q).arc_lengths
+    s = paper_robot.forward(result.q).arc_lengths
     assert np.all(s <= 3.0 * paper_robot.lengths * (1 + 1e-9))
 
 
@@ -232,13 +233,12 @@ def test_paper_robot_matches_paper_toml(paper_robot):
 
 def test_inverse_map_reports_a_common_pull_it_cannot_follow():
     robot = pyccr.Robot([0.3], chart="inextensible", cables=pyccr.constant_disk_cables(1, 0.01))
-    delta = robot.cable_lengths([0.5, 0.2])["delta"]
-    q, s, status = robot.configuration_from_cables(delta)
-    assert status == pyccr.Status.ok
-    q, s, status = robot.configuration_from_cables(delta + 0.012)  # 4 % of L0
-    assert status == pyccr.Status.unreachable
-    assert s[0] == pytest.approx(0.3 - 0.012)
-    np.testing.assert_allclose(q, [0.5, 0.2], atol=1e-12)
+    delta = robot.cable_lengths([0.5, 0.2]).delta
+    assert robot.configuration_from_cables(delta).status == pyccr.Status.ok
+    inverse = robot.configuration_from_cables(delta + 0.012)  # 4 % of L0
+    assert inverse.status == pyccr.Status.unreachable
+    assert inverse.arc_lengths[0] == pytest.approx(0.3 - 0.012)
+    np.testing.assert_allclose(inverse.q, [0.5, 0.2], atol=1e-12)
 
 
 def test_write_frames_refuses_special_files(tmp_path, paper_robot, q_paper):

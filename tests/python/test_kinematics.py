@@ -105,7 +105,8 @@ def test_jacobians_against_finite_differences(rng, chart):
         q = np.array([[rng.uniform(-1, 1), rng.uniform(-1, 1), L * rng.uniform(0.8, 1.2)] for L in lengths]).ravel()
     else:
         q = rng.uniform(-1.0, 1.0, robot.dof)
-    Jx, Jw = robot.tip_jacobians(q)
+    jacobians = robot.tip_jacobians(q)
+    Jx, Jw = jacobians.J_x_q, jacobians.J_w_q
     np.testing.assert_array_equal(robot.tip_jacobian(q), Jx)
     h = 1e-6
     fd_x = np.empty_like(Jx)

@@ -205,8 +205,8 @@ def check_kinematics_result(robot, name, result):
         assert result.status in (pyccr.Status.ok, pyccr.Status.near_singular)
     elif name == "cable_lengths":
         for key in ("length", "delta", "delta_bend"):
-            expect_finite(result[key], (k,), f"cable_lengths[{key!r}]")
-        assert isinstance(result["status"], pyccr.Status)
+            expect_finite(getattr(result, key), (k,), f"cable_lengths.{key}")
+        assert isinstance(result.status, pyccr.Status)
     elif name == "cable_jacobian":
         expect_finite(result, (k, m), name)
 
@@ -387,7 +387,8 @@ def test_solve_to(robot, data, target, damping, max_step, iterations):
         return
     if not ok:
         return
-    q, ik = result
+    ik = result
+    q = ik.q
     expect_finite(q, (robot.dof,), "solve_to q")
     assert isinstance(ik.status, pyccr.Status)
     assert ik.status != pyccr.Status.invalid_input  # invalid_input raises
@@ -404,7 +405,7 @@ def test_solve_to_bad_start(q0, form):
     if len(q0) != robot.dof or form == "object" or not all(math.isfinite(x) for x in q0):
         assert not ok
     if ok:
-        expect_finite(result[0], (robot.dof,), "solve_to q")
+        expect_finite(result.q, (robot.dof,), "solve_to q")
 
 
 # ---------------------------------------------------------------------------
@@ -454,7 +455,7 @@ def test_known_gap_exponential_huge_bend(chart, q):
                    "to inf for targets ~1e154 m away (status unreachable, error inf; stableNorm would not)")
 def test_known_gap_solve_to_far_target_error():
     robot = pyccr.paper_robot()
-    q, ik = pyccr.Solver(robot, ik_max_iterations=3).solve_to([0.0, 0.0, 1e300], np.array([1.0, 0.3, 0.0] * 3))
+    ik = pyccr.Solver(robot, ik_max_iterations=3).solve_to([0.0, 0.0, 1e300], np.array([1.0, 0.3, 0.0] * 3))
     assert ik.status == pyccr.Status.unreachable
     assert math.isfinite(ik.error), "solve_to reported error = inf"
 

@@ -63,14 +63,15 @@ def test_run_rows_and_record_every(paper_robot, q_paper):
 def test_step_and_rate(paper_robot, q_paper):
     path = pyccr.PaperPath()
     solver = pyccr.Solver(paper_robot, dt=1e-3)
-    qdot, status = solver.rate(0.0, q_paper, path)
-    assert qdot.shape == (9,) and isinstance(status, pyccr.Status)
+    rate = solver.rate(0.0, q_paper, path)
+    qdot = rate.qdot
+    assert qdot.shape == (9,) and isinstance(rate.status, pyccr.Status)
     # Eq. (17) with these options: qdot = J^T (J J^T + l^2 I)^-1 (xd_dot + Kp e).
     J = paper_robot.tip_jacobian(q_paper)
     xd, vd = path(0.0)
     v = vd + 10.0 * (xd - paper_robot.tip_position(q_paper))
     np.testing.assert_allclose(qdot, J.T @ np.linalg.solve(J @ J.T + 1e-6 * np.eye(3), v), rtol=1e-9)
-    q1, status = solver.step(0.0, q_paper, path)
+    q1 = solver.step(0.0, q_paper, path).q
     assert q1.shape == (9,)
     # One RK4 step moves q by about dt * qdot.
     np.testing.assert_allclose(q1 - q_paper, 1e-3 * qdot, rtol=0.05, atol=1e-7)
@@ -79,7 +80,8 @@ def test_step_and_rate(paper_robot, q_paper):
 def test_solve_to(paper_robot, q_paper):
     solver = pyccr.Solver(paper_robot)
     target = np.array([0.6, 0.6, 0.3])
-    q, result = solver.solve_to(target, q_paper)
+    result = solver.solve_to(target, q_paper)
+    q = result.q
     assert result.status in (pyccr.Status.ok, pyccr.Status.limit_active)
     assert result.error < 1e-9 and result.iterations > 0
     np.testing.assert_allclose(paper_robot.tip_position(q), target, atol=1e-9)
@@ -87,7 +89,7 @@ def test_solve_to(paper_robot, q_paper):
     # With arc lengths limited to 1.2 L0 the robot cannot reach 5 m away.
     L = paper_robot.lengths
     limited = pyccr.Robot(L, angles="relative", limits={"s_max": 1.2 * L})
-    _, result = pyccr.Solver(limited).solve_to([5.0, 0.0, 0.0], q_paper)
+    result = pyccr.Solver(limited).solve_to([5.0, 0.0, 0.0], q_paper)
     assert result.status == pyccr.Status.unreachable
 
 
