@@ -45,19 +45,23 @@ namespace pyccr {
 
 void bind_cables(py::module_& m) {
   py::class_<CableLengths> lengths(m, "CableLengths", "Result of Robot.cable_lengths: one value per cable, in the robot's cable order.");
-  lengths
-      .def_readonly("length", &CableLengths::length, "L_now of each cable, shape (k,) [m].")
-      .def_readonly("delta", &CableLengths::delta,
-                    "Delta L = L_rest - L_now, rest-referenced (what a motor winds; positive = shorter), shape (k,) [m].")
-      .def_readonly("delta_bend", &CableLengths::delta_bend,
-                    "The paper's bending-only change (eq. 23, read with the absolute angles), shape (k,) [m].")
-      .def_readonly("status", &CableLengths::status,
-                    "limit_active when a hole crosses the bending axis (r kappa >= 1), disks collide, or |delta| "
-                    "exceeds cable_travel; else the status of the forward kinematics.")
-      .def("__repr__", [](const CableLengths& r) {
-        return "CableLengths(delta=" + repr_text(r.delta) + ", status=" + ccr::to_string(r.status) + ", " +
-               convention_repr(r.convention) + ")";
-      });
+  const struct {
+    const char* name;
+    py::array_t<double> CableLengths::*member;
+    const char* doc;
+  } length_fields[] = {
+      {"length", &CableLengths::length, "L_now of each cable, shape (k,) [m]."},
+      {"delta", &CableLengths::delta,
+       "Delta L = L_rest - L_now, rest-referenced (what a motor winds; positive = shorter), shape (k,) [m]."},
+      {"delta_bend", &CableLengths::delta_bend,
+       "The paper's bending-only change (eq. 23, read with the absolute angles), shape (k,) [m]."}};
+  for (const auto& f : length_fields) lengths.def_readonly(f.name, f.member, f.doc);
+  lengths.def_readonly("status", &CableLengths::status,
+                       "limit_active when a hole crosses the bending axis (r kappa >= 1), disks collide, or |delta| "
+                       "exceeds cable_travel; else the status of the forward kinematics.");
+  lengths.def("__repr__", [](const CableLengths& r) {
+    return result_repr("CableLengths", {{"delta", r.delta}}, r.status, r.convention);
+  });
   def_convention(lengths);
   def_legacy_mapping(lengths, "Robot.cable_lengths", {"length", "delta", "delta_bend", "status"});
 
@@ -72,8 +76,7 @@ void bind_cables(py::module_& m) {
                     "ok; near_singular for a straight section (returned at beta = 1e-6 in the theta charts); "
                     "unreachable when a fixed-length section would need an arc length off L0.")
       .def("__repr__", [](const CableConfiguration& r) {
-        return "CableConfiguration(q=" + repr_text(r.q) + ", status=" + ccr::to_string(r.status) + ", " +
-               convention_repr(r.convention) + ")";
+        return result_repr("CableConfiguration", {{"q", r.q}, {"arc_lengths", r.arc_lengths}}, r.status, r.convention);
       });
   def_convention(configuration);
   def_legacy_tuple(configuration, "Robot.configuration_from_cables",

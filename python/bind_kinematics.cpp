@@ -89,8 +89,7 @@ void bind_kinematics(py::module_& m) {
       .def_readonly("status", &ForwardResult::status,
                     "Status.ok, or Status.near_singular within 1e-6 rad of straight (theta charts).")
       .def("__repr__", [](const ForwardResult& r) {
-        return "ForwardResult(tip_position=" + repr_text(r.tip_position) + ", status=" + ccr::to_string(r.status) +
-               ", " + convention_repr(r.convention) + ")";
+        return result_repr("ForwardResult", {{"tip_position", r.tip_position}}, r.status, r.convention);
       });
   def_convention(forward);
 

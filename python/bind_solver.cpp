@@ -162,32 +162,19 @@ void bind_solver(py::module_& m) {
       .def_readonly("iterations", &IkResultPy::iterations, "Iterations used.")
       .def_readonly("error", &IkResultPy::error, "Final task error norm [m] (and rad for orientation rows).")
       .def("__repr__", [](const IkResultPy& r) {
-        return std::string("IkResult(status=") + ccr::to_string(r.status) + ", iterations=" +
-               std::to_string(r.iterations) + ", error=" + repr_text(py::float_(r.error)) + ", q=" + repr_text(r.q) +
-               ", " + convention_repr(r.convention) + ")";
+        return "IkResult(status=" + std::string(ccr::to_string(r.status)) + ", iterations=" + std::to_string(r.iterations) +
+               ", error=" + repr_text(py::float_(r.error)) + ", q=" + repr_text(r.q) + ", " +
+               convention_repr(r.convention) + ")";
       });
   def_convention(ik);
   def_legacy_tuple(ik, "Solver.solve_to", [](const IkResultPy& r) { return py::make_tuple(r.q, py::cast(r)); });
 
-  py::class_<RateResult> rate(m, "RateResult", "Result of Solver.rate: eq. (17) at one instant.");
-  rate.def_readonly("qdot", &RateResult::qdot, "dq/dt, shape (m,) [units of q per s], in the robot's chart and angle convention.")
-      .def_readonly("status", &RateResult::status, "The status of the evaluation (Status).")
-      .def("__repr__", [](const RateResult& r) {
-        return "RateResult(qdot=" + repr_text(r.qdot) + ", status=" + ccr::to_string(r.status) + ", " +
-               convention_repr(r.convention) + ")";
-      });
-  def_convention(rate);
-  def_legacy_tuple(rate, "Solver.rate", [](const RateResult& r) { return py::make_tuple(r.qdot, r.status); });
-
-  py::class_<StepResult> step(m, "StepResult", "Result of Solver.step: one RK4 step.");
-  step.def_readonly("q", &StepResult::q, "The configuration after the step, shape (m,), in the robot's chart and angle convention.")
-      .def_readonly("status", &StepResult::status, "The step's status (Status).")
-      .def("__repr__", [](const StepResult& r) {
-        return "StepResult(q=" + repr_text(r.q) + ", status=" + ccr::to_string(r.status) + ", " +
-               convention_repr(r.convention) + ")";
-      });
-  def_convention(step);
-  def_legacy_tuple(step, "Solver.step", [](const StepResult& r) { return py::make_tuple(r.q, r.status); });
+  bind_array_result(m, "RateResult", "Result of Solver.rate: eq. (17) at one instant.", "qdot", &RateResult::qdot,
+                    "dq/dt, shape (m,) [units of q per s], in the robot's chart and angle convention.",
+                    "The status of the evaluation (Status).", "Solver.rate");
+  bind_array_result(m, "StepResult", "Result of Solver.step: one RK4 step.", "q", &StepResult::q,
+                    "The configuration after the step, shape (m,), in the robot's chart and angle convention.",
+                    "The step's status (Status).", "Solver.step");
 
   const ccr::SolverOptions<double> kDefaults;
   py::class_<Solver> solver(m, "Solver", kSolverDoc);

@@ -326,6 +326,13 @@ std::string convention_repr(const Convention& c) { return "chart='" + c.chart + 
 
 std::string repr_text(py::handle obj) { return py::repr(obj).cast<std::string>(); }
 
+std::string result_repr(const std::string& name, std::initializer_list<std::pair<std::string, py::handle>> fields,
+                        ccr::Status status, const Convention& convention) {
+  std::string out = name + "(";
+  for (const auto& [field, value] : fields) out += field + "=" + repr_text(value) + ", ";
+  return out + "status=" + ccr::to_string(status) + ", " + convention_repr(convention) + ")";
+}
+
 void warn_deprecated(const std::string& message) {
   if (PyErr_WarnEx(PyExc_DeprecationWarning, message.c_str(), 1) != 0) throw py::error_already_set();
 }

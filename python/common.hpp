@@ -230,6 +230,10 @@ std::string convention_repr(const Convention& c);
 /// repr of a Python object (e.g. an array), for the repr of a result.
 std::string repr_text(py::handle obj);
 
+/// "Name(field=..., ..., status=ok, chart='paper', angles='relative')", the repr of a result.
+std::string result_repr(const std::string& name, std::initializer_list<std::pair<std::string, py::handle>> fields,
+                        ccr::Status status, const Convention& convention);
+
 /// The read-only properties chart and angles of a result class whose struct has a
 /// Convention member named convention.
 template <typename T>
@@ -282,6 +286,22 @@ void def_legacy_mapping(py::class_<T>& cls, const std::string& was, std::vector<
     return std::find(keys.begin(), keys.end(), key) != keys.end();
   });
   cls.def("keys", [keys](const T&) { return keys; }, "The field names (the keys of the dict this call returned before).");
+}
+
+/// A result class of one array (qdot of Solver.rate, q of Solver.step), a status and the
+/// convention, that was the tuple (array, status) of `was` before.
+template <typename T>
+void bind_array_result(py::module_& m, const char* name, const char* doc, const char* field,
+                       py::array_t<double> T::*member, const char* field_doc, const char* status_doc,
+                       const std::string& was) {
+  py::class_<T> cls(m, name, doc);
+  cls.def_readonly(field, member, field_doc).def_readonly("status", &T::status, status_doc);
+  const std::string type_name = name, field_name = field;
+  cls.def("__repr__", [type_name, field_name, member](const T& r) {
+    return result_repr(type_name, {{field_name, r.*member}}, r.status, r.convention);
+  });
+  def_convention(cls);
+  def_legacy_tuple(cls, was, [member](const T& r) { return py::make_tuple(r.*member, r.status); });
 }
 
 // ---------------------------------------------------------------------------

@@ -215,7 +215,7 @@ def test_replace_changes_the_given_fields_and_keeps_the_rest(paper_robot, q_pape
     with pytest.raises(pyccr.CcrError, match="unknown field 'disk_gap'"):
         paper_robot.replace(disk_gap=3)
     with pytest.raises(pyccr.CcrError, match="one entry per section"):
-        paper_robot.replace(lengths=[0.3, 0.5])  # the paper limits are per section
+        paper_robot.replace(lengths=[0.3, 0.5], cables=pyccr.paper_cables(2, 0.01))  # 3 sections' limits
     assert paper_robot.replace(lengths=[0.3, 0.5], limits=None, cables=pyccr.paper_cables(2, 0.01)).n == 2
 
 

@@ -194,8 +194,8 @@ def check_kinematics_result(robot, name, result):
     elif name == "tip_jacobian":
         expect_finite(result, (3, m), name)
     elif name == "tip_jacobians":
-        expect_finite(result[0], (3, m), "J_x_q")
-        expect_finite(result[1], (3, m), "J_w_q")
+        expect_finite(result.J_x_q, (3, m), "J_x_q")
+        expect_finite(result.J_w_q, (3, m), "J_w_q")
     elif name == "forward":
         expect_finite(result.tip_position, (3,), "forward.tip_position")
         expect_finite(result.tip_rotation, (3, 3), "forward.tip_rotation")
@@ -311,8 +311,8 @@ def test_batches(robot, data, name, form, rows, spoil):
     for i in range(rows):
         one = single(Q[i])
         if name == "cable_lengths_batch":
-            np.testing.assert_array_equal(result["length"][i], one["length"])
-            assert int(result["status"][i]) == int(one["status"])
+            np.testing.assert_array_equal(result["length"][i], one.length)
+            assert int(result["status"][i]) == int(one.status)
         else:
             np.testing.assert_array_equal(result[i], one)
 
