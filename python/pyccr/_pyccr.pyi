@@ -118,6 +118,7 @@ class CableConfiguration(_Convention):
     @property
     def status(self) -> Status: ...
 
+# Defined in pyccr._results (a dict subclass the extension returns from runs).
 class RunResult(Dict[str, NDArray[Any]]):
     q: F64  # (rows, m)
     qdot: F64  # (rows, m)
