@@ -14,8 +14,8 @@ import pyccr
 from conftest import random_paper_q
 
 # An optional test dependency (scripts/deps.sh installs it into .venv where MuJoCo has wheels).
-mujoco = pytest.importorskip("mujoco", reason="the optional test package mujoco (PyPI) is not installed here: "
-                                              "MuJoCo publishes wheels for x86-64 and aarch64 Linux only")
+mujoco = pytest.importorskip("mujoco", reason="the optional test package mujoco (PyPI) is not installed in this "
+                                              "environment (scripts/deps.sh test installs it where MuJoCo has wheels)")
 
 
 def load(path):
