@@ -44,7 +44,8 @@ PYCCR_CONSTRUCTED_ONLY(pyccr::CableConfiguration)
 namespace pyccr {
 
 void bind_cables(py::module_& m) {
-  py::class_<CableLengths> lengths(m, "CableLengths", "Result of Robot.cable_lengths: one value per cable, in the robot's cable order.");
+  py::class_<CableLengths> lengths(m, "CableLengths",
+                                   "Result of Robot.cable_lengths: one value per cable, in the robot's cable order.");
   const struct {
     const char* name;
     py::array_t<double> CableLengths::*member;

@@ -70,8 +70,8 @@ ccr::Mat4<double> transform(const ccr::Mat3<double>& R, const ccr::Vec3<double>&
 
 void bind_kinematics(py::module_& m) {
   py::class_<ForwardResult> forward(m, "ForwardResult",
-                                    "Result of Robot.forward: the chain at one configuration (world frame, torsion-free "
-                                    "frames whatever the angle convention).");
+                                    "Result of Robot.forward: the chain at one configuration (world frame, "
+                                    "torsion-free frames whatever the angle convention).");
   forward
       .def_readonly("tip_position", &ForwardResult::tip_position,
                     "Tool point in the world frame, shape (3,) [m].")
@@ -107,7 +107,8 @@ void bind_kinematics(py::module_& m) {
                convention_repr(r.convention) + ")";
       });
   def_convention(jacobians);
-  def_legacy_tuple(jacobians, "Robot.tip_jacobians", [](const TipJacobians& r) { return py::make_tuple(r.J_x_q, r.J_w_q); });
+  def_legacy_tuple(jacobians, "Robot.tip_jacobians",
+                   [](const TipJacobians& r) { return py::make_tuple(r.J_x_q, r.J_w_q); });
 
   py::class_<Disks> disks(m, "Disks", R"doc(Result of Robot.disks: every disk and every cable hole in the world frame
 (ccr/disks.hpp, docs/cables.md). Disk d = 0 is the base disk; disk i disk_gaps + k
@@ -135,9 +136,14 @@ model, also for a robot with the continuous model.)doc");
             double* o = out.mutable_data();
             const double* R = r.rotations.data();
             const double* p = r.positions.data();
-            for (py::ssize_t d = 0; d < D; ++d, o += 16)
-              for (int a = 0; a < 4; ++a)
-                for (int b = 0; b < 4; ++b) o[4 * a + b] = a == 3 ? (b == 3 ? 1.0 : 0.0) : (b == 3 ? p[3 * d + a] : R[9 * d + 3 * a + b]);
+            for (py::ssize_t d = 0; d < D; ++d, o += 16) {
+              for (int a = 0; a < 3; ++a) {
+                for (int b = 0; b < 3; ++b) o[4 * a + b] = R[9 * d + 3 * a + b];
+                o[4 * a + 3] = p[3 * d + a];
+              }
+              o[12] = o[13] = o[14] = 0.0;
+              o[15] = 1.0;
+            }
             return out;
           },
           "World-from-disk transforms, shape (D, 4, 4) (rotations and positions [m] as 4x4 matrices).")

@@ -97,9 +97,10 @@ std::string repr_vector(const std::vector<double>& v) {
 
 /// The keyword fields of Robot(...) and Robot.replace(...), in the order they are applied
 /// (limits after lengths, whose count they are checked against).
-const char* const kRobotFields[] = {"lengths",       "chart",        "angles",        "cables",        "cable_model",
-                                    "disk_gaps",     "disk_thickness", "shared_holes",  "base_rotation", "base_position",
-                                    "tool_rotation", "tool_offset",  "limits",        "cable_travel"};
+const char* const kRobotFields[] = {"lengths",      "chart",         "angles",        "cables",
+                                    "cable_model",  "disk_gaps",     "disk_thickness", "shared_holes",
+                                    "base_rotation", "base_position", "tool_rotation", "tool_offset",
+                                    "limits",       "cable_travel"};
 
 /// Sets one field of spec from its Python value, checked as Robot(...) checks it; None
 /// for a transform or the limits means the default (identity, zero, no limits).
