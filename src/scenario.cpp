@@ -18,6 +18,7 @@
 
 #include "ccr/io/input_file.hpp"
 #include "json_writer.hpp"
+#include "robot_json.hpp"
 #include "utf8.hpp"
 
 namespace ccr::io {
@@ -1223,18 +1224,7 @@ std::string scenario_json(const Scenario& sc) {
   w.key("sections").value(n);
   w.key("lengths_m").numbers(r.lengths);
   w.key("chart").value(to_string(r.chart));
-  w.key("section_charts").begin_array(true);
-  for (int i = 0; i < n; ++i) w.value(to_string(model.charts[i]));
-  w.end_array();
-  w.key("plane_angles_rad").numbers(to_vector(model.plane_angle));
-  w.key("spacers").begin_array();
-  for (const SpacerSpec<double>& sp : r.spacers) {
-    w.begin_object();
-    w.key("after").value(sp.after);
-    w.key("length_m").value(sp.length);
-    w.end_object();
-  }
-  w.end_array();
+  detail::write_section_layout(w, r);
   w.key("angles").value(to_string(r.angles));
   w.key("dof").value(model.dof());
   w.key("joint_variables").begin_array(true);

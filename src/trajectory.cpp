@@ -15,6 +15,7 @@
 #include "ccr/io/sha256.hpp"
 #include "ccr/version.hpp"
 #include "json_writer.hpp"
+#include "robot_json.hpp"
 
 namespace ccr::io {
 
@@ -357,20 +358,7 @@ std::string sidecar_json(const Scenario& sc, const RunSummary& sum, const std::s
   w.end_object();
 
   w.key("chart").value(to_string(r.chart));
-  w.key("section_charts").begin_array(true);
-  for (int i = 0; i < static_cast<int>(r.lengths.size()); ++i) w.value(to_string(r.section_chart(i)));
-  w.end_array();
-  w.key("plane_angles_rad").begin_array(true);
-  for (int i = 0; i < static_cast<int>(r.lengths.size()); ++i) w.value(r.plane_angle(i));
-  w.end_array();
-  w.key("spacers").begin_array();
-  for (const SpacerSpec<double>& sp : r.spacers) {
-    w.begin_object();
-    w.key("after").value(sp.after);
-    w.key("length_m").value(sp.length);
-    w.end_object();
-  }
-  w.end_array();
+  detail::write_section_layout(w, r);
   w.key("angles").value(to_string(r.angles));
   w.key("angle_note")
       .value(!has_theta(r.chart)

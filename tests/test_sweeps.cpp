@@ -52,6 +52,7 @@ ccr::JointVector<double, N> random_q(const ccr::Model<double, N>& m, std::mt1993
     const double s = m.lengths[i] * (1.0 + 0.5 * u(rng));
     double* qi = q.data() + i * d;
     switch (m.chart) {
+      default: break;  // the planar kinds: tests/test_section_kinds.cpp
       case ccr::Chart::paper:
         qi[1] = beta == 0.0 ? 1e-9 : beta;
         qi[0] = qi[1] / s;
