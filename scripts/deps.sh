@@ -18,9 +18,13 @@ CCR_APT_RUN=(
 CCR_PIP_RUN=(numpy matplotlib pillow)
 # The tests besides: Catch2, the pyccr build (python3-dev, pybind11,
 # scikit-build-core, cmeel-eigen for the PyPI-only check), pytest and
-# hypothesis, valgrind (benchmarks) and clang (the fuzz stage).
+# hypothesis, valgrind (benchmarks), clang (the fuzz stage) and the cross tools.
 CCR_APT_TEST=(
   git python3-dev catch2 valgrind clang clang-14 libclang-rt-14-dev
+  # The cross stages (docs/embedded.md): Cortex-M firmware in qemu-system-arm, the core's
+  # suites for aarch64 Linux under qemu-aarch64. About 480 MB: the main job never pulls them.
+  gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
+  g++-aarch64-linux-gnu qemu-system-arm qemu-user
 )
 CCR_PIP_TEST=(pytest hypothesis scikit-build-core pybind11 cmeel-eigen)
 # -----------------------------------------------------------------------------

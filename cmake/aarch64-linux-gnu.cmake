@@ -1,0 +1,22 @@
+# Toolchain file: aarch64 Linux with Debian's cross compiler (g++-aarch64-linux-gnu),
+# programs run under qemu-aarch64 (qemu-user) through CMAKE_CROSSCOMPILING_EMULATOR, so
+# ctest runs the cross-built tests on an x86-64 host (scripts/test.sh, stage aarch64).
+#
+# The target's libraries (libstdc++, libc) are found by the cross compiler itself; the
+# emulator is told where the target's dynamic loader and libraries are (-L).
+set(CMAKE_SYSTEM_NAME Linux)
+set(CMAKE_SYSTEM_PROCESSOR aarch64)
+
+set(CCR_AARCH64_SYSROOT "/usr/aarch64-linux-gnu" CACHE PATH "Target libraries of the aarch64 cross toolchain")
+find_program(CMAKE_C_COMPILER aarch64-linux-gnu-gcc REQUIRED)
+find_program(CMAKE_CXX_COMPILER aarch64-linux-gnu-g++ REQUIRED)
+find_program(CCR_QEMU_AARCH64 qemu-aarch64 REQUIRED)
+set(CMAKE_CROSSCOMPILING_EMULATOR "${CCR_QEMU_AARCH64};-L;${CCR_AARCH64_SYSROOT}")
+
+# Headers and libraries: the host's architecture-independent ones (Eigen, Catch2 are
+# header-only or built from source here) and the target's; programs of the host.
+set(CMAKE_FIND_ROOT_PATH "${CCR_AARCH64_SYSROOT}")
+set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
+set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
+set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE BOTH)
+set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
