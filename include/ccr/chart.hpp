@@ -9,6 +9,8 @@
 
 #include <type_traits>
 
+#include "ccr/detail/config.hpp"
+
 namespace ccr {
 
 /// The joint variables of each section.
@@ -38,15 +40,34 @@ constexpr bool is_extensible(Chart chart) {
   return chart == Chart::paper || chart == Chart::exponential_extensible;
 }
 
+/// True when the chart is compiled into this build (CCR_ENABLED_CHARTS, ccr/detail/config.hpp).
+constexpr bool chart_enabled(Chart chart) { return (((CCR_ENABLED_CHARTS) >> static_cast<int>(chart)) & 1) != 0; }
+static_assert(((CCR_ENABLED_CHARTS) & 0xF) != 0 && ((CCR_ENABLED_CHARTS) & ~0xF) == 0,
+              "CCR_ENABLED_CHARTS: an OR of CCR_CHART_* bits, at least one");
+
+namespace detail {
+/// f(integral_constant<Chart, C>) when C is compiled in, else fallback (f is then never instantiated for C).
+template <Chart C, typename R, typename F>
+R call_for_chart(R fallback, F& f) {
+  if constexpr (chart_enabled(C)) {
+    return f(std::integral_constant<Chart, C>{});
+  } else {
+    return fallback;
+  }
+}
+}  // namespace detail
+
 /// Calls f(std::integral_constant<Chart, C>{}) for C the run-time chart, so that f can run
-/// code compiled for that chart (sizes and loop bounds known); fallback for a value outside the enum.
+/// code compiled for that chart (sizes and loop bounds known); fallback for a value outside
+/// the enum or a chart left out of CCR_ENABLED_CHARTS. The one place where the run-time
+/// chart becomes a compile-time one.
 template <typename R, typename F>
 R dispatch_chart(Chart chart, R fallback, F&& f) {
   switch (chart) {
-    case Chart::paper: return f(std::integral_constant<Chart, Chart::paper>{});
-    case Chart::inextensible: return f(std::integral_constant<Chart, Chart::inextensible>{});
-    case Chart::exponential: return f(std::integral_constant<Chart, Chart::exponential>{});
-    case Chart::exponential_extensible: return f(std::integral_constant<Chart, Chart::exponential_extensible>{});
+    case Chart::paper: return detail::call_for_chart<Chart::paper>(fallback, f);
+    case Chart::inextensible: return detail::call_for_chart<Chart::inextensible>(fallback, f);
+    case Chart::exponential: return detail::call_for_chart<Chart::exponential>(fallback, f);
+    case Chart::exponential_extensible: return detail::call_for_chart<Chart::exponential_extensible>(fallback, f);
   }
   return fallback;
 }

@@ -193,15 +193,9 @@ template <typename S, int N, typename Derived>
 Status forward_kinematics(const Model<S, N>& model, KinematicsData<S, N>& data, const Eigen::MatrixBase<Derived>& q) {
   data.status = Status::invalid_input;
   if (q.size() != model.dof() || data.n != model.n) return Status::invalid_input;
-  Status status = Status::invalid_input;
-  switch (model.chart) {
-    case Chart::paper: status = detail::forward_kinematics_in<Chart::paper>(model, data, q); break;
-    case Chart::inextensible: status = detail::forward_kinematics_in<Chart::inextensible>(model, data, q); break;
-    case Chart::exponential: status = detail::forward_kinematics_in<Chart::exponential>(model, data, q); break;
-    case Chart::exponential_extensible:
-      status = detail::forward_kinematics_in<Chart::exponential_extensible>(model, data, q);
-      break;
-  }
+  const Status status = dispatch_chart(model.chart, Status::invalid_input, [&](auto chart) {
+    return detail::forward_kinematics_in<decltype(chart)::value>(model, data, q);
+  });
   data.status = status;
   return status;
 }
@@ -304,13 +298,10 @@ CCR_FLATTEN Status tip_jacobians_impl(const Model<S, N>& model, const Kinematics
   if (data.status == Status::invalid_input || J_x_q.rows() != 3 || J_x_q.cols() != model.dof() ||
       (J_w_q && (J_w_q->rows() != 3 || J_w_q->cols() != model.dof())))
     return Status::invalid_input;
-  switch (model.chart) {
-    case Chart::paper: tip_jacobians_in<Chart::paper>(model, data, J_x_q, J_w_q); break;
-    case Chart::inextensible: tip_jacobians_in<Chart::inextensible>(model, data, J_x_q, J_w_q); break;
-    case Chart::exponential: tip_jacobians_in<Chart::exponential>(model, data, J_x_q, J_w_q); break;
-    case Chart::exponential_extensible: tip_jacobians_in<Chart::exponential_extensible>(model, data, J_x_q, J_w_q); break;
-  }
-  return data.status;
+  return dispatch_chart(model.chart, Status::invalid_input, [&](auto chart) {
+    tip_jacobians_in<decltype(chart)::value>(model, data, J_x_q, J_w_q);
+    return data.status;
+  });
 }
 
 }  // namespace detail

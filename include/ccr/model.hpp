@@ -193,8 +193,9 @@ S angle_distance(S a, S b) {
 }  // namespace detail
 
 /// Validates spec and, when it is valid, fills model. Never throws.
-/// Rules: at least one section (exactly N for fixed N); lengths finite and > 0;
-/// base and tool rotations proper rotations, offsets finite; the exponential charts
+/// Rules: at least one section (exactly N for fixed N); lengths finite and > 0; the chart
+/// compiled in (CCR_ENABLED_CHARTS); base and tool rotations proper rotations, offsets
+/// finite; the exponential charts
 /// take absolute angles only; cables: section in 1..n, radius finite and > 0, angle
 /// finite, at most kMaxCablesPerSection * N for fixed N, no two cables in one hole
 /// unless shared_holes; discrete model: disk_gaps >= 1, 0 <= disk_thickness < L0 / disk_gaps;
@@ -213,6 +214,9 @@ BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
   for (int i = 0; i < n; ++i)
     if (!isfinite(spec.lengths[i]) || !(spec.lengths[i] > S(0)))
       return violation({"robot.lengths", i + 1}, "a section length must be finite and > 0 m", num(spec.lengths[i]));
+  if (!chart_enabled(spec.chart))
+    return violation({"robot.chart"}, "this build leaves the chart out (CCR_ENABLED_CHARTS, ccr/detail/config.hpp)",
+                     to_string(spec.chart));
   if ((spec.chart == Chart::exponential || spec.chart == Chart::exponential_extensible) &&
       spec.angles == AngleConvention::relative)
     return violation({"robot.angles"}, "the exponential charts are defined in absolute angles; 'relative' applies to "

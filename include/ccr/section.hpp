@@ -151,14 +151,9 @@ CCR_ALWAYS_INLINE Status set_section_from_chart(const S* q_i, S theta_abs, S L0,
 /// The same with the chart chosen at run time.
 template <typename S>
 Status set_section_from_chart(Chart chart, const S* q_i, S theta_abs, S L0, SectionState<S>& st) {
-  switch (chart) {
-    case Chart::paper: return set_section_from_chart<Chart::paper>(q_i, theta_abs, L0, st);
-    case Chart::inextensible: return set_section_from_chart<Chart::inextensible>(q_i, theta_abs, L0, st);
-    case Chart::exponential: return set_section_from_chart<Chart::exponential>(q_i, theta_abs, L0, st);
-    case Chart::exponential_extensible:
-      return set_section_from_chart<Chart::exponential_extensible>(q_i, theta_abs, L0, st);
-  }
-  return Status::invalid_input;
+  return dispatch_chart(chart, Status::invalid_input, [&](auto c) {
+    return set_section_from_chart<decltype(c)::value>(q_i, theta_abs, L0, st);
+  });
 }
 
 }  // namespace ccr

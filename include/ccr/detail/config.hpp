@@ -1,6 +1,22 @@
 #pragma once
 /// \file detail/config.hpp
-/// Inlining and unrolling hints for the per-step kernels.
+/// Build-time configuration: the charts compiled in, and inlining and unrolling hints for
+/// the per-step kernels.
+
+/// Bits of CCR_ENABLED_CHARTS, one per ccr::Chart (bit k = the enumerator of value k).
+#define CCR_CHART_PAPER 0x1
+#define CCR_CHART_INEXTENSIBLE 0x2
+#define CCR_CHART_EXPONENTIAL 0x4
+#define CCR_CHART_EXPONENTIAL_EXTENSIBLE 0x8
+
+/// The charts compiled into the per-step code (dispatch_chart), an OR of the CCR_CHART_*
+/// bits; all by default. A firmware that uses one chart defines, e.g.,
+/// -DCCR_ENABLED_CHARTS=CCR_CHART_PAPER: the other charts' kinematics and solver are then
+/// never instantiated, and make_model refuses them (docs/embedded.md).
+#ifndef CCR_ENABLED_CHARTS
+#define CCR_ENABLED_CHARTS \
+  (CCR_CHART_PAPER | CCR_CHART_INEXTENSIBLE | CCR_CHART_EXPONENTIAL | CCR_CHART_EXPONENTIAL_EXTENSIBLE)
+#endif
 
 /// Forces inlining of a small per-section kernel into its loop, so that its values stay in
 /// registers instead of being spilled around a call.
