@@ -1,0 +1,66 @@
+# The ccr firmware example for bare-metal Cortex-M (docs/embedded.md): copy this directory
+# into a project, point CCR_INCLUDE_DIR at ccr's include/ and EIGEN3_INCLUDE_DIR at Eigen.
+#
+#   cmake -S examples/cortex_m -B build/fw-m4f -G Ninja \
+#         -DCMAKE_TOOLCHAIN_FILE=cmake/arm-cortex-m4f.cmake -DCCR_FW_SCALAR=float
+#   cmake --build build/fw-m4f          # ccr_firmware.elf, its map and its .su files
+#
+# Configured without a cross toolchain, it builds host_reference instead: the same run on
+# the host, in float and in double (scripts/check_firmware.py compares the two).
+cmake_minimum_required(VERSION 3.20...3.28)
+project(ccr_cortex_m LANGUAGES CXX)
+
+set(CCR_INCLUDE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../../include" CACHE PATH "ccr's include directory")
+# Eigen is headers only: look on the build machine even when cross-compiling.
+find_path(EIGEN3_INCLUDE_DIR Eigen/Core PATHS /usr/include/eigen3 /usr/local/include/eigen3
+          PATH_SUFFIXES eigen3 NO_CMAKE_FIND_ROOT_PATH REQUIRED)
+
+set(CCR_FW_SCALAR "float" CACHE STRING "Scalar of the firmware's run: float or double")
+set_property(CACHE CCR_FW_SCALAR PROPERTY STRINGS float double)
+set(CCR_FW_OPT "-O2" CACHE STRING "Optimisation flags (-O2, -Os)")
+set(CCR_FW_CHARTS "CCR_CHART_PAPER" CACHE STRING
+    "CCR_ENABLED_CHARTS: the charts compiled in (an OR of CCR_CHART_* bits, ccr/detail/config.hpp)")
+set(CCR_FW_CODE_BUDGET_KIB "64" CACHE STRING "Length of the linker script's CODE region [KiB]: the code budget")
+set(CCR_FW_STACK_KIB "16" CACHE STRING "Stack [KiB]")
+set(CCR_FW_HEAP_KIB "64" CACHE STRING "Heap for set-up [KiB]")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+# What both builds share: the optimisation, NDEBUG (no assert: it would pull in stdio), no
+# exceptions or RTTI, one chart, and a float path with no silent promotion to double.
+# -fno-math-errno: sqrt is the FPU's instruction, with no call to set errno for x < 0.
+set(CCR_FW_COMMON_OPTIONS ${CCR_FW_OPT} -DNDEBUG -fno-exceptions -fno-rtti -fno-math-errno
+    -Wall -Wextra -Wdouble-promotion -Werror=double-promotion)
+set(CCR_FW_COMMON_DEFINITIONS "CCR_ENABLED_CHARTS=(${CCR_FW_CHARTS})")
+
+if(NOT CMAKE_CROSSCOMPILING)
+  add_executable(host_reference host_reference.cpp)
+  target_include_directories(host_reference PRIVATE "${CCR_INCLUDE_DIR}")
+  target_include_directories(host_reference SYSTEM PRIVATE "${EIGEN3_INCLUDE_DIR}")
+  target_compile_options(host_reference PRIVATE ${CCR_FW_COMMON_OPTIONS})
+  target_compile_definitions(host_reference PRIVATE ${CCR_FW_COMMON_DEFINITIONS})
+  return()
+endif()
+
+configure_file(cortex_m.ld.in "${CMAKE_CURRENT_BINARY_DIR}/cortex_m.ld" @ONLY)
+
+add_executable(ccr_firmware firmware.cpp startup.cpp)
+set_target_properties(ccr_firmware PROPERTIES SUFFIX ".elf")
+target_include_directories(ccr_firmware PRIVATE "${CCR_INCLUDE_DIR}")
+target_include_directories(ccr_firmware SYSTEM PRIVATE "${EIGEN3_INCLUDE_DIR}")
+target_compile_definitions(ccr_firmware PRIVATE ${CCR_FW_COMMON_DEFINITIONS} CCR_FW_SCALAR=${CCR_FW_SCALAR})
+target_compile_options(ccr_firmware PRIVATE ${CCR_FW_COMMON_OPTIONS}
+  -ffunction-sections -fdata-sections -fstack-usage)
+target_link_options(ccr_firmware PRIVATE
+  -nostartfiles --specs=nano.specs
+  "-T${CMAKE_CURRENT_BINARY_DIR}/cortex_m.ld"
+  -Wl,--gc-sections
+  "-Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/ccr_firmware.map"
+  # Every heap call goes through startup.cpp's counter.
+  -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=_malloc_r,--wrap=_calloc_r,--wrap=_realloc_r)
+set_property(TARGET ccr_firmware APPEND PROPERTY LINK_DEPENDS "${CMAKE_CURRENT_BINARY_DIR}/cortex_m.ld")
+if(CMAKE_SIZE)
+  add_custom_command(TARGET ccr_firmware POST_BUILD COMMAND "${CMAKE_SIZE}" "$<TARGET_FILE:ccr_firmware>" VERBATIM)
+endif()
