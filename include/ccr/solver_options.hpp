@@ -71,10 +71,14 @@ BuildResult check_solver_options(const Model<S, N>& model, const SolverOptions<S
   const int r = task_rows(task);
   if (!std::isfinite(o.dt) || !(o.dt > S(0))) return violation({"solver.dt"}, "must be finite and > 0 s");
   if (!o.gain.allFinite()) return violation({"solver.gain"}, "must be finite");
-  const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> K = o.gain.topLeftCorner(r, r);
+  // The task's r x r block of Kp, padded to 6 x 6 with the identity: positive definite
+  // exactly when the block is. Fixed size: no heap, and a small LLT (a dynamic one brings
+  // Eigen's blocked kernels into a firmware image).
+  Eigen::Matrix<S, 6, 6> K = Eigen::Matrix<S, 6, 6>::Identity();
+  K.topLeftCorner(r, r) = o.gain.topLeftCorner(r, r);
   if (((K - K.transpose()).cwiseAbs().maxCoeff()) > S(1e-9) * (S(1) + K.cwiseAbs().maxCoeff()))
     return violation({"solver.gain"}, "Kp must be symmetric");
-  Eigen::LLT<Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>> llt(K);
+  Eigen::LLT<Eigen::Matrix<S, 6, 6>> llt(K);
   if (llt.info() != Eigen::Success) return violation({"solver.gain"}, "Kp must be positive definite");
   if (!std::isfinite(o.damping) || o.damping < S(0)) return violation({"solver.damping"}, "must be finite and >= 0");
   if (!std::isfinite(o.damping_max) || o.damping_max < S(0)) return violation({"solver.damping_max"}, "must be finite and >= 0");

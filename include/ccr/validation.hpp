@@ -5,6 +5,8 @@
 /// layer words it for its users: the message below for C++ and Python, the scenario parser
 /// maps the field to its key and line in the file. Set-up only.
 
+#include <cmath>
+#include <cstdint>
 #include <string>
 #include <utility>
 
@@ -62,10 +64,76 @@ inline BuildResult violation_worded(FieldPath field, std::string rule, std::stri
   return r;
 }
 
+/// x as printf's "%f" writes it (exact, 6 decimals, e.g. "-0.500000", "inf", "nan") without
+/// printf: std::to_string(double) calls vsnprintf, which brings stdio and the C locale into
+/// a firmware image (and newlib-nano's vsnprintf has no %f at all).
+inline std::string fixed_text(double x) {
+  std::string out = std::signbit(x) ? "-" : "";
+  x = std::fabs(x);
+  if (std::isnan(x)) return out + "nan";
+  if (std::isinf(x)) return out + "inf";
+  // x = m 2^e exactly (m < 2^53); v = m 10^6 as base-2^32 limbs (little-endian), then
+  // v 2^e rounded to an integer, ties to even as printf: the value in millionths.
+  int e = 0;
+  const std::uint64_t m = static_cast<std::uint64_t>(std::ldexp(std::frexp(x, &e), 53));
+  e -= 53;
+  std::uint32_t v[36] = {};
+  int n = 3;
+  const std::uint64_t lo = (m & 0xFFFFFFFFu) * 1000000u, hi = (m >> 32) * 1000000u;
+  const std::uint64_t mid = (lo >> 32) + (hi & 0xFFFFFFFFu);
+  v[0] = static_cast<std::uint32_t>(lo);
+  v[1] = static_cast<std::uint32_t>(mid);
+  v[2] = static_cast<std::uint32_t>((mid >> 32) + (hi >> 32));
+  auto bit = [&v, &n](int k) { return k >= 0 && k < 32 * n && ((v[k / 32] >> (k % 32)) & 1u) != 0; };
+  if (e > 0) {  // v <<= e
+    const int words = e / 32, bits = e % 32;
+    for (int k = n + words; k >= 0; --k) {
+      const int src = k - words;
+      const std::uint64_t w = (src >= 0 && src < n ? static_cast<std::uint64_t>(v[src]) << bits : 0) |
+                              (bits && src - 1 >= 0 && src - 1 < n ? v[src - 1] >> (32 - bits) : 0);
+      v[k] = static_cast<std::uint32_t>(w);
+    }
+    n += words + 1;
+  } else if (e < 0) {  // v = round(v 2^e)
+    const int s = -e;
+    const bool half = bit(s - 1);
+    bool sticky = false;
+    for (int k = 0; k < s - 1 && k < 32 * n; ++k) sticky = sticky || bit(k);
+    const int words = s / 32, bits = s % 32;
+    for (int k = 0; k < n; ++k) {
+      const int src = k + words;
+      const std::uint64_t w = (src < n ? v[src] >> bits : 0) |
+                              (bits && src + 1 < n ? static_cast<std::uint64_t>(v[src + 1]) << (32 - bits) : 0);
+      v[k] = static_cast<std::uint32_t>(w);
+    }
+    if (half && (sticky || (v[0] & 1u)))
+      for (int k = 0; k < n && ++v[k] == 0; ++k) {
+      }
+  }
+  while (n > 1 && v[n - 1] == 0) --n;
+  std::string digits;  // decimal digits of v, least significant first
+  for (bool more = true; more;) {
+    std::uint64_t rem = 0;  // v /= 10^9
+    for (int k = n - 1; k >= 0; --k) {
+      const std::uint64_t w = (rem << 32) | v[k];
+      v[k] = static_cast<std::uint32_t>(w / 1000000000u);
+      rem = w % 1000000000u;
+    }
+    while (n > 1 && v[n - 1] == 0) --n;
+    more = n > 1 || v[0] != 0;
+    for (int d = 0; d < 9 && (more || rem != 0); ++d, rem /= 10) digits += static_cast<char>('0' + rem % 10);
+  }
+  while (digits.size() < 7) digits += '0';
+  out.append(digits.rbegin(), digits.rend() - 6);
+  out += '.';
+  out.append(digits.rend() - 6, digits.rend());
+  return out;
+}
+
 /// A number as text in messages, e.g. "-0.500000".
 template <typename S>
 std::string num(S x) {
-  return std::to_string(static_cast<double>(x));
+  return fixed_text(static_cast<double>(x));
 }
 
 }  // namespace detail
