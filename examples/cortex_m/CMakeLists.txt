@@ -17,7 +17,7 @@ find_path(EIGEN3_INCLUDE_DIR Eigen/Core PATHS /usr/include/eigen3 /usr/local/inc
 
 set(CCR_FW_SCALAR "float" CACHE STRING "Scalar of the firmware's run: float or double")
 set_property(CACHE CCR_FW_SCALAR PROPERTY STRINGS float double)
-set(CCR_FW_OPT "-O2" CACHE STRING "Optimisation flags (-O2, -Os)")
+set(CCR_FW_OPT "-O2" CACHE STRING "Optimisation flags (-O2, -Os; more flags separated by spaces)")
 set(CCR_FW_CHARTS "CCR_CHART_PAPER" CACHE STRING
     "CCR_ENABLED_CHARTS: the charts compiled in (an OR of CCR_CHART_* bits, ccr/detail/config.hpp)")
 set(CCR_FW_CODE_BUDGET_KIB "64" CACHE STRING "Length of the linker script's CODE region [KiB]: the code budget")
@@ -31,7 +31,8 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 # What both builds share: the optimisation, NDEBUG (no assert: it would pull in stdio), no
 # exceptions or RTTI, one chart, and a float path with no silent promotion to double.
 # -fno-math-errno: sqrt is the FPU's instruction, with no call to set errno for x < 0.
-set(CCR_FW_COMMON_OPTIONS ${CCR_FW_OPT} -DNDEBUG -fno-exceptions -fno-rtti -fno-math-errno
+separate_arguments(CCR_FW_OPT_LIST UNIX_COMMAND "${CCR_FW_OPT}")
+set(CCR_FW_COMMON_OPTIONS ${CCR_FW_OPT_LIST} -DNDEBUG -fno-exceptions -fno-rtti -fno-math-errno
     -Wall -Wextra -Wdouble-promotion -Werror=double-promotion)
 set(CCR_FW_COMMON_DEFINITIONS "CCR_ENABLED_CHARTS=(${CCR_FW_CHARTS})")
 

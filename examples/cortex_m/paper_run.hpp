@@ -47,7 +47,8 @@ struct Run {
   }
 
   /// One RK4 step from t_k = k dt (what a controller calls per cycle). Allocates nothing.
-  ccr::Status step() {
+  /// Not inlined, so that -fstack-usage reports its frame on its own.
+  __attribute__((noinline)) ccr::Status step() {
     const ccr::Status s = solver.step(path, S(k) * solver.options().dt, q);
     worst = ccr::worst(worst, s);
     ++k;
