@@ -23,8 +23,14 @@ ccr_configured_as() {
 # arguments than last time. Otherwise the build tree is kept as it is and
 # `cmake --build` re-runs CMake by itself when a CMakeLists.txt changed.
 ccr_configure() {
-  local dir="$1"
-  shift
+  ccr_configure_source "$CCR_ROOT" "$@"
+}
+
+# ccr_configure_source <source dir> <build dir> <cmake args...>: the same for another
+# CMake project (examples/cortex_m).
+ccr_configure_source() {
+  local src="$1" dir="$2"
+  shift 2
   local stamp="$dir/.ccr-configure-args"
   if ccr_configured_as "$dir" "$@"; then
     echo "configure: $dir is up to date"
@@ -35,7 +41,7 @@ ccr_configure() {
     rm -rf "$dir"
   fi
   rm -f "$stamp"
-  cmake -S "$CCR_ROOT" -B "$dir" -G Ninja "$@"
+  cmake -S "$src" -B "$dir" -G Ninja "$@"
   printf '%s\n' "$@" >"$stamp"
 }
 

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "support/alloc_counter.hpp"
+#include "support/platform.hpp"
 #include "support/references.hpp"
 
 namespace {
@@ -526,8 +527,9 @@ TEST_CASE("Torsion-free frames: every section end frame and the tip match the in
         const ccr::RobotSpec<double> spec = make_spec(setup, 3, mounted);
         const ccr::Model<double, 3> model = build<3>(spec);
         ccr::KinematicsData<double, 3> data(model);
-        const int configs = regime == Regime::random ? 12 : 3;
-        for (int c = 0; c < configs; ++c) {
+        // The long double reference is the cost (1024 RK4 steps per section): scaled.
+        const long configs = ccr_test::scaled_count(regime == Regime::random ? 12 : 3);
+        for (long c = 0; c < configs; ++c) {
           INFO(name(setup) << ", " << to_string(regime) << (mounted ? ", mounted" : ""));
           const VecX q = random_q(spec, g, regime);
           REQUIRE(ccr::forward_kinematics(model, data, q) != Status::invalid_input);
@@ -912,14 +914,18 @@ TEST_CASE("Known shapes: the straight robot is at (0, 0, sum L) with identity fr
     CHECK(st == (chart == Chart::inextensible ? Status::near_singular : Status::ok));
     CHECK(data.tip_position().head<2>() == Eigen::Vector2d::Zero());
     CHECK(data.tip_position().z() == Approx(1.5).epsilon(1e-15));
+    // Exactly the identity with separate roundings. Where the compiler fuses multiply-adds
+    // (aarch64; kMayContract) the frame's plane rotation by theta and back, c c + s s and
+    // c s - s c, keeps the rounding error of one product: within 2 eps (measured 2.1e-17).
+    const double frame_tol = ccr_test::kMayContract ? 2 * std::numeric_limits<double>::epsilon() : 0.0;
     double z = 0;
     for (int i = 0; i < 3; ++i) {
       z += spec.lengths[i];
-      CHECK(data.oRs[i] == Mat3::Identity());
+      CHECK((data.oRs[i] - Mat3::Identity()).cwiseAbs().maxCoeff() <= frame_tol);
       CHECK(data.ops[i].head<2>() == Eigen::Vector2d::Zero());
       CHECK(data.ops[i].z() == Approx(z).epsilon(1e-15));
     }
-    CHECK(data.tip_rotation() == Mat3::Identity());
+    CHECK((data.tip_rotation() - Mat3::Identity()).cwiseAbs().maxCoeff() <= frame_tol);
   }
 }
 
@@ -1268,7 +1274,7 @@ TEST_CASE("sample_backbone and frames_as_rows: layout, section ends, chords, ref
     const ccr::RobotSpec<double> spec = make_spec(setup, 3, true);
     const ccr::Model<double, 3> model = build<3>(spec);
     ccr::KinematicsData<double, 3> data(model);
-    for (int c = 0; c < 5; ++c) {
+    for (long c = 0; c < ccr_test::scaled_count(5); ++c) {  // the long double reference: scaled
       const VecX q = random_q(spec, g, Regime::random);
       REQUIRE(ccr::forward_kinematics(model, data, q) == Status::ok);
       const std::vector<ccr_test::ReferenceArc> arcs = ccr_test::reference_arcs(spec, q);

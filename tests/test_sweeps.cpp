@@ -16,13 +16,13 @@
 #include <random>
 #include <string>
 
+#include "support/platform.hpp"
+
 namespace {
 
 long env_count(const char* name, long fallback) {
   const char* value = std::getenv(name);
-  long count = value ? std::atol(value) : fallback;
-  if (const char* scale = std::getenv("CCR_SWEEP_SCALE")) count = static_cast<long>(count * std::atof(scale));
-  return count < 1 ? 1 : count;
+  return ccr_test::scaled_count(value ? std::atol(value) : fallback);
 }
 
 unsigned seed() {

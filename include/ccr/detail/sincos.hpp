@@ -10,9 +10,15 @@
 
 #include <cmath>
 
+// CCR_SINCOS_HAVE_SSE2: the SSE2 kernel is compiled (x86). CCR_SINCOS_SSE2: sin_cos uses it,
+// unless CCR_SINCOS_PORTABLE is defined, which selects the portable scalar kernel (the one
+// every other target compiles) on x86 too; tests/test_portability.cpp compares the two.
 #if defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2)
 #include <emmintrin.h>
+#define CCR_SINCOS_HAVE_SSE2 1
+#if !defined(CCR_SINCOS_PORTABLE)
 #define CCR_SINCOS_SSE2 1
+#endif
 #endif
 
 #include "ccr/detail/config.hpp"
@@ -47,12 +53,20 @@ constexpr double kPio2_3t = 8.47842766036889956997e-32;
 constexpr double kRound = 6755399441055744.0;             // 1.5 * 2^52: x + kRound - kRound rounds x to an integer
 }  // namespace sincos_constants
 
-/// sin(r), cos(r) for |r| <= pi/4 (fdlibm's kernels).
-CCR_ALWAYS_INLINE SinCos sincos_kernel(double r) {
+/// The kernel's polynomials ps = S1 + z (S2 + ... + z S6) and pc = z (C1 + z (C2 + ... + z C6)),
+/// both by Horner, one after the other: the portable version.
+CCR_ALWAYS_INLINE void sincos_polynomials_scalar(double z, double& ps, double& pc) {
   using namespace sincos_constants;
-  const double z = r * r;
-  // ps = S1 + z (S2 + ... + z S6), pc = z (C1 + z (C2 + ... + z C6)), both by Horner.
-#if defined(CCR_SINCOS_SSE2)
+  ps = S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6))));
+  pc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+}
+
+#if defined(CCR_SINCOS_HAVE_SSE2)
+/// The same polynomials side by side in the two lanes of one SSE2 register: the same
+/// operations in the same order, so the same results (where the scalar version is not
+/// contracted into fused multiply-adds), in half the instructions.
+CCR_ALWAYS_INLINE void sincos_polynomials_sse2(double z, double& ps, double& pc) {
+  using namespace sincos_constants;
   struct alignas(16) Pair {
     double s, c;
   };
@@ -60,11 +74,32 @@ CCR_ALWAYS_INLINE SinCos sincos_kernel(double r) {
   const __m128d zz = _mm_set1_pd(z);
   __m128d p = _mm_load_pd(&k[0].s);
   for (int i = 1; i < 6; ++i) p = _mm_add_pd(_mm_load_pd(&k[i].s), _mm_mul_pd(zz, p));
-  const double ps = _mm_cvtsd_f64(p);
-  const double pc = z * _mm_cvtsd_f64(_mm_unpackhi_pd(p, p));
+  ps = _mm_cvtsd_f64(p);
+  pc = z * _mm_cvtsd_f64(_mm_unpackhi_pd(p, p));
+}
+#endif
+
+/// Whether sin_cos uses the SSE2 polynomials by default (CCR_SINCOS_SSE2).
+#if defined(CCR_SINCOS_SSE2)
+inline constexpr bool kSincosSse2 = true;
 #else
-  const double ps = S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6))));
-  const double pc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+inline constexpr bool kSincosSse2 = false;
+#endif
+
+/// sin(r), cos(r) for |r| <= pi/4 (fdlibm's kernels); Sse2 picks the polynomials' version.
+template <bool Sse2 = kSincosSse2>
+CCR_ALWAYS_INLINE SinCos sincos_kernel(double r) {
+  const double z = r * r;
+  double ps, pc;
+#if defined(CCR_SINCOS_HAVE_SSE2)
+  if constexpr (Sse2) {
+    sincos_polynomials_sse2(z, ps, pc);
+  } else {
+    sincos_polynomials_scalar(z, ps, pc);
+  }
+#else
+  static_assert(!Sse2, "the SSE2 kernel needs SSE2");
+  sincos_polynomials_scalar(z, ps, pc);
 #endif
   // cos r = 1 - z/2 + z pc, summed so that the rounding of 1 - z/2 is recovered (fdlibm's w trick).
   const double hz = 0.5 * z;
@@ -75,14 +110,15 @@ CCR_ALWAYS_INLINE SinCos sincos_kernel(double r) {
 /// The library functions, for arguments beyond the exact reduction or not finite.
 CCR_NOINLINE inline SinCos sincos_libm(double x) { return {std::sin(x), std::cos(x)}; }
 
-/// sin(x) and cos(x).
+/// sin(x) and cos(x); Sse2 picks the kernel's polynomials (tests compare the two).
+template <bool Sse2 = kSincosSse2>
 CCR_ALWAYS_INLINE SinCos sin_cos(double x) {
   using namespace sincos_constants;
-  if (std::abs(x) <= kPiOver4) return sincos_kernel(x);
+  if (std::abs(x) <= kPiOver4) return sincos_kernel<Sse2>(x);
   if (!(std::abs(x) <= kLimit)) return sincos_libm(x);
   // Round to nearest by the 1.5 * 2^52 trick (exact for |x 2/pi| < 2^51; no libm call).
   const double n = (x * kTwoOverPi + kRound) - kRound;
-  const SinCos k = sincos_kernel((((x - n * kPio2_1) - n * kPio2_2) - n * kPio2_3) - n * kPio2_3t);
+  const SinCos k = sincos_kernel<Sse2>((((x - n * kPio2_1) - n * kPio2_2) - n * kPio2_3) - n * kPio2_3t);
   switch (static_cast<long>(n) & 3) {
     case 0: return k;
     case 1: return {k.c, -k.s};
