@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Every test: the Release build with its CTest suite, the sanitizer build
 # (ASan + UBSan) with its CTest suite, the Python package and its pytest
-# suite, and scripts/test_extra.sh when present. Installs what is missing
-# first (scripts/deps.sh). Re-running is incremental.
+# suite, scripts/test_extra.sh when present, and the cross stages (Cortex-M
+# firmware in QEMU, the core's suites on aarch64 under QEMU: scripts/test_cross.sh).
+# Installs what is missing first (scripts/deps.sh). Re-running is incremental.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 # shellcheck source=scripts/common.sh
@@ -24,7 +25,7 @@ on_exit() {
   for line in "${STAGE_SUMMARY[@]}"; do
     echo "  [stage] $line"
   done
-  echo "  total: $((SECONDS - TOTAL_START)) s (budget $CCR_TOTAL_BUDGET s, the stages' sum and a reserve for the cross stages)"
+  echo "  total: $((SECONDS - TOTAL_START)) s (budget $CCR_TOTAL_BUDGET s, DESIGN section 7)"
   if [[ $rc -ne 0 ]]; then
     echo "test.sh: FAILED (exit $rc)"
   else
@@ -34,10 +35,11 @@ on_exit() {
 trap on_exit EXIT
 
 # Time budget of each stage [s] on the CI machine class (2 cores), from cold
-# build trees; the reasons and the measurements are in docs/testing.md. Together
-# with the reserve for the cross-compiled stages to come they make the 20 minutes
-# of DESIGN section 7. Over budget is reported, not failed (timings never fail).
-declare -A STAGE_BUDGET=([deps]=60 [release]=240 [asan]=480 [python]=150 [extra]=150)
+# build trees; the reasons and the measurements are in docs/testing.md. The cross
+# stages (firmware, aarch64) are over the 20 minutes of DESIGN section 7 until the
+# asan stage's cuts land (docs/testing.md). Over budget is reported, not failed
+# (timings never fail).
+declare -A STAGE_BUDGET=([deps]=120 [release]=240 [asan]=480 [python]=150 [extra]=150 [firmware]=90 [aarch64]=180)
 CCR_TOTAL_BUDGET=1200
 
 # stage <name> <command...>: runs the command, prints its duration beside its budget.
@@ -101,6 +103,17 @@ stage_extra() {
   bash scripts/test_extra.sh
 }
 
+# The Cortex-M firmware (examples/cortex_m) for the M7 (double) and the M4F (float, -O2 and
+# -Os), run in qemu-system-arm and checked against the host; prints the footprint.
+stage_firmware() {
+  bash scripts/test_cross.sh firmware
+}
+
+# The core's suites cross-compiled for aarch64 Linux, run under qemu-aarch64.
+stage_aarch64() {
+  bash scripts/test_cross.sh aarch64
+}
+
 stage deps stage_deps
 stage release stage_release
 stage asan stage_asan
@@ -112,3 +125,5 @@ fi
 if [[ -f scripts/test_extra.sh ]]; then
   stage extra stage_extra
 fi
+stage firmware stage_firmware
+stage aarch64 stage_aarch64

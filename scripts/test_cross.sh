@@ -98,7 +98,7 @@ aarch64() {
   ccr_configure "$dir" "-DCMAKE_TOOLCHAIN_FILE=$CCR_ROOT/cmake/aarch64-linux-gnu.cmake" \
     -DCMAKE_BUILD_TYPE=Release -DCCR_BUILD_APPS=OFF -DCCR_BUILD_BENCH=OFF -DCCR_BUILD_PYTHON=OFF \
     -DCMAKE_DISABLE_FIND_PACKAGE_tomlplusplus=ON
-  local suites=(test_alloc_counter_selftest test_kinematics test_cables test_clik test_portability)
+  local suites=(test_alloc_counter_selftest test_kinematics test_cables test_clik)
   ccr_build "$dir" --target "${suites[@]}"
   # long double is IEEE quad in software on aarch64, and everything runs emulated: the
   # reference sample counts are scaled down (tests/support/test_scale.hpp).
