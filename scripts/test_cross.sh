@@ -69,6 +69,17 @@ firmware() {
     outs+=("$FW_DIR/$name.out")
   done
   python3 tests/embedded/check_firmware.py --host "$FW_DIR/host.out" "${outs[@]}"
+  # Nothing of the C++ exception machinery, stdio's printf or the C locale in an image
+  # (std::string's error paths end in abort() with newlib-nano's libstdc++).
+  local banned='__cxa_throw|_Unwind_|__gxx_personality|__cxa_demangle|printf|localeconv'
+  for spec in "${FW_IMAGES[@]}"; do
+    read -r name _ <<<"$spec"
+    if arm-none-eabi-nm "$FW_DIR/$name/ccr_firmware.elf" | grep -E "$banned"; then
+      echo "firmware: $name links exception, printf or locale code (above)" >&2
+      return 1
+    fi
+  done
+  echo "  ok    no exception machinery, printf or locale in the images"
   firmware_footprint
 }
 
