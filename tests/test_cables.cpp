@@ -13,6 +13,7 @@
 
 #include "ccr/ccr.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/platform.hpp"
 #include "support/test_seed.hpp"
 #include "support/cable_reference.hpp"
 
@@ -305,8 +306,9 @@ TEST_CASE("cable_lengths match the geometric reference: charts, conventions, lay
         Robot<ccr::Dynamic> dyn(spec);
         for (Regime regime : regimes) {
           if (cc.chart == Chart::paper && regime == Regime::straight) continue;  // not in the paper chart
-          const int trials = regime == Regime::random ? 4 : (regime == Regime::straight ? 1 : 2);
-          for (int trial = 0; trial < trials; ++trial) {
+          // The fine geometric reference is the cost: scaled by CCR_SWEEP_SCALE (platform.hpp).
+          const long trials = ccr_test::scaled_count(regime == Regime::random ? 4 : (regime == Regime::straight ? 1 : 2));
+          for (long trial = 0; trial < trials; ++trial) {
             const Eigen::VectorXd q = make_q(cc.chart, regime, spec.lengths, g);
             const auto r = reference(spec, q);
             INFO(label(cc) << ", " << name(layout) << ", " << lm.label() << ", " << name(regime) << ", q = "
