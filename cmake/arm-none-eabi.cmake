@@ -24,7 +24,7 @@ string(JOIN " " _ccr_arm_flags ${CCR_ARM_CPU_FLAGS} -mthumb)
 set(CMAKE_C_FLAGS_INIT "${_ccr_arm_flags}")
 set(CMAKE_CXX_FLAGS_INIT "${_ccr_arm_flags}")
 set(CMAKE_ASM_FLAGS_INIT "${_ccr_arm_flags}")
-set(CMAKE_EXE_LINKER_FLAGS_INIT "${_ccr_arm_flags}")
+# (The link line gets them from CMAKE_CXX_FLAGS.)
 
 # Headers and libraries of the target only; programs of the host.
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
