@@ -193,9 +193,9 @@ S angle_distance(S a, S b) {
 }  // namespace detail
 
 /// Validates spec and, when it is valid, fills model. Never throws.
-/// Rules: at least one section (exactly N for fixed N); lengths finite and > 0; the chart
-/// compiled in (CCR_ENABLED_CHARTS); base and tool rotations proper rotations, offsets
-/// finite; the exponential charts
+/// Rules: at least one section (exactly N for fixed N); lengths finite and > 0;
+/// the chart compiled in (CCR_ENABLED_CHARTS, ccr/detail/config.hpp);
+/// base and tool rotations proper rotations, offsets finite; the exponential charts
 /// take absolute angles only; cables: section in 1..n, radius finite and > 0, angle
 /// finite, at most kMaxCablesPerSection * N for fixed N, no two cables in one hole
 /// unless shared_holes; discrete model: disk_gaps >= 1, 0 <= disk_thickness < L0 / disk_gaps;
