@@ -99,6 +99,11 @@ if(EXISTS "${CCR_REALTIME_SOURCE}")
       target_compile_options(${tgt} PRIVATE /EHs-c- /GR-)
     else()
       target_compile_options(${tgt} PRIVATE -fno-exceptions -fno-rtti)
+      if(scalar STREQUAL "float")
+        # The float path promotes nothing to double silently (a software call on a
+        # single-precision FPU such as the Cortex-M4F's; docs/embedded.md).
+        target_compile_options(${tgt} PRIVATE -Wdouble-promotion -Werror=double-promotion)
+      endif()
       if(CCR_SANITIZE)
         # UBSan's vptr check needs RTTI.
         target_compile_options(${tgt} PRIVATE -fno-sanitize=vptr)
