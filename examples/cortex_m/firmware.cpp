@@ -10,7 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
+#include <string>
 
 #include "firmware.hpp"
 #include "paper_run.hpp"

@@ -79,6 +79,9 @@ def main():
         steps = b.get("steps", "(missing)").split()
         check(steps[0] == str(STEPS), f"{STEPS} steps taken: " + " ".join(steps))
         heap = b.get("heap_calls", "").split()
+        # Set-up allocates (make_model's vectors and strings): a count above 0 shows that the
+        # wrapped allocator is the one in use, so that 0 after set-up means something.
+        check(len(heap) == 4 and int(heap[1]) > 0, "the wrapped allocator counted set-up's heap calls")
         check(len(heap) == 4 and heap[3] == "0", "no heap call after set-up: " + " ".join(heap))
         check("done" in b, "the run finished (done)")
         if not all(k in b for k in ("tip_x", "tip_y", "tip_z", "max_error")):
