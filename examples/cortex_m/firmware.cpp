@@ -71,6 +71,21 @@ double instructions_per_tick() {
   return dt == 0 ? 0.0 : 400000.0 / static_cast<double>(dt);
 }
 
+/// Instructions of one ccr::detail::sincos in the run's scalar (the mean of 256 calls over
+/// [0, 2 pi)): the step makes 27 of them (per RK4 stage one for each section's theta and
+/// one for its arc functions, and the path at three instants).
+long long sincos_instructions(double per_tick) {
+  volatile S sink = S(0);
+  const std::uint32_t t0 = clock_now();
+  for (int k = 0; k < 256; ++k) {
+    S s, c;
+    ccr::detail::sincos(S(k) * S(0.0245436926), s, c);
+    sink = sink + s + c;
+  }
+  const std::uint32_t dt = ticks_since(t0);
+  return static_cast<long long>(static_cast<double>(dt) * per_tick / 256.0 + 0.5);
+}
+
 // ---- the stack's high-water mark by painting ---------------------------------------
 constexpr std::uint32_t kPaint = 0xC5C5C5C5u;
 
@@ -150,6 +165,7 @@ int run() {
       .integer(static_cast<long long>(worst) * ipt)
       .text(" per_tick ")
       .integer(ipt);
+  report::Line(out).text("sincos_instructions ").integer(sincos_instructions(per_tick));
   report::Line(out).text("done");
   return 0;
 }
