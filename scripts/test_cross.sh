@@ -86,7 +86,7 @@ firmware() {
 # Prints the footprint of every image: sizes, the step's stack and its instructions.
 firmware_footprint() {
   echo
-  echo "footprint ($(qemu-system-arm --version | head -1), $(arm-none-eabi-gcc --version | head -1))"
+  echo "footprint ($(qemu-system-arm --version | sed -n 1p), $(arm-none-eabi-gcc --version | sed -n 1p))"
   local spec name tc machine scalar opt budget
   for spec in "${FW_IMAGES[@]}"; do
     read -r name tc machine scalar opt budget <<<"$spec"
@@ -97,7 +97,7 @@ firmware_footprint() {
     echo "    step instructions: $(grep '^instructions_per_step' "$out" | cut -d' ' -f2-5) (QEMU -icount shift=0, SysTick)"
     echo "    largest frames of the step (-fstack-usage, bytes):"
     grep -h -E 'Run<S>::step|ClikSolver|forward_kinematics_in|evaluate_task|project_to_limits|secondary_objective|ActiveSet|add_limit_push|damped_solve|sincos' \
-      "$FW_DIR/$name"/CMakeFiles/ccr_firmware.dir/*.su | awk -F'\t' '{print $2 "\t" $1}' | sort -rn | head -5 |
+      "$FW_DIR/$name"/CMakeFiles/ccr_firmware.dir/*.su | awk -F'\t' '{print $2 "\t" $1}' | sort -rn | sed -n 1,5p |
       sed -E 's/\t[^\t]*:([^:]*[^ ]+ )?([^ (]*::)?([A-Za-z_]+)(<[^(]*)?\(.*/\t\3/' | sed 's/^/      /'
   done
 }
