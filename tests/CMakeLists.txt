@@ -115,6 +115,15 @@ if(EXISTS "${CCR_REALTIME_SOURCE}")
 endif()
 
 # ---------------------------------------------------------------------------
+# chart_mask: CCR_ENABLED_CHARTS with the paper chart only (docs/embedded.md). Its own
+# definitions, so no precompiled header; plain main, no Catch2.
+add_executable(chart_mask "${CMAKE_CURRENT_SOURCE_DIR}/realtime/chart_mask.cpp")
+target_link_libraries(chart_mask PRIVATE ccr::ccr)
+target_compile_definitions(chart_mask PRIVATE "CCR_ENABLED_CHARTS=CCR_CHART_PAPER")
+add_test(NAME chart_mask COMMAND chart_mask)
+set_tests_properties(chart_mask PROPERTIES TIMEOUT 900)
+
+# ---------------------------------------------------------------------------
 # downstream_find_package: install this build tree to a temporary prefix,
 # then configure, build and run tests/downstream against it.
 find_program(CCR_NINJA_EXECUTABLE NAMES ninja ninja-build)
