@@ -99,6 +99,11 @@ if(EXISTS "${CCR_REALTIME_SOURCE}")
       target_compile_options(${tgt} PRIVATE /EHs-c- /GR-)
     else()
       target_compile_options(${tgt} PRIVATE -fno-exceptions -fno-rtti)
+      if(scalar STREQUAL "float")
+        # The float path promotes nothing to double silently (a software call on a
+        # single-precision FPU such as the Cortex-M4F's; docs/embedded.md).
+        target_compile_options(${tgt} PRIVATE -Wdouble-promotion -Werror=double-promotion)
+      endif()
       if(CCR_SANITIZE)
         # UBSan's vptr check needs RTTI.
         target_compile_options(${tgt} PRIVATE -fno-sanitize=vptr)
@@ -108,6 +113,15 @@ if(EXISTS "${CCR_REALTIME_SOURCE}")
     set_tests_properties(${tgt} PROPERTIES ENVIRONMENT "${CCR_TEST_ENVIRONMENT}" TIMEOUT 900)
   endforeach()
 endif()
+
+# ---------------------------------------------------------------------------
+# chart_mask: CCR_ENABLED_CHARTS with the paper chart only (docs/embedded.md). Its own
+# definitions, so no precompiled header; plain main, no Catch2.
+add_executable(chart_mask "${CMAKE_CURRENT_SOURCE_DIR}/realtime/chart_mask.cpp")
+target_link_libraries(chart_mask PRIVATE ccr::ccr)
+target_compile_definitions(chart_mask PRIVATE "CCR_ENABLED_CHARTS=CCR_CHART_PAPER")
+add_test(NAME chart_mask COMMAND chart_mask)
+set_tests_properties(chart_mask PROPERTIES TIMEOUT 900)
 
 # ---------------------------------------------------------------------------
 # downstream_find_package: install this build tree to a temporary prefix,

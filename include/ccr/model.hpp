@@ -224,7 +224,8 @@ S angle_distance(S a, S b) {
 
 /// Validates spec and, when it is valid, fills model. Never throws.
 /// Rules: at least one section (exactly N for fixed N); lengths finite and > 0;
-/// section_charts none or one per section; relative angles only when every section has a
+/// section_charts none or one per section, each chart compiled in (CCR_ENABLED_CHARTS,
+/// ccr/detail/config.hpp); relative angles only when every section has a
 /// bending plane (no exponential charts); plane_angles none or one per section, finite, 0
 /// for the sections that are not planar; spacers between sections (after in 1..n-1, one
 /// per junction), of finite length > 0;
@@ -253,6 +254,11 @@ BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
   for (int i = 0; i < n; ++i) {
     if (dof_per_section(chart_of(i)) == 0)
       return violation({"robot.section_charts", i + 1}, "must be one of the charts", to_string(static_cast<int>(chart_of(i))));
+    if (!chart_enabled(chart_of(i))) {
+      const std::string rule = "this build leaves the chart out (CCR_ENABLED_CHARTS, ccr/detail/config.hpp)";
+      return spec.section_charts.empty() ? violation({"robot.chart"}, rule, ccr::to_string(spec.chart))
+                                         : violation({"robot.section_charts", i + 1}, rule, ccr::to_string(chart_of(i)));
+    }
     if (spec.angles == AngleConvention::relative && !has_bending_plane(chart_of(i)))
       return violation({"robot.angles"}, "the exponential charts are defined in absolute angles; 'relative' applies to "
                                          "robots whose sections are all of the paper, inextensible and planar charts "

@@ -1,7 +1,8 @@
 #pragma once
 /// \file section_kinds.hpp
 /// Every kind of section (sections/*.hpp) and their properties by run-time chart, each
-/// read from its SectionKind through dispatch_chart.
+/// read from its SectionKind (through detail::dispatch_every_chart: the constants of a
+/// chart left out of CCR_ENABLED_CHARTS are still known, its code is never compiled).
 
 #include <cmath>
 
@@ -15,17 +16,17 @@ namespace ccr {
 
 /// Variables of a section of this chart.
 constexpr int dof_per_section(Chart chart) {
-  return dispatch_chart(chart, 0, [](auto c) { return SectionKind<decltype(c)::value>::kDof; });
+  return detail::dispatch_every_chart(chart, 0, [](auto c) { return SectionKind<decltype(c)::value>::kDof; });
 }
 
 /// True when the chart has a variable bending-plane angle theta (the angle convention applies to it).
 constexpr bool has_theta(Chart chart) {
-  return dispatch_chart(chart, false, [](auto c) { return SectionKind<decltype(c)::value>::kThetaColumn >= 0; });
+  return detail::dispatch_every_chart(chart, false, [](auto c) { return SectionKind<decltype(c)::value>::kThetaColumn >= 0; });
 }
 
 /// True when the chart bends in a fixed plane given by the model (the planar kinds).
 constexpr bool has_fixed_plane(Chart chart) {
-  return dispatch_chart(chart, false, [](auto c) { return SectionKind<decltype(c)::value>::kFixedPlane; });
+  return detail::dispatch_every_chart(chart, false, [](auto c) { return SectionKind<decltype(c)::value>::kFixedPlane; });
 }
 
 /// True when the chart's bending plane is an angle, variable or fixed: the sections that
@@ -34,27 +35,27 @@ constexpr bool has_bending_plane(Chart chart) { return has_theta(chart) || has_f
 
 /// True when the arc length is a variable.
 constexpr bool is_extensible(Chart chart) {
-  return dispatch_chart(chart, false, [](auto c) { return SectionKind<decltype(c)::value>::kExtensible; });
+  return detail::dispatch_every_chart(chart, false, [](auto c) { return SectionKind<decltype(c)::value>::kExtensible; });
 }
 
 /// Name as used in scenario files and Python ("paper", "inextensible", ...).
 constexpr const char* to_string(Chart chart) {
-  return dispatch_chart(chart, "unknown", [](auto c) { return SectionKind<decltype(c)::value>::kName; });
+  return detail::dispatch_every_chart(chart, "unknown", [](auto c) { return SectionKind<decltype(c)::value>::kName; });
 }
 
 /// One line on the chart's variables and units.
 constexpr const char* chart_summary(Chart chart) {
-  return dispatch_chart(chart, "", [](auto c) { return SectionKind<decltype(c)::value>::kSummary; });
+  return detail::dispatch_every_chart(chart, "", [](auto c) { return SectionKind<decltype(c)::value>::kSummary; });
 }
 
 /// Name of variable k (0-based) of a section of this chart ("kappa", "beta", ...).
 constexpr const char* variable_name(Chart chart, int k) {
-  return dispatch_chart(chart, "", [k](auto c) { return SectionKind<decltype(c)::value>::kVariables[k]; });
+  return detail::dispatch_every_chart(chart, "", [k](auto c) { return SectionKind<decltype(c)::value>::kVariables[k]; });
 }
 
 /// Unit of variable k of a section of this chart ("1/m", "rad", "m").
 constexpr const char* variable_unit(Chart chart, int k) {
-  return dispatch_chart(chart, "", [k](auto c) { return SectionKind<decltype(c)::value>::kUnits[k]; });
+  return detail::dispatch_every_chart(chart, "", [k](auto c) { return SectionKind<decltype(c)::value>::kUnits[k]; });
 }
 
 /// The chart's calc (SectionKind::calc) with the chart chosen at run time: a section's
@@ -74,7 +75,7 @@ template <typename S>
 void written_bending(Chart chart, const S* q_i, S s, S plane, S& kappa, S& beta, S& theta) {
   using std::atan2;
   using std::hypot;
-  dispatch_chart(chart, 0, [&](auto c) {
+  detail::dispatch_every_chart(chart, 0, [&](auto c) {
     using K = SectionKind<decltype(c)::value>;
     if constexpr (K::kThetaColumn >= 0) {
       beta = q_i[K::kThetaColumn - 1];
