@@ -51,10 +51,20 @@ struct Mixed {
   }
 };
 
+/// True when CCR_ENABLED_CHARTS leaves one chart only: no model is then mixed, and the
+/// Mixed code is never instantiated (a firmware's image holds one copy of each kernel).
+constexpr bool one_chart_enabled() {
+  int count = 0;
+  for (const Chart c : kCharts) count += chart_enabled(c) ? 1 : 0;
+  return count == 1;
+}
+
 /// f(Uniform<C>{}) when every section of model is of kind C, else f(Mixed{}).
 template <typename S, int N, typename R, typename F>
 R dispatch_layout(const Model<S, N>& model, R fallback, F&& f) {
-  if (model.mixed) return f(Mixed{});
+  if constexpr (!one_chart_enabled()) {
+    if (model.mixed) return f(Mixed{});
+  }
   return dispatch_chart(model.chart, fallback, [&](auto c) { return f(Uniform<decltype(c)::value>{}); });
 }
 
