@@ -68,11 +68,15 @@ R dispatch_layout(const Model<S, N>& model, R fallback, F&& f) {
   return dispatch_chart(model.chart, fallback, [&](auto c) { return f(Uniform<decltype(c)::value>{}); });
 }
 
-/// f(i, SectionKind<C>{}) for every section i, C its kind (run-time dispatch; for code
-/// outside the per-step kernels).
+/// f(i, SectionKind<C>{}) for every section i, C its kind: one dispatch for a robot of one
+/// kind (dispatch_layout), one per section for a mixed one.
 template <typename S, int N, typename F>
 void for_each_section(const Model<S, N>& model, F&& f) {
-  for (int i = 0; i < model.n; ++i) Mixed::visit(model, i, [&](auto kind) { f(i, kind); });
+  dispatch_layout(model, 0, [&](auto layout) {
+    using L = decltype(layout);
+    for (int i = 0; i < model.n; ++i) L::visit(model, i, [&](auto kind) { f(i, kind); });
+    return 0;
+  });
 }
 
 }  // namespace ccr
