@@ -60,6 +60,10 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # every target defined here and in the subdirectories (src, apps, bench,
 # tests, python) but are NOT propagated to consumers of ccr::ccr.
 set(CCR_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+# Sanitizer builds also compile without forced inlining (CCR_NO_FORCED_INLINE in
+# include/ccr/detail/config.hpp): the same results on x86-64, and a third of the compile
+# time and two thirds of the memory of the test units (docs/testing.md).
+set(CCR_SANITIZE_COMPILE_FLAGS ${CCR_SANITIZE_FLAGS} -DCCR_NO_FORCED_INLINE)
 
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   # -Wconversion is deliberately left out: Eigen floods it.
@@ -68,7 +72,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     add_compile_options(-Werror)
   endif()
   if(CCR_SANITIZE)
-    add_compile_options(${CCR_SANITIZE_FLAGS})
+    add_compile_options(${CCR_SANITIZE_COMPILE_FLAGS})
     add_link_options(${CCR_SANITIZE_FLAGS})
   endif()
 elseif(MSVC)

@@ -41,8 +41,11 @@ add_executable(fuzz_scenario
 target_link_libraries(fuzz_scenario PRIVATE ccr::ccr)
 target_include_directories(fuzz_scenario PRIVATE "${PROJECT_SOURCE_DIR}/src" "${CMAKE_CURRENT_SOURCE_DIR}")
 target_include_directories(fuzz_scenario SYSTEM PRIVATE "${CCR_TOMLPP_INCLUDE_DIR}")
+# CCR_NO_FORCED_INLINE: as in the sanitizer build (CMakeLists.txt), for a third of the
+# compile time; the fuzzer looks for crashes and sanitizer reports, not speed.
 target_compile_definitions(fuzz_scenario PRIVATE
   TOML_HEADER_ONLY=1
+  CCR_NO_FORCED_INLINE
   "CCR_FUZZ_SCENARIO_DIR=\"${PROJECT_SOURCE_DIR}/scenarios\"")
 target_compile_options(fuzz_scenario PRIVATE ${CCR_FUZZ_FLAGS} -g -O1
   "SHELL:-include ${CMAKE_CURRENT_SOURCE_DIR}/toml_assert.hpp")

@@ -21,9 +21,17 @@
    CCR_CHART_PLANAR | CCR_CHART_PLANAR_EXTENSIBLE)
 #endif
 
+/// CCR_NO_FORCED_INLINE (define it before including ccr) turns CCR_ALWAYS_INLINE and
+/// CCR_FLATTEN below into plain `inline` and nothing: the same results on targets without
+/// FMA contraction (x86-64 SSE2), slower code, and a third of the compile time and two
+/// thirds of the memory of a sanitizer build (the sanitizer test builds use it:
+/// docs/testing.md). Release builds, benchmarks and the cross targets keep the forcing.
+///
 /// Forces inlining of a small per-section kernel into its loop, so that its values stay in
 /// registers instead of being spilled around a call.
-#if defined(__GNUC__) || defined(__clang__)
+#if defined(CCR_NO_FORCED_INLINE)
+#define CCR_ALWAYS_INLINE inline
+#elif defined(__GNUC__) || defined(__clang__)
 #define CCR_ALWAYS_INLINE inline __attribute__((always_inline))
 #elif defined(_MSC_VER)
 #define CCR_ALWAYS_INLINE __forceinline
@@ -53,7 +61,9 @@
 /// many small Eigen operations, and in a translation unit with many instantiations (a
 /// binding module, a benchmark) GCC's unit-growth limits otherwise leave some of them as
 /// calls, which costs far more than their arithmetic.
-#if defined(__GNUC__) || defined(__clang__)
+#if defined(CCR_NO_FORCED_INLINE)
+#define CCR_FLATTEN
+#elif defined(__GNUC__) || defined(__clang__)
 #define CCR_FLATTEN __attribute__((flatten))
 #else
 #define CCR_FLATTEN
