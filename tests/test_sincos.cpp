@@ -4,7 +4,8 @@
 //   four-part reduction, log-uniform), the reduction's edges (multiples of pi/4 and pi/2,
 //   where sin or cos is smallest, and their neighbours): within 2 ulp (the reduced argument
 //   is rounded once; measured at most 1.8); beyond, the libm fallback (within 1 ulp);
-//   float against the correctly rounded value (within 1 ulp).
+//   float, its own single-precision kernel, against the correctly rounded value (within
+//   1 ulp on the kernel's interval, 2 ulp after the reduction).
 // Also: the SSE2 kernel (sine and cosine polynomials side by side) gives bit for bit what
 // fdlibm's scalar kernel gives, and non-finite arguments give NaN as std::sin does.
 //
@@ -13,6 +14,7 @@
 
 #include "ccr/detail/sincos.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -186,25 +188,52 @@ TEST_CASE("sincos: the kernel is fdlibm's, bit for bit, on |r| <= pi/4", "[sinco
   CHECK(mismatches == 0);
 }
 
-TEST_CASE("sincos: float is the double result rounded, within 1 ulp of float", "[sincos]") {
-  std::mt19937 g = make_rng("float");
-  std::uniform_real_distribution<float> u(-1e4f, 1e4f);
-  double worst_s = 0, worst_c = 0;
-  for (int k = 0; k < 200000; ++k) {
-    const float x = k < 100000 ? u(g) : u(g) * 1e-4f;
+TEST_CASE("sincos: float, in single precision, within 1 ulp (kernel) and 2 ulp (reduced) of the rounded value",
+          "[sincos]") {
+  // The float version has its own kernel (a single-precision FPU computes it without
+  // software double): against long double std::sin / std::cos rounded to float, on the
+  // kernel's interval, after the four-part reduction up to its limit 8192, at the
+  // reduction's edges (multiples of pi/2 and their neighbours), and beyond (libm).
+  auto ulps = [](float v, float r) {
+    const float spacing = std::nextafter(std::abs(r), std::numeric_limits<float>::infinity()) - std::abs(r);
+    return std::abs(double(v) - double(r)) / double(spacing > 0 ? spacing : std::numeric_limits<float>::denorm_min());
+  };
+  double worst[2] = {0, 0};  // kernel, reduced (and beyond)
+  auto check = [&](float x) {
     float s, c;
     ccr::detail::sincos(x, s, c);
     const long double xl = x;
     const float rs = static_cast<float>(std::sin(xl)), rc = static_cast<float>(std::cos(xl));
-    auto ulps = [](float v, float r) {
-      const float spacing = std::nextafter(std::abs(r), std::numeric_limits<float>::infinity()) - std::abs(r);
-      return std::abs(double(v) - double(r)) / double(spacing > 0 ? spacing : std::numeric_limits<float>::denorm_min());
-    };
-    worst_s = std::max(worst_s, ulps(s, rs));
-    worst_c = std::max(worst_c, ulps(c, rc));
+    double& w = worst[std::abs(x) <= 0.785398163f ? 0 : 1];
+    w = std::max({w, ulps(s, rs), ulps(c, rc)});
+  };
+  std::mt19937 g = make_rng("float");
+  std::uniform_real_distribution<float> kernel(-0.785398163f, 0.785398163f), wide(-1e4f, 1e4f);
+  for (int k = 0; k < 100000; ++k) {
+    check(kernel(g));
+    check(wide(g));
+    check(wide(g) * 1e-3f);
   }
-  std::printf("[test_sincos] float, |x| <= 1e4: sin %.3f ulp, cos %.3f ulp from the correctly rounded value\n",
-              worst_s, worst_c);
-  CHECK(worst_s <= 1.0);
-  CHECK(worst_c <= 1.0);
+  for (int k = -5215; k <= 5215; ++k) {  // |k pi/2| <= 8192
+    const float edge = static_cast<float>(k * 1.57079632679489661923132169163975144L);
+    float below = edge, above = edge;
+    for (int d = 0; d < 8; ++d) {
+      check(below);
+      check(above);
+      below = std::nextafter(below, -1e9f);
+      above = std::nextafter(above, 1e9f);
+    }
+  }
+  std::printf("[test_sincos] float: %.3f ulp (|x| <= pi/4), %.3f ulp (reduced, |x| <= 1e4, edges) from the "
+              "correctly rounded value\n",
+              worst[0], worst[1]);
+  CHECK(worst[0] <= 1.0);
+  CHECK(worst[1] <= 2.0);
+  float s = 1, c = 1;
+  ccr::detail::sincos(0.0f, s, c);
+  CHECK((s == 0.0f && c == 1.0f));
+  ccr::detail::sincos(std::numeric_limits<float>::quiet_NaN(), s, c);
+  CHECK((std::isnan(s) && std::isnan(c)));
+  ccr::detail::sincos(std::numeric_limits<float>::infinity(), s, c);
+  CHECK((std::isnan(s) && std::isnan(c)));
 }

@@ -4,7 +4,7 @@
 /// kinematics meets (|x| <= 2^19 pi/2): Cody-Waite reduction by pi/2 in four parts,
 /// then fdlibm's minimax kernels on [-pi/4, pi/4]: within 1 ulp of the exact values there
 /// and 2 ulp after the reduction (tests/test_sincos.cpp measures it). Larger or non-finite
-/// arguments fall back to std::sin/cos. float is computed in double and rounded. With
+/// arguments fall back to std::sin/cos. float has its own single-precision kernel. With
 /// SSE2 the sine and cosine polynomials are evaluated side by side in the two lanes of one
 /// register (the same operations, so the same results, in half the instructions).
 
@@ -134,12 +134,46 @@ CCR_ALWAYS_INLINE void sincos(double x, double& s, double& c) {
   c = r.c;
 }
 
-/// float: computed in double, then rounded.
+/// The single-precision kernel's coefficients (Cephes sinf / cosf, minimax on [-pi/4, pi/4])
+/// and its reduction by pi/2 in four float parts: three of 11 bits (n P1, n P2 and n P3 are
+/// exact for |n| < 2^13), then the tail, about 57 bits of pi/2 in all.
+namespace sincos_constants_f {
+constexpr float S1 = -1.6666654611e-1f, S2 = 8.3321608736e-3f, S3 = -1.9515295891e-4f;
+constexpr float C1 = 4.166664568298827e-2f, C2 = -1.388731625493765e-3f, C3 = 2.443315711809948e-5f;
+constexpr float kPiOver4 = 0.785398163f;
+constexpr float kLimit = 8192.0f;  // beyond, the reduction is no longer exact: libm
+constexpr float kTwoOverPi = 0.636619772f;
+constexpr float kP1 = 1.5703125f, kP2 = 4.8375129699707031e-4f, kP3 = 7.5495336204767227e-8f;
+constexpr float kP3t = 2.5633441516e-12f;
+constexpr float kRound = 12582912.0f;  // 1.5 * 2^23: x + kRound - kRound rounds x to an integer
+}  // namespace sincos_constants_f
+
+/// float: in single precision throughout, so that a single-precision FPU (the Cortex-M4F's)
+/// computes it without a software double operation. Within 2 ulp of the correctly rounded
+/// float value for |x| <= 8192 (tests/test_sincos.cpp measures it); beyond, or not finite,
+/// std::sin / std::cos in float.
 inline void sincos(float x, float& s, float& c) {
-  double sd, cd;
-  sincos(static_cast<double>(x), sd, cd);
-  s = static_cast<float>(sd);
-  c = static_cast<float>(cd);
+  using namespace sincos_constants_f;
+  const float ax = std::abs(x);
+  if (!(ax <= kLimit)) {
+    s = std::sin(x);
+    c = std::cos(x);
+    return;
+  }
+  float n = 0.0f, r = x;
+  if (ax > kPiOver4) {
+    n = (x * kTwoOverPi + kRound) - kRound;
+    r = (((x - n * kP1) - n * kP2) - n * kP3) - n * kP3t;
+  }
+  const float z = r * r;
+  const float ks = r + r * z * (S1 + z * (S2 + z * S3));
+  const float kc = 1.0f - 0.5f * z + z * z * (C1 + z * (C2 + z * C3));
+  switch (static_cast<long>(n) & 3) {
+    case 0: s = ks; c = kc; break;
+    case 1: s = kc; c = -ks; break;
+    case 2: s = -ks; c = -kc; break;
+    default: s = -kc; c = ks; break;
+  }
 }
 
 /// Any other scalar (e.g. long double, autodiff types): the standard functions.
