@@ -5,6 +5,8 @@
 
 #include "common.hpp"
 
+#include "ccr/columns.hpp"
+
 namespace pyccr {
 
 namespace {
@@ -101,7 +103,7 @@ const char* const kRobotFields[] = {"lengths",      "chart",         "angles",  
                                     "cable_model",  "disk_gaps",     "disk_thickness", "shared_holes",
                                     "base_rotation", "base_position", "tool_rotation", "tool_offset",
                                     "limits",       "cable_travel",  "section_charts", "plane_angles",
-                                    "spacers"};
+                                    "spacers",      "spool_radius"};
 
 /// Sets one field of spec from its Python value, checked as Robot(...) checks it; None
 /// for a transform or the limits means the default (identity, zero, no limits).
@@ -164,6 +166,21 @@ void set_robot_field(ccr::RobotSpec<double>& spec, const std::string& key, py::h
         spec.spacers.push_back({int_arg(pair[0], where + ".after", 1, 1 << 20), scalar_arg(pair[1], where + ".length")});
       }
     }
+  } else if (key == "spool_radius") {
+    spec.spool_radii.clear();
+    if (!value.is_none()) {
+      const Array a = to_array(value, "spool_radius");
+      if (a.ndim() == 0) {
+        spec.spool_radii.push_back(scalar_arg(value, "spool_radius"));
+      } else {
+        const std::string count = std::to_string(spec.cables.size());
+        if (a.ndim() != 1 || a.shape(0) != static_cast<py::ssize_t>(spec.cables.size()))
+          fail("spool_radius: expected a number (every cable) or shape (" + count + ",) (one per cable), got " +
+               shape_string(a));
+        require_finite(a, "spool_radius");
+        spec.spool_radii.assign(a.data(), a.data() + a.size());
+      }
+    }
   } else {
     std::string list;
     for (const char* k : kRobotFields) list += std::string(list.empty() ? "" : ", ") + k;
@@ -203,6 +220,10 @@ limits : dict, optional
     L0), s_max [m], each a scalar or shape (n,). r kappa < 1 is always enforced.
 cable_travel : float
     Largest |Delta L| of any cable [m] (inf: none).
+spool_radius : None, float or array_like (k,)
+    Radius of each cable's motor spool [m], > 0: one for every cable or one per cable.
+    Runs then add the motor-angle columns phi{i}_{k}_rad = dL / spool_radius (positive:
+    the cable wound in).
 dynamic : bool
     Use the ccr::Dynamic instantiation even for n <= 4 (the same numbers, for tests).
 
@@ -266,12 +287,13 @@ void bind_model(py::module_& m) {
                         py::object cable_model, py::object disk_gaps, py::object disk_thickness, py::object shared_holes,
                         py::object base_rotation, py::object base_position, py::object tool_rotation,
                         py::object tool_offset, py::object limits, py::object cable_travel, py::object dynamic,
-                        py::object section_charts, py::object plane_angles, py::object spacers) {
+                        py::object section_charts, py::object plane_angles, py::object spacers,
+                        py::object spool_radius) {
               ccr::RobotSpec<double> spec;
               const py::handle values[] = {lengths,       chart,          angles,        cables,       cable_model,
                                            disk_gaps,     disk_thickness, shared_holes,  base_rotation, base_position,
                                            tool_rotation, tool_offset,    limits,        cable_travel, section_charts,
-                                           plane_angles,  spacers};
+                                           plane_angles,  spacers,        spool_radius};
               for (std::size_t k = 0; k < std::size(kRobotFields); ++k) set_robot_field(spec, kRobotFields[k], values[k]);
               return Robot(std::move(spec), bool_arg(dynamic, "dynamic"));
             }),
@@ -281,7 +303,8 @@ void bind_model(py::module_& m) {
             py::arg("base_position") = py::none(), py::arg("tool_rotation") = py::none(),
             py::arg("tool_offset") = py::none(), py::arg("limits") = py::none(),
             py::arg("cable_travel") = std::numeric_limits<double>::infinity(), py::arg("dynamic") = false,
-            py::arg("section_charts") = py::none(), py::arg("plane_angles") = py::none(), py::arg("spacers") = py::none());
+            py::arg("section_charts") = py::none(), py::arg("plane_angles") = py::none(), py::arg("spacers") = py::none(),
+            py::arg("spool_radius") = py::none());
 
   robot.def(
       "replace",
@@ -363,7 +386,7 @@ unknown field or a spec make_model rejects.)doc");
                              "(from 1), radius [m], angle [rad]; np.asarray(robot.cables) gives the (k, 3) rows.")
       .def_property_readonly("cable_count", &Robot::cable_count, "Number of cables k.")
       .def_property_readonly(
-          "cable_numbers", [](const Robot& r) { return cable_numbers_in_section(r.spec()); },
+          "cable_numbers", [](const Robot& r) { return ccr::cable_numbers(r.spec()); },
           "Number of each cable within its section (from 1), as in the column names dL{i}_{k}_m.")
       .def_property_readonly(
           "cable_rest_lengths",
@@ -402,6 +425,17 @@ unknown field or a spec make_model rejects.)doc");
           "Resolved per-section limits: dict of beta_max [rad], kappa_max [1/m], s_min [m], s_max [m], each (n,).")
       .def_property_readonly("cable_travel", [](const Robot& r) { return r.spec().cable_travel; },
                              "Largest |Delta L| of any cable [m].")
+      .def_property_readonly(
+          "spool_radius",
+          [](const Robot& r) -> py::object {
+            const std::vector<double>& radii = r.spec().spool_radii;
+            if (radii.empty()) return py::none();
+            py::array_t<double> out({static_cast<py::ssize_t>(r.spec().cables.size())});
+            for (py::ssize_t k = 0; k < out.size(); ++k)
+              out.mutable_data()[k] = radii[radii.size() == 1 ? 0 : static_cast<std::size_t>(k)];
+            return std::move(out);
+          },
+          "Spool radius of each cable [m], shape (k,), or None when none was given.")
       .def_property_readonly("is_dynamic", &Robot::is_dynamic,
                              "True when the model runs on the ccr::Dynamic instantiation (n > 4, or dynamic=True).")
       .def("__repr__", [](const Robot& r) {

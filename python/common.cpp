@@ -1,13 +1,11 @@
 /// \file common.cpp
-/// Input conversion, enum parsing, the Robot constructor and the trajectory columns.
+/// Input conversion, enum parsing, the Robot constructor and the trajectory block.
 
 #include "common.hpp"
 
 #include <sstream>
 
-#if CCR_PYTHON_HAS_SCENARIOS
-#include "ccr/io/trajectory.hpp"
-#endif
+#include "ccr/columns.hpp"
 
 namespace pyccr {
 
@@ -222,80 +220,14 @@ ccr::DampingMode damping_mode_arg(py::handle obj) {
       obj, "damping_mode", {{"constant", ccr::DampingMode::constant}, {"adaptive", ccr::DampingMode::adaptive}});
 }
 
-std::vector<int> cable_numbers_in_section(const ccr::RobotSpec<double>& spec) {
-  std::vector<int> count(spec.lengths.size() + 1, 0), number;
-  for (const ccr::CableSpec<double>& c : spec.cables) {
-    const std::size_t sec = static_cast<std::size_t>(c.section);
-    number.push_back(sec < count.size() ? ++count[sec] : 0);
-  }
-  return number;
-}
-
-namespace {
-
-#if !CCR_PYTHON_HAS_SCENARIOS
-// The fallback layout, the same rules as ccr::io::trajectory_columns / trajectory_row
-// (include/ccr/io/trajectory.hpp), for builds without ccr_io.
-
-std::vector<std::string> fallback_columns(const ccr::RobotSpec<double>& spec, ccr::Task task) {
-  std::vector<std::string> names = {"t_s", "xd_m", "yd_m", "zd_m", "vxd_mps", "vyd_mps", "vzd_mps",
-                                    "x_m", "y_m",  "z_m",  "ex_m", "ey_m",    "ez_m"};
-  for (std::size_t i = 1; i <= spec.lengths.size(); ++i) {
-    const std::string s = std::to_string(i);
-    names.insert(names.end(), {"kappa" + s + "_1pm", "beta" + s + "_rad", "theta" + s + "_rad", "s" + s + "_m"});
-  }
-  const std::vector<int> number = cable_numbers_in_section(spec);
-  for (std::size_t j = 0; j < spec.cables.size(); ++j) {
-    const std::string ik = std::to_string(spec.cables[j].section) + "_" + std::to_string(number[j]);
-    names.insert(names.end(), {"dL" + ik + "_m", "dLbend" + ik + "_m", "vL" + ik + "_mps", "aL" + ik + "_mps2"});
-  }
-  names.push_back("status");
-  if (task != ccr::Task::position) names.push_back("eo_rad");
-  return names;
-}
-
-void fallback_row(const ccr::RobotSpec<double>& spec, ccr::Task task, const ccr::StepRecord<double, ccr::Dynamic>& rec,
-                  std::vector<double>& out) {
-  out.clear();
-  out.push_back(rec.t);
-  for (const ccr::Vec3<double>* v : {&rec.xd, &rec.xd_dot, &rec.x, &rec.e})
-    for (int a = 0; a < 3; ++a) out.push_back((*v)[a]);
-  int offset = 0;
-  for (int i = 0; i < static_cast<int>(spec.lengths.size()); ++i) {
-    const double s = rec.s[i];
-    double kappa = 0.0, beta = 0.0, theta = 0.0;
-    ccr::written_bending(spec.section_chart(i), rec.q.data() + offset, s, spec.plane_angle(i), kappa, beta, theta);
-    offset += ccr::dof_per_section(spec.section_chart(i));
-    out.insert(out.end(), {kappa, beta, theta, s});
-  }
-  for (Eigen::Index j = 0; j < rec.delta.size(); ++j)
-    out.insert(out.end(), {rec.delta[j], rec.delta_bend[j], rec.speed[j], rec.accel[j]});
-  out.push_back(static_cast<double>(static_cast<int>(rec.status)));
-  if (task != ccr::Task::position) out.push_back(rec.orientation_error);
-}
-#endif
-
-}  // namespace
-
 struct Trajectory::Impl {
-  ccr::RobotSpec<double> spec;
-  ccr::Task task = ccr::Task::position;
-#if CCR_PYTHON_HAS_SCENARIOS
-  ccr::io::Scenario scenario;  // robot and task: what trajectory_columns / trajectory_row read
-#endif
+  explicit Impl(const ccr::RobotSpec<double>& spec, ccr::Task task) : columns(spec, task) {}
+  ccr::Columns columns;  // the one table of columns (ccr/columns.hpp), as ccr_sim writes them
 };
 
 Trajectory::Trajectory(const ccr::RobotSpec<double>& spec, ccr::Task task, std::size_t capacity)
-    : impl_(std::make_unique<Impl>()) {
-  impl_->spec = spec;
-  impl_->task = task;
-#if CCR_PYTHON_HAS_SCENARIOS
-  impl_->scenario.robot = spec;
-  impl_->scenario.task = task;
-  columns_ = ccr::io::trajectory_columns(impl_->scenario);
-#else
-  columns_ = fallback_columns(spec, task);
-#endif
+    : impl_(std::make_unique<Impl>(spec, task)) {
+  columns_ = impl_->columns.names();
   capacity_ = capacity;
   block_ = py::array_t<double>({static_cast<py::ssize_t>(columns_.size()), static_cast<py::ssize_t>(capacity)});
   data_ = block_.mutable_data();
@@ -327,11 +259,7 @@ void warn_deprecated(const std::string& message) {
 }
 
 void Trajectory::add_dynamic() {
-#if CCR_PYTHON_HAS_SCENARIOS
-  ccr::io::trajectory_row(impl_->scenario, record_, row_);
-#else
-  fallback_row(impl_->spec, impl_->task, record_, row_);
-#endif
+  impl_->columns.row(record_, row_);
   if (rows_ < capacity_) {
     double* out = data_ + rows_;
     for (std::size_t c = 0; c < row_.size(); ++c) out[c * capacity_] = row_[c];

@@ -381,12 +381,9 @@ ccr::Task task_arg(py::handle obj);
 ccr::DampingMode damping_mode_arg(py::handle obj);
 
 // ---------------------------------------------------------------------------
-// Trajectories (DESIGN section 6): the CSV columns and the values of a record. With
-// ccr_io built in, both come from ccr::io (trajectory_columns, trajectory_row), so a
-// run's dict has exactly ccr_sim's columns; without it, from the fallback in common.cpp.
-
-/// Per-section numbering of cables: cable j (0-based) is cable number_in_section[j] (1-based) of its section.
-std::vector<int> cable_numbers_in_section(const ccr::RobotSpec<double>& spec);
+// Trajectories (DESIGN section 6): the CSV columns and the values of a record, from the
+// one table of columns (ccr/columns.hpp) with or without ccr_io, so a run's dict has
+// exactly ccr_sim's columns.
 
 /// Collects the rows of a run in C++, straight into one preallocated NumPy block
 /// (columns x capacity), and hands them to Python as a dict of 1-D arrays, one per

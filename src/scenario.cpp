@@ -148,7 +148,7 @@ const std::vector<std::string> kRobotKeys = {"lengths",        "chart",         
                                              "base_rotation_rpy_deg",            "tool_offset",
                                              "tool_rotation",  "tool_rotation_rpy", "tool_rotation_rpy_deg"};
 const std::vector<std::string> kSpacerKeys = {"after", "length"};
-const std::vector<std::string> kCableCommonKeys = {"layout", "model", "disk_gaps", "disk_thickness"};
+const std::vector<std::string> kCableCommonKeys = {"layout", "model", "disk_gaps", "disk_thickness", "spool_radius"};
 const std::vector<std::string> kCableListKeys = {"section", "radius", "angle", "angle_deg"};
 const std::vector<std::string> kLimitKeys = {"beta_max",    "beta_max_deg",  "kappa_max",  "s_min",
                                              "s_min_ratio", "s_max",         "s_max_ratio", "cable_travel"};
@@ -618,6 +618,23 @@ void Parser::parse_cables(Scenario& sc) {
     cable_order_.resize(r.cables.size());
     for (std::size_t k = 0; k < cable_order_.size(); ++k) cable_order_[k] = k;
   }
+  // Spool radii (motor-angle columns): one number for every cable, or one per cable in the
+  // order the cables are listed; make_model checks the values.
+  if (const toml::node* sp = node_at(cables_, "spool_radius")) {
+    const std::size_t count = r.cables.size();
+    if (count == 0) fail("cables.spool_radius", sp, "the robot has no cables to wind (layout \"none\")");
+    if (sp->is_number()) {
+      const double radius = number("cables.spool_radius", *sp);
+      if (!std::isfinite(radius) || !(radius > 0))
+        fail("cables.spool_radius", sp, "a spool radius must be finite and > 0 m (got " + repr(*sp) + ")");
+      r.spool_radii.assign(count, radius);
+    } else {
+      r.spool_radii = numbers("cables.spool_radius", *sp);
+      if (r.spool_radii.size() != count)
+        fail("cables.spool_radius", sp, "must be a number (every cable) or an array of " + std::to_string(count) +
+                                            " numbers, one per cable (got " + std::to_string(r.spool_radii.size()) + ")");
+    }
+  }
 }
 
 void Parser::parse_limits(Scenario& sc) {
@@ -973,6 +990,11 @@ Scenario Parser::parse() {
     std::vector<CableSpec<double>> sorted;
     for (std::size_t k : cable_order_) sorted.push_back(sc.robot.cables[k]);
     sc.robot.cables = sorted;
+    if (!sc.robot.spool_radii.empty()) {
+      std::vector<double> radii;
+      for (std::size_t k : cable_order_) radii.push_back(sc.robot.spool_radii[k]);
+      sc.robot.spool_radii = radii;
+    }
   }
 
   solver_ = table_at(root_, "", "solver");
@@ -1262,6 +1284,7 @@ std::string scenario_json(const Scenario& sc) {
     w.key("angle_rad").value(c.angle);
     w.key("angle_deg").value(c.angle / kDeg);
     w.key("rest_length_m").value(model.cable_rest_length[static_cast<Eigen::Index>(k)]);
+    if (!r.spool_radii.empty()) w.key("spool_radius_m").value(r.spool_radii[r.spool_radii.size() == 1 ? 0 : k]);
     w.end_object();
   }
   w.end_array();

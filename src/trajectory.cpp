@@ -3,6 +3,8 @@
 
 #include "ccr/io/trajectory.hpp"
 
+#include "ccr/columns.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -26,31 +28,12 @@ using detail::short_double;
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-/// 1-based index of each cable within its section, in model order.
-std::vector<int> cable_indices(const RobotSpec<double>& robot) {
-  std::vector<int> count(robot.lengths.size(), 0), out;
-  for (const CableSpec<double>& c : robot.cables) out.push_back(++count[static_cast<std::size_t>(c.section - 1)]);
-  return out;
-}
-
 /// kappa [1/m], beta [rad], theta [rad] of section i from a record, as written (ccr::written_bending).
 void section_values(const RobotSpec<double>& robot, const Record& rec, int i, double& kappa, double& beta,
                     double& theta) {
   int offset = 0;
   for (int k = 0; k < i; ++k) offset += dof_per_section(robot.section_chart(k));
   written_bending(robot.section_chart(i), rec.q.data() + offset, rec.s[i], robot.plane_angle(i), kappa, beta, theta);
-}
-
-bool has_orientation_column(const Scenario& sc) { return sc.task != Task::position; }
-
-/// The unit of a column from its name's suffix.
-std::string column_unit(const std::string& name) {
-  if (name == "status") return "";
-  const std::string suffix = name.substr(name.rfind('_') + 1);
-  if (suffix == "mps") return "m/s";
-  if (suffix == "mps2") return "m/s^2";
-  if (suffix == "1pm") return "1/m";
-  return suffix;  // s, m, rad
 }
 
 // ---------------------------------------------------------------------------
@@ -245,50 +228,10 @@ void run_task(const Scenario& sc, const Model<double, Dynamic>& model, RunSummar
 
 // ---------------------------------------------------------------------------
 
-std::vector<std::string> trajectory_columns(const Scenario& sc) {
-  std::vector<std::string> c = {"t_s",     "xd_m",    "yd_m",    "zd_m", "vxd_mps", "vyd_mps", "vzd_mps",
-                                "x_m",     "y_m",     "z_m",     "ex_m", "ey_m",    "ez_m"};
-  const int n = static_cast<int>(sc.robot.lengths.size());
-  for (int i = 1; i <= n; ++i) {
-    const std::string s = std::to_string(i);
-    c.insert(c.end(), {"kappa" + s + "_1pm", "beta" + s + "_rad", "theta" + s + "_rad", "s" + s + "_m"});
-  }
-  const std::vector<int> index = cable_indices(sc.robot);
-  for (std::size_t k = 0; k < sc.robot.cables.size(); ++k) {
-    const std::string ik = std::to_string(sc.robot.cables[k].section) + "_" + std::to_string(index[k]);
-    c.insert(c.end(), {"dL" + ik + "_m", "dLbend" + ik + "_m", "vL" + ik + "_mps", "aL" + ik + "_mps2"});
-  }
-  c.push_back("status");
-  if (has_orientation_column(sc)) c.push_back("eo_rad");
-  return c;
-}
+std::vector<std::string> trajectory_columns(const Scenario& sc) { return Columns(sc.robot, sc.task).names(); }
 
 void trajectory_row(const Scenario& sc, const Record& rec, std::vector<double>& out) {
-  const int n = static_cast<int>(sc.robot.lengths.size());
-  const int cables = static_cast<int>(sc.robot.cables.size());
-  out.resize(static_cast<std::size_t>(13 + 4 * n + 4 * cables + 1 + (has_orientation_column(sc) ? 1 : 0)));
-  double* o = out.data();
-  *o++ = rec.t;
-  for (int a = 0; a < 3; ++a) *o++ = rec.xd[a];
-  for (int a = 0; a < 3; ++a) *o++ = rec.xd_dot[a];
-  for (int a = 0; a < 3; ++a) *o++ = rec.x[a];
-  for (int a = 0; a < 3; ++a) *o++ = rec.e[a];
-  for (int i = 0; i < n; ++i) {
-    double kappa = 0, beta = 0, theta = 0;
-    section_values(sc.robot, rec, i, kappa, beta, theta);
-    *o++ = kappa;
-    *o++ = beta;
-    *o++ = theta;
-    *o++ = rec.s[i];
-  }
-  for (int k = 0; k < cables; ++k) {
-    *o++ = rec.delta[k];
-    *o++ = rec.delta_bend[k];
-    *o++ = rec.speed[k];
-    *o++ = rec.accel[k];
-  }
-  *o++ = static_cast<double>(static_cast<int>(rec.status));
-  if (has_orientation_column(sc)) *o++ = rec.orientation_error;
+  Columns(sc.robot, sc.task).row(rec, out);
 }
 
 std::vector<double> trajectory_row(const Scenario& sc, const Record& rec) {
@@ -334,8 +277,8 @@ std::string csv_header(const Scenario& sc) {
 std::string sidecar_json(const Scenario& sc, const RunSummary& sum, const std::string& csv_sha256) {
   detail::JsonWriter w;
   const RobotSpec<double>& r = sc.robot;
-  const std::vector<std::string> columns = trajectory_columns(sc);
-  const std::vector<int> index = cable_indices(r);
+  const Columns columns(r, sc.task);
+  const std::vector<int> index = cable_numbers(r);
   w.begin_object();
   w.key("format").value("ccr_sim trajectory sidecar");
   w.key("format_version").value(1);
@@ -347,10 +290,10 @@ std::string sidecar_json(const Scenario& sc, const RunSummary& sum, const std::s
   if (csv_sha256.empty()) w.key("csv_sha256").null();
   else w.key("csv_sha256").value(csv_sha256);
   w.key("columns").begin_array(true);
-  for (const std::string& c : columns) w.value(c);
+  for (const std::string& c : columns.names()) w.value(c);
   w.end_array();
   w.key("column_units").begin_array(true);
-  for (const std::string& c : columns) w.value(column_unit(c));
+  for (const Columns::Entry& c : columns.entries()) w.value(c.spec->unit);
   w.end_array();
   w.key("status_codes").begin_object();
   for (int s = 0; s < ccr::kStatusCount; ++s)
@@ -465,10 +408,11 @@ RunSummary run_to_files(const Scenario& sc, const std::string& csv_path, const s
   CsvWriter writer(csv.get());
   writer.header(csv_header(sc));
   std::vector<double> row;
+  Columns columns(sc.robot, sc.task);
   const RunSummary sum = run_scenario(
       sc,
       [&](const Record& rec) {
-        trajectory_row(sc, rec, row);
+        columns.row(rec, row);
         writer.row(row);
         if (extra) extra->record(rec);
       },

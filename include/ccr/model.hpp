@@ -76,6 +76,7 @@ struct RobotSpec {
   S disk_thickness = S(0);                                ///< disk thickness [m] (discrete model)
   std::vector<SectionLimits<S>> limits;                   ///< one per section, or empty for the defaults
   S cable_travel = std::numeric_limits<S>::infinity();    ///< |Delta L| <= cable_travel for every cable [m]
+  std::vector<S> spool_radii;                             ///< spool radius of the motor of each cable [m]: none, one for every cable, or one per cable (motor-angle outputs only)
 
   /// The kind of section i (0-based): section_charts[i], or chart when that is empty.
   Chart section_chart(int i) const { return section_charts.empty() ? chart : section_charts[static_cast<std::size_t>(i)]; }
@@ -233,7 +234,8 @@ S angle_distance(S a, S b) {
 /// finite, at most kMaxCablesPerSection * N for fixed N, no two cables in one hole
 /// unless shared_holes; discrete model: disk_gaps >= 1, 0 <= disk_thickness < L0 / disk_gaps;
 /// limits: none or one per section, beta_max > 0, kappa_max > 0, 0 <= s_min < s_max
-/// (s_min = 0 means 1 % of L0); cable_travel > 0. On failure model is left unchanged.
+/// (s_min = 0 means 1 % of L0); cable_travel > 0; spool_radii none, one or one per cable
+/// (and cables to wind), each finite and > 0. On failure model is left unchanged.
 template <typename S, int N>
 BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
   using detail::num;
@@ -353,6 +355,15 @@ BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
   }
   if (std::isnan(spec.cable_travel) || !(spec.cable_travel > S(0)))
     return violation({"limits.cable_travel"}, "must be > 0 m");
+  if (!spec.spool_radii.empty() && cables == 0)
+    return violation({"cables.spool_radius"}, "the robot has no cables to wind");
+  if (spec.spool_radii.size() > 1 && static_cast<int>(spec.spool_radii.size()) != cables)
+    return violation({"cables.spool_radius"}, "give one radius for every cable or one per cable (" + to_string(cables) + ")",
+                     to_string(spec.spool_radii.size()) + " given");
+  for (std::size_t k = 0; k < spec.spool_radii.size(); ++k)
+    if (!isfinite(spec.spool_radii[k]) || !(spec.spool_radii[k] > S(0)))
+      return violation({"cables.spool_radius", spec.spool_radii.size() > 1 ? static_cast<int>(k) + 1 : 0},
+                       "a spool radius must be finite and > 0 m", num(spec.spool_radii[k]));
 
   Model<S, N> m;
   m.n = n;

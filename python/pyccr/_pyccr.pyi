@@ -150,7 +150,10 @@ class Robot:
         section_charts: Optional[Sequence[Union[str, Chart]]] = None,
         plane_angles: Optional[ArrayLike] = None,
         spacers: Optional[Sequence[Tuple[int, float]]] = None,
+        spool_radius: Optional[Union[float, ArrayLike]] = None,
     ) -> None: ...
+    @property
+    def spool_radius(self) -> Optional[F64]: ...  # (k,) [m], or None
     @property
     def section_charts(self) -> Tuple[str, ...]: ...
     @property

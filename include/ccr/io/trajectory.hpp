@@ -83,7 +83,7 @@ struct RunSummary {
   std::vector<double> beta_max;         ///< per section: max |beta| [rad]
   std::vector<double> s_min, s_max;     ///< per section: arc-length range [m]
   std::vector<LimitHits> limit_hits;    ///< per section
-  std::array<long, 5> status_counts{};  ///< recorded steps per ccr::Status value (index = code)
+  std::array<long, ccr::kStatusCount> status_counts{};  ///< recorded steps per ccr::Status value (index = code)
   ccr::Status worst_status = ccr::Status::ok;  ///< worst status the run returned (incl. RK stages and start IK)
   ccr::Status start_status = ccr::Status::ok;  ///< one-shot IK to the start (ok if not start_on_path)
   int start_iterations = 0;             ///< its iterations
