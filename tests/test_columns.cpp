@@ -111,14 +111,16 @@ TEST_CASE("columns: motor angles are dL / r_spool, one radius per cable, in the 
   ccr::SolverOptions<double> options;
   options.gain *= 2;
   ccr::ClikSolver<double, 3> solver(model, options);
-  ccr::JointVector<double, 3> q;
-  q << 1.0, 0.3, 0.0, 1.0, 0.5, 0.5, 1.0, 0.7, 0.5;
+  INFO(solver.setup().message);
+  REQUIRE(solver.setup().status == ccr::Status::ok);
+  ccr::JointVector<double, 3> q(9);
+  q << 2.0, 0.3, 0.1, 1.5, 0.5, 1.0, 1.0, 0.4, -0.5;
   ccr::Columns columns(spec, ccr::Task::position);
   const std::vector<std::string>& names = columns.names();
   int checked = 0, positive = 0;
   std::vector<double> row;
   ccr::StepRecord<double, ccr::Dynamic> rec;
-  ccr::run(solver, ccr::PaperPath<double>{}, q, 0.0, 0.3, [&](const ccr::StepRecord<double, 3>& r) {
+  const ccr::Status status = ccr::run(solver, ccr::PaperPath<double>{}, q, 0.0, 0.3, [&](const ccr::StepRecord<double, 3>& r) {
     rec.t = r.t;
     rec.xd = r.xd;
     rec.xd_dot = r.xd_dot;
@@ -141,7 +143,8 @@ TEST_CASE("columns: motor angles are dL / r_spool, one radius per cable, in the 
         if (dL > 1e-4) positive += phi > 0;  // pulling a cable in turns its spool forward
         ++checked;
       }
-  }, 50);
+  }, 50, false);
+  CHECK(ccr::severity(status) < ccr::severity(ccr::Status::unreachable));
   CHECK(checked >= 9 * 2);
   CHECK(positive > 0);
   // The motor-angle columns follow everything else.

@@ -1,16 +1,21 @@
 #pragma once
 /// \file paths.hpp
 /// Desired tip paths as value types with analytic position x_d(t) [m] and velocity
-/// xd_dot(t) [m/s] in the world frame. Evaluating a built-in path allocates nothing
-/// and makes no virtual call; the paths that hold samples allocate at construction only.
+/// xd_dot(t) [m/s] in the world frame; waypoints and samples may also carry a desired tool
+/// direction or rotation per point (path_orientation.hpp), evaluate_orientation(). Evaluating
+/// a built-in path allocates nothing and makes no virtual call; the paths that hold samples
+/// allocate at construction only.
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
+#include <utility>
 #include <variant>
 #include <vector>
 
 #include "ccr/detail/sincos.hpp"
 #include "ccr/model.hpp"
+#include "ccr/path_orientation.hpp"
 #include "ccr/types.hpp"
 
 namespace ccr {
@@ -86,24 +91,49 @@ struct LinePath {
 };
 
 /// Waypoints p_k reached at times t_k (strictly increasing), joined by straight
-/// segments with rest-to-rest quintic timing (the tip stops at every waypoint).
+/// segments with rest-to-rest quintic timing (the tip stops at every waypoint). An
+/// orientation per waypoint, if given, is slerped with the same timing (it stops too).
 template <typename S>
 struct WaypointPath {
   std::vector<S> times;           ///< t_k [s], at least 2, strictly increasing
   std::vector<Vec3<S>> points;    ///< p_k [m], one per time
+  OrientationTrack<S> orientation{};  ///< none, or a direction or rotation per waypoint
   PathPoint<S> operator()(S t) const {
     const std::size_t k = detail::segment(times, t);
     LinePath<S> line{points[k], points[k + 1], times[k], times[k + 1] - times[k]};
     return line(t);
   }
+  /// The desired orientation at t: slerp at u = the quintic shape of (t - t_k) / (t_{k+1} - t_k).
+  /// none (out untouched) without an orientation track.
+  OrientationKind orientation_at(S t, OrientationPoint<S>& out) const noexcept {
+    if (orientation.empty()) return OrientationKind::none;
+    const std::size_t k = detail::segment(times, t);
+    const S h = times[k + 1] - times[k];
+    S u, slope;
+    detail::quintic((t - times[k]) / h, u, slope);
+    return orientation.at(k, u, slope / h, out);
+  }
 };
 
 /// Sampled positions p_k at times t_k (strictly increasing, at least 2), interpolated by
 /// a C1 cubic Hermite spline with finite-difference (Catmull-Rom) tangents; clamped at the ends.
+/// An orientation per sample, if given, is slerped linearly in time (constant angular speed
+/// within each interval).
 template <typename S>
 struct SampledPath {
   std::vector<S> times;         ///< t_k [s]
   std::vector<Vec3<S>> points;  ///< p_k [m]
+  OrientationTrack<S> orientation{};  ///< none, or a direction or rotation per sample
+  /// The desired orientation at t: slerp at u = (t - t_k) / (t_{k+1} - t_k), clamped at the
+  /// ends (rate 0 there). none (out untouched) without an orientation track.
+  OrientationKind orientation_at(S t, OrientationPoint<S>& out) const noexcept {
+    if (orientation.empty()) return OrientationKind::none;
+    const std::size_t k = detail::segment(times, t);
+    const S h = times[k + 1] - times[k];
+    const bool inside = t > times.front() && t < times.back();
+    const S u = std::min(std::max((t - times[k]) / h, S(0)), S(1));
+    return orientation.at(k, u, inside ? S(1) / h : S(0), out);
+  }
   PathPoint<S> operator()(S t) const {
     const std::size_t k = detail::segment(times, t);
     const S h = times[k + 1] - times[k];
@@ -143,6 +173,29 @@ PathPoint<S> evaluate_path(const AnyPath<S>& path, S t) {
 }
 
 namespace detail {
+template <typename Path, typename = void>
+struct has_orientation_track : std::false_type {};
+template <typename Path>
+struct has_orientation_track<Path, std::void_t<decltype(std::declval<const Path&>().orientation)>> : std::true_type {};
+}  // namespace detail
+
+/// The desired orientation of a path at t into out, and what it gave: none for a path
+/// without an orientation track (out untouched: the caller's fixed target holds), direction
+/// or rotation for a waypoint or sampled path that carries one. Allocates nothing, throws nothing.
+template <typename S, typename Path>
+OrientationKind evaluate_orientation(const Path& path, S t, OrientationPoint<S>& out) noexcept {
+  if constexpr (detail::has_orientation_track<Path>::value) {
+    return path.orientation_at(t, out);
+  } else {
+    return OrientationKind::none;
+  }
+}
+template <typename S>
+OrientationKind evaluate_orientation(const AnyPath<S>& path, S t, OrientationPoint<S>& out) noexcept {
+  return std::visit([&](const auto& p) { return evaluate_orientation(p, t, out); }, path);
+}
+
+namespace detail {
 /// A path rule broken: field path.<member> (element index from 1, or 0), the message
 /// "path (<kind>): <rule>".
 inline BuildResult path_violation(const char* kind, const char* member, int index, const std::string& rule) {
@@ -167,7 +220,8 @@ BuildResult check_samples(const std::vector<S>& times, std::size_t points, const
 }  // namespace detail
 
 /// Set-up check of a path's parameters (finite values, orthonormal circle axes,
-/// positive durations, strictly increasing sample times). Never throws.
+/// positive durations, strictly increasing sample times, the orientation track's rules:
+/// detail::check_orientation_track). Never throws.
 template <typename S>
 BuildResult check_path(const AnyPath<S>& path) {
   using detail::path_violation;
@@ -194,13 +248,15 @@ BuildResult check_path(const AnyPath<S>& path) {
       for (std::size_t k = 0; k < w.points.size(); ++k)
         if (!w.points[k].allFinite())
           return path_violation("waypoints", "points", static_cast<int>(k) + 1, "points must be finite");
-      return detail::check_samples(w.times, w.points.size(), "waypoints");
+      const BuildResult r = detail::check_samples(w.times, w.points.size(), "waypoints");
+      return r.status != Status::ok ? r : detail::check_orientation_track(w.orientation, w.points.size(), "waypoints");
     }
     BuildResult operator()(const SampledPath<S>& w) const {
       for (std::size_t k = 0; k < w.points.size(); ++k)
         if (!w.points[k].allFinite())
           return path_violation("samples", "points", static_cast<int>(k) + 1, "points must be finite");
-      return detail::check_samples(w.times, w.points.size(), "samples");
+      const BuildResult r = detail::check_samples(w.times, w.points.size(), "samples");
+      return r.status != Status::ok ? r : detail::check_orientation_track(w.orientation, w.points.size(), "samples");
     }
   };
   return std::visit(Visitor{}, path);
