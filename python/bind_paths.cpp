@@ -72,28 +72,90 @@ std::string path_repr(const ccr::AnyPath<double>& path) {
   return std::visit(Visitor{}, path);
 }
 
+/// directions (K, 3) or rotations (K, 4: quaternions w, x, y, z), each of norm within
+/// kTypedUnitTolerance of 1, stored normalised; None: none.
+void orientation_arg(py::handle directions, py::handle rotations, std::size_t points, ccr::OrientationTrack<double>& track) {
+  const std::string K = "(K=" + std::to_string(points) + ", ";
+  auto rows = [&](py::handle obj, const char* name, int size) {
+    const Array a = to_array(obj, name, {static_cast<py::ssize_t>(points), size}, K + std::to_string(size) + ")");
+    require_finite(a, name);
+    std::vector<Eigen::VectorXd> out;
+    for (std::size_t k = 0; k < points; ++k) {
+      Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(a.data() + size * static_cast<int>(k), size);
+      const double norm = x.norm();
+      if (!(std::abs(norm - 1.0) <= ccr::kTypedUnitTolerance))
+        fail(std::string(name) + "[" + std::to_string(k) + "] must have norm 1 (within " + fmt(ccr::kTypedUnitTolerance) +
+             "; it is then normalised), got norm " + fmt(norm));
+      out.push_back(x / norm);
+    }
+    return out;
+  };
+  if (!directions.is_none() && !rotations.is_none()) fail("give directions or rotations, not both");
+  if (!directions.is_none())
+    for (const Eigen::VectorXd& d : rows(directions, "directions", 3)) track.directions.push_back(ccr::Vec3<double>(d[0], d[1], d[2]));
+  if (!rotations.is_none())
+    for (const Eigen::VectorXd& q : rows(rotations, "rotations", 4))
+      track.rotations.push_back(Eigen::Quaterniond(q[0], q[1], q[2], q[3]));
+}
+
 template <typename P>
 const P& alternative(const PathObject& self) {
   return std::get<P>(self.path);
 }
 
 /// Binds a path built from samples (WaypointPath, SampledPath): Object(times (K,),
-/// points (K, 3)) and the read-only properties times and points.
+/// points (K, 3), directions=None, rotations=None), the read-only properties times,
+/// points, directions and rotations, and orientation(t).
 template <typename Object, typename Path>
 void bind_samples_path(py::module_& m, const char* name, const char* doc) {
   py::class_<Object, PathObject>(m, name, doc)
-      .def(py::init([](py::object times, py::object points) {
+      .def(py::init([](py::object times, py::object points, py::object directions, py::object rotations) {
              Object p;
              Path w;
              samples_arg(times, points, w.times, w.points);
+             orientation_arg(directions, rotations, w.points.size(), w.orientation);
              p.path = w;
              return checked(p);
            }),
-           py::arg("times"), py::arg("points"))
+           py::arg("times"), py::arg("points"), py::kw_only(), py::arg("directions") = py::none(),
+           py::arg("rotations") = py::none())
       .def_property_readonly("times",
                              [](const PathObject& s) { return samples_times(alternative<Path>(s).times); })
       .def_property_readonly("points",
-                             [](const PathObject& s) { return samples_points(alternative<Path>(s).points); });
+                             [](const PathObject& s) { return samples_points(alternative<Path>(s).points); })
+      .def_property_readonly(
+          "directions",
+          [](const PathObject& s) -> py::object {
+            const auto& d = alternative<Path>(s).orientation.directions;
+            if (d.empty()) return py::none();
+            return samples_points(d);
+          },
+          "The desired tool z axis per point (K, 3) (unit, world), or None.")
+      .def_property_readonly(
+          "rotations",
+          [](const PathObject& s) -> py::object {
+            const auto& r = alternative<Path>(s).orientation.rotations;
+            if (r.empty()) return py::none();
+            py::array_t<double> out({static_cast<py::ssize_t>(r.size()), py::ssize_t(4)});
+            for (std::size_t k = 0; k < r.size(); ++k) {
+              const double q[4] = {r[k].w(), r[k].x(), r[k].y(), r[k].z()};
+              std::copy(q, q + 4, out.mutable_data() + 4 * k);
+            }
+            return std::move(out);
+          },
+          "The desired tool rotation per point as unit quaternions (K, 4) [w, x, y, z] (world from tool), or None.")
+      .def(
+          "orientation",
+          [](const PathObject& s, double t) -> py::object {
+            ccr::OrientationPoint<double> o;
+            if (ccr::evaluate_orientation(s.path, t, o) == ccr::OrientationKind::none) return py::none();
+            return py::make_tuple(to_numpy(o.direction), to_numpy(o.direction_rate), to_numpy(o.rotation),
+                                  to_numpy(o.angular_velocity));
+          },
+          py::arg("t"),
+          "The desired orientation at t [s] (slerp between the points): (direction (3,), its rate (3,) [1/s], "
+          "rotation (3, 3), angular velocity (3,) [rad/s]); a path of directions gives the identity rotation and "
+          "zero angular velocity. None without directions or rotations.");
 }
 
 }  // namespace
@@ -255,13 +317,19 @@ velocity) is accepted by the solver too, but it takes the GIL at every evaluatio
       m, "WaypointPath",
       "Waypoints points (K, 3) [m] reached at times (K,) [s] (strictly "
       "increasing, K >= 2), joined by straight segments with rest-to-rest "
-      "quintic timing (the tip stops at every waypoint).");
+      "quintic timing (the tip stops at every waypoint). Optionally a desired "
+      "tool direction per waypoint, directions (K, 3) (the direction task), or "
+      "rotation, rotations (K, 4) quaternions [w, x, y, z] (direction and pose "
+      "tasks), each of norm 1 within 1e-3 (stored normalised), neighbours at most "
+      "179 degrees apart, slerped with the same timing.");
 
   bind_samples_path<SampledPathObject, ccr::SampledPath<double>>(
       m, "SampledPath",
       "Sampled positions points (K, 3) [m] at times (K,) [s] (strictly "
       "increasing, K >= 2), a C1 cubic Hermite spline with Catmull-Rom "
-      "tangents; clamped (at rest) outside [times[0], times[-1]].");
+      "tangents; clamped (at rest) outside [times[0], times[-1]]. Optionally "
+      "directions (K, 3) or rotations (K, 4) as for WaypointPath, slerped "
+      "linearly in time (constant angular speed between samples).");
 }
 
 }  // namespace pyccr

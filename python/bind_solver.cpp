@@ -105,6 +105,18 @@ namespace {
 template <typename SolverT>
 using JointsOf = typename std::decay_t<SolverT>::Joints;
 
+/// CcrError unless the task can follow the path's orientation track (none: any task).
+void require_task_follows(const SolverPath& path, ccr::Task task) {
+  const ccr::OrientationKind kind = path.orientation_kind();
+  if (kind == ccr::OrientationKind::none) return;
+  const std::string what = kind == ccr::OrientationKind::direction ? "directions" : "rotations";
+  if (task == ccr::Task::position)
+    fail("path: it carries " + what + ", which the position task does not follow; use Solver(robot, task='direction'" +
+         (kind == ccr::OrientationKind::rotation ? " or 'pose'" : "") + ")");
+  if (task == ccr::Task::pose && kind == ccr::OrientationKind::direction)
+    fail("path: a direction per point does not fix a rotation: the pose task needs rotations (quaternions [w, x, y, z])");
+}
+
 template <typename SolverT>
 JointsOf<SolverT> joints_from(const SolverT& s, const Array& a) {
   JointsOf<SolverT> q(s.model().dof());
@@ -235,6 +247,7 @@ void bind_solver(py::module_& m) {
       [](Solver& self, double t, py::object q, py::object path) {
         const Array qa = joints_arg(self.robot(), q);
         return with_path(path, [&](const auto& p) {
+          require_task_follows(p, self.task());
           return self.visit([&](auto& s) {
             const auto qj = joints_from(s, qa);
             JointsOf<decltype(s)> qdot(qj.size());
@@ -257,6 +270,7 @@ qdot (m,) [units of q per s] and status.)doc");
       [](Solver& self, double t, py::object q, py::object path) {
         const Array qa = joints_arg(self.robot(), q);
         return with_path(path, [&](const auto& p) {
+          require_task_follows(p, self.task());
           return self.visit([&](auto& s) {
             auto qj = joints_from(s, qa);
             ccr::Status st;
@@ -314,6 +328,7 @@ error stopped decreasing above the tolerance.)doc");
         const long rows = ccr::run_record_count(steps, record_every);
         Trajectory trajectory(self.robot().spec(), self.task(), static_cast<std::size_t>(rows));
         with_path(path, [&](const auto& p) {
+          require_task_follows(p, self.task());
           return self.visit([&](auto& s) {
             using SolverT = std::decay_t<decltype(s)>;
             auto qj = joints_from(s, qa);

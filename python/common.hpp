@@ -336,8 +336,17 @@ class SolverPath {
  public:
   /// From a pyccr path object or a callable (either must outlive this); else CcrError.
   explicit SolverPath(py::handle obj);
+  using Scalar = double;
   ccr::PathPoint<double> operator()(double t) const {
     return builtin_ ? ccr::evaluate_path(*builtin_, t) : (*callable_)(t);
+  }
+  /// The built-in path's desired orientation (ccr::evaluate_orientation); none for a callable.
+  ccr::OrientationKind orientation_at(double t, ccr::OrientationPoint<double>& out) const noexcept {
+    return builtin_ ? ccr::evaluate_orientation(*builtin_, t, out) : ccr::OrientationKind::none;
+  }
+  /// What the built-in path's orientation track holds (none for a callable).
+  ccr::OrientationKind orientation_kind() const noexcept {
+    return builtin_ ? ccr::orientation_kind(*builtin_) : ccr::OrientationKind::none;
   }
   /// Raises the callable's recorded exception, if any.
   void rethrow() const {
@@ -411,6 +420,8 @@ class Trajectory {
     record_.x = rec.x;
     record_.e = rec.e;
     record_.orientation_error = rec.orientation_error;
+    record_.direction_d = rec.direction_d;
+    record_.rotation_d = rec.rotation_d;
     record_.q = rec.q;
     record_.qdot = rec.qdot;
     record_.s = rec.s;

@@ -183,8 +183,8 @@ std::vector<std::string> layout_keys(const std::string& layout) {
 std::vector<std::string> path_keys(const std::string& type) {
   if (type == "circle") return {"center", "radius", "omega", "phase", "phase_deg", "e1", "e2"};
   if (type == "line") return {"start", "end", "t0", "duration"};
-  if (type == "waypoints") return {"times", "points"};
-  if (type == "samples") return {"times", "points", "file"};
+  if (type == "waypoints") return {"times", "points", "directions", "rotations"};
+  if (type == "samples") return {"times", "points", "file", "directions", "rotations"};
   return {};
 }
 
@@ -409,6 +409,9 @@ class Parser {
   void parse_q0(Scenario& sc, const Model<double, Dynamic>& model);
   void parse_output(Scenario& sc);
   std::vector<Vec3<double>> points(const std::string& key, const toml::node& n) const;
+  std::vector<Eigen::VectorXd> unit_vectors(const std::string& key, const toml::node& n, int size,
+                                            const std::string& what) const;
+  void parse_orientation_track(const Scenario& sc, OrientationTrack<double>& track) const;
   void read_samples_csv(const std::string& key, const toml::node& n, SampledPath<double>& path, Scenario& sc) const;
 
   const toml::table& root_;
@@ -683,6 +686,54 @@ std::vector<Vec3<double>> Parser::points(const std::string& key, const toml::nod
   return out;
 }
 
+/// An array of vectors of `size` numbers, each of norm within kTypedUnitTolerance of 1, normalised.
+std::vector<Eigen::VectorXd> Parser::unit_vectors(const std::string& key, const toml::node& n, int size,
+                                                  const std::string& what) const {
+  const toml::array& a = array(key, n);
+  std::vector<Eigen::VectorXd> out;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const std::string at = "element " + std::to_string(k + 1);
+    if (!a[k].is_array()) fail(key, &n, at + " must be " + what + " (got " + describe(a[k]) + ")");
+    const std::vector<double> v = numbers(key, a[k]);
+    if (static_cast<int>(v.size()) != size)
+      fail(key, &n, at + " must be " + what + " (got " + std::to_string(v.size()) + " numbers)");
+    Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(v.data(), size);
+    const double norm = x.norm();
+    if (!x.allFinite() || !(std::abs(norm - 1) <= kTypedUnitTolerance))
+      fail(key, &n, at + " must have norm 1 (within " + short_double(kTypedUnitTolerance) + "; it is then normalised), got " + repr(a[k]) +
+                        " of norm " + short_double(norm));
+    out.push_back(x / norm);
+  }
+  return out;
+}
+
+/// path.directions or path.rotations of a waypoint or sampled path, for the task that follows them.
+void Parser::parse_orientation_track(const Scenario& sc, OrientationTrack<double>& track) const {
+  const toml::node* dirs = node_at(path_, "directions");
+  const toml::node* rots = node_at(path_, "rotations");
+  if (dirs && rots) fail("path.rotations", rots, "give path.directions or path.rotations, not both");
+  if (!dirs && !rots) return;
+  const std::string key = dirs ? "path.directions" : "path.rotations";
+  const toml::node* node = dirs ? dirs : rots;
+  if (sc.task == Task::position)
+    fail(key, node, "needs an orientation task: set solver.task = \"direction\"" +
+                        std::string(rots ? " or \"pose\"" : "") + " (the position task follows no orientation)");
+  if (dirs && sc.task == Task::pose)
+    fail(key, node, "a direction per point does not fix a rotation: the pose task needs path.rotations "
+                    "(quaternions [w, x, y, z])");
+  const std::string fixed = sc.task == Task::direction
+                                ? (node_at(solver_, "target_direction") ? "solver.target_direction" : "")
+                                : target_rotation_key_;
+  if (!fixed.empty()) fail(key, node, "give " + key + " or " + fixed + " (a fixed target), not both");
+  if (dirs) {
+    for (const Eigen::VectorXd& d : unit_vectors(key, *dirs, 3, "a unit vector [x, y, z]"))
+      track.directions.push_back(Vec3<double>(d[0], d[1], d[2]));
+  } else {
+    for (const Eigen::VectorXd& q : unit_vectors(key, *rots, 4, "a unit quaternion [w, x, y, z]"))
+      track.rotations.push_back(Eigen::Quaterniond(q[0], q[1], q[2], q[3]));
+  }
+}
+
 void Parser::read_samples_csv(const std::string& key, const toml::node& n, SampledPath<double>& path,
                               Scenario& sc) const {
   const std::string name = string(key, n);
@@ -801,6 +852,7 @@ void Parser::parse_path(Scenario& sc) {
     WaypointPath<double> w;
     w.times = numbers("path.times", required("times", "the times t_k in s, strictly increasing"));
     w.points = points("path.points", required("points", "the points [[x, y, z], ...] in m, one per time"));
+    parse_orientation_track(sc, w.orientation);
     sc.path = w;
   } else {  // samples
     SampledPath<double> s;
@@ -815,6 +867,7 @@ void Parser::parse_path(Scenario& sc) {
       s.times = numbers("path.times", required("times", "the sample times in s (or path.file, a CSV with t, x, y, z)"));
       s.points = points("path.points", required("points", "the sampled points [[x, y, z], ...] in m"));
     }
+    parse_orientation_track(sc, s.orientation);
     sc.path = s;
   }
   const BuildResult checked = check_path(sc.path);
@@ -1323,6 +1376,15 @@ std::string scenario_json(const Scenario& sc) {
           w.key("times_s").numbers(p.times);
           w.key("points_m");
           write_points(w, p.points);
+          if (!p.orientation.directions.empty()) {
+            w.key("directions");
+            write_points(w, p.orientation.directions);
+          }
+          if (!p.orientation.rotations.empty()) {
+            w.key("rotations_wxyz").begin_array();
+            for (const Eigen::Quaterniond& q : p.orientation.rotations) w.numbers(std::vector<double>{q.w(), q.x(), q.y(), q.z()});
+            w.end_array();
+          }
         }
       },
       sc.path);

@@ -168,7 +168,7 @@ void run_task(const Scenario& sc, const Model<double, Dynamic>& model, RunSummar
   Status worst_status = Status::ok;
   if (sc.start_on_path) {
     const Vec3<double> start = evaluate_path(sc.path, sc.t0).position;
-    const IkResult<double> ik = ccr::solve_to(solver, start, q);
+    const IkResult<double> ik = ccr::solve_to(solver, sc.path, sc.t0, q);
     sum.start_status = ik.status;
     sum.start_iterations = ik.iterations;
     sum.start_error = ik.error;

@@ -83,6 +83,7 @@ class ClikSolver {
     travel_limited_ = travel_limited(model);
     has_secondary_ = options.rest_gain > S(0) || options.limit_gain > S(0);
     active_set_passes_ = options.active_set_passes > 0 ? options.active_set_passes : model.dof();
+    fixed_orientation();
     reset();
   }
 
@@ -98,6 +99,10 @@ class ClikSolver {
   const TaskVector& task_error() const noexcept { return task_.error; }
   /// Desired point at the last evaluation.
   const PathPoint<S>& desired() const noexcept { return desired_; }
+  /// Desired orientation at the last evaluation (direction and pose tasks): the path's when
+  /// it carries one (evaluate_orientation), else the options' target_direction /
+  /// target_rotation with zero rates.
+  const OrientationPoint<S>& desired_orientation() const noexcept { return orientation_; }
   /// lambda used at the last evaluation.
   S damping() const noexcept { return lambda_; }
   /// unreachable when the last window of unreachable_window steps judged the target out of reach (update_stall), else ok.
@@ -129,7 +134,8 @@ class ClikSolver {
     counts_ = StepCounts{1, 1, false};  // one evaluation and one solve; the active set counts its re-solves
     if (setup_.status != Status::ok || q.size() != model_->dof() || qdot.size() != model_->dof())
       return Status::invalid_input;
-    const PathPoint<S> desired = evaluate_path(path, t);
+    const PathPoint<S> desired = desired_at(path, t);
+    if (orientation_refused_) return Status::invalid_input;
     const Status s = dispatch_layout(*model_, Status::invalid_input,
                                      [&](auto layout) { return rate_in<decltype(layout)>(desired, q, qdot, true); });
     return with_task_singularity(s);
@@ -150,7 +156,8 @@ class ClikSolver {
     counts_ = StepCounts{4, 4, false};
     if (setup_.status != Status::ok || q.size() != model_->dof() || !(h > S(0)) || !(h <= options_.dt))
       return Status::invalid_input;
-    const PathPoint<S> desired = evaluate_path(path, t);
+    const PathPoint<S> desired = desired_at(path, t);
+    if (orientation_refused_) return Status::invalid_input;
     return dispatch_layout(*model_, Status::invalid_input, [&](auto layout) {
       using L = decltype(layout);
       const Status s1 = rate_in<L>(desired, q, k1_, true);
@@ -173,6 +180,27 @@ class ClikSolver {
     return Eigen::Map<const Eigen::Matrix<S, M, 1>>(x.data(), x.size());
   }
 
+  /// The path at t; for the orientation tasks also its desired orientation into orientation_
+  /// (the fixed targets when the path has none). A pose task on a path of directions only
+  /// sets orientation_refused_ (a direction is not a rotation). The position task reads
+  /// nothing more than the path's point.
+  template <typename Path>
+  CCR_ALWAYS_INLINE PathPoint<S> desired_at(const Path& path, S t) noexcept {
+    if constexpr (T != Task::position) {
+      const OrientationKind kind = evaluate_orientation(path, t, orientation_);
+      orientation_refused_ = T == Task::pose && kind == OrientationKind::direction;
+    }
+    return evaluate_path(path, t);
+  }
+
+  /// orientation_ at the options' fixed targets, with zero rates.
+  void fixed_orientation() noexcept {
+    orientation_ = OrientationPoint<S>{};
+    orientation_.direction = options_.target_direction;
+    orientation_.rotation = options_.target_rotation;
+    orientation_refused_ = false;
+  }
+
   /// One evaluation for layout L (layout.hpp) at the desired point: forward kinematics (and the cable
   /// lengths when the travel is limited), the task, then eq. (17) into qdot. With
   /// choose_damping (a step's first stage, or rate()) it also decides the task singularity
@@ -186,11 +214,13 @@ class ClikSolver {
     kin_.status = status;
     if (status == Status::invalid_input) return status;
     if (travel_limited_) cable_lengths(*model_, kin_, cables_);
-    evaluate_task<L>(*model_, kin_, desired_, options_, task_);
+    evaluate_task<L>(*model_, kin_, desired_, orientation_, task_);
     TaskVector v;
     if (gain_is_scalar_) v = gain_(0, 0) * task_.error;
     else v.noalias() = gain_ * task_.error;
     v.template head<3>() += desired_.velocity;
+    if constexpr (T == Task::direction) v.template tail<3>() += orientation_.direction_rate;
+    if constexpr (T == Task::pose) v.template tail<3>() += orientation_.angular_velocity;
     if (choose_damping) {
       choose_damping_at(task_.gram);
       // What the stall detector needs of a step that starts far from its target.
@@ -244,9 +274,9 @@ class ClikSolver {
       status = worst(status, s);
       return s != Status::invalid_input;
     };
-    const PathPoint<S> mid = evaluate_path(path, t + h / S(2));
+    const PathPoint<S> mid = desired_at(path, t + h / S(2));  // the orientation too: stages 2 and 3
     if (!evaluate(k1_, h / S(2), mid, k2_) || !evaluate(k2_, h / S(2), mid, k3_) ||
-        !evaluate(k3_, h, evaluate_path(path, t + h), k4_)) {
+        !evaluate(k3_, h, desired_at(path, t + h), k4_)) {
       q = start_;
       return Status::invalid_input;
     }
@@ -383,6 +413,8 @@ class ClikSolver {
   int active_set_passes_ = 0;    ///< the cap of clamped_damped_solve's re-solves
   detail::SpdSolver<S, kRows> llt_;
   PathPoint<S> desired_{};
+  OrientationPoint<S> orientation_{};  ///< desired orientation of the current stage (orientation tasks)
+  bool orientation_refused_ = false;   ///< a pose task on a path of directions only
   S lambda_ = S(0);
   S lambda_sq_ = S(0);           ///< lambda^2 of the last solve
   bool task_singular_ = false;   ///< the task's sigma_min below singular_threshold at the step's start

@@ -33,6 +33,8 @@ enum class ColumnRepeat {
 enum class ColumnWhen {
   always,
   orientation_task,  ///< the direction and pose tasks
+  direction_task,    ///< the direction task
+  pose_task,         ///< the pose task
   spool_radius,      ///< RobotSpec::spool_radii is given
 };
 
@@ -117,6 +119,23 @@ inline constexpr ColumnSpec kColumns[] = {
     {"eo_rad", "rad", ColumnRepeat::once, ColumnWhen::orientation_task, "orientation error",
      "the norm of the task's orientation error rows",
      [](const ColumnInput& in, int) { return in.record.orientation_error; }},
+    {"dx_des", "", ColumnRepeat::once, ColumnWhen::direction_task, "desired tool z axis, x (world, unit)",
+     "the path's direction at t (slerp between its points), else solver.target_direction",
+     [](const ColumnInput& in, int) { return in.record.direction_d[0]; }},
+    {"dy_des", "", ColumnRepeat::once, ColumnWhen::direction_task, "desired tool z axis, y", "as dx_des",
+     [](const ColumnInput& in, int) { return in.record.direction_d[1]; }},
+    {"dz_des", "", ColumnRepeat::once, ColumnWhen::direction_task, "desired tool z axis, z", "as dx_des",
+     [](const ColumnInput& in, int) { return in.record.direction_d[2]; }},
+    {"qw_des", "", ColumnRepeat::once, ColumnWhen::pose_task,
+     "desired tool rotation (world from tool) as a unit quaternion, w (>= 0)",
+     "the path's rotation at t (slerp between its points), else solver.target_rotation",
+     [](const ColumnInput& in, int) { return in.record.rotation_d[0]; }},
+    {"qx_des", "", ColumnRepeat::once, ColumnWhen::pose_task, "desired rotation quaternion, x", "as qw_des",
+     [](const ColumnInput& in, int) { return in.record.rotation_d[1]; }},
+    {"qy_des", "", ColumnRepeat::once, ColumnWhen::pose_task, "desired rotation quaternion, y", "as qw_des",
+     [](const ColumnInput& in, int) { return in.record.rotation_d[2]; }},
+    {"qz_des", "", ColumnRepeat::once, ColumnWhen::pose_task, "desired rotation quaternion, z", "as qw_des",
+     [](const ColumnInput& in, int) { return in.record.rotation_d[3]; }},
     {"phi{i}_{k}_rad", "rad", ColumnRepeat::per_cable, ColumnWhen::spool_radius,
      "motor (spool) angle of cable k of section i from the rest configuration (positive: the spool has wound the "
      "cable in, as dL > 0)",
@@ -175,6 +194,8 @@ class Columns {
     switch (when) {
       case ColumnWhen::always: return true;
       case ColumnWhen::orientation_task: return task != Task::position;
+      case ColumnWhen::direction_task: return task == Task::direction;
+      case ColumnWhen::pose_task: return task == Task::pose;
       case ColumnWhen::spool_radius: return !robot_.spool_radii.empty();
     }
     return false;
@@ -233,8 +254,10 @@ class Columns {
 inline std::string columns_markdown() {
   std::string out = "| column | unit | present | meaning | how it is computed |\n|---|---|---|---|---|\n";
   for (const ColumnSpec& c : kColumns) {
-    const char* when = c.when == ColumnWhen::always           ? "always"
+    const char* when = c.when == ColumnWhen::always             ? "always"
                        : c.when == ColumnWhen::orientation_task ? "direction and pose tasks"
+                       : c.when == ColumnWhen::direction_task   ? "direction task"
+                       : c.when == ColumnWhen::pose_task        ? "pose task"
                                                                  : "with cables.spool_radius";
     out += std::string("| `") + c.pattern + "` | " + c.unit + " | " + when + " | " + c.meaning + " | " + c.how + " |\n";
   }

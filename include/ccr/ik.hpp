@@ -31,7 +31,7 @@ struct ClikAccess {
   static bool evaluate_at(Solver& s, const typename Solver::Joints& q) {
     if (forward_kinematics(*s.model_, s.kin_, q) == Status::invalid_input) return false;
     if (s.travel_limited_) cable_lengths(*s.model_, s.kin_, s.cables_);
-    evaluate_task(*s.model_, s.kin_, s.desired_, s.options_, s.task_);
+    evaluate_task(*s.model_, s.kin_, s.desired_, s.orientation_, s.task_);
     return true;
   }
 
@@ -122,9 +122,27 @@ struct ClikAccess {
     return it;
   }
 
+  /// solve_to toward the fixed orientation targets of the options.
   template <typename Solver>
   static IkResult<typename Solver::Scalar> solve_to(Solver& s, const Vec3<typename Solver::Scalar>& target,
                                                     typename Solver::Joints& q) {
+    s.fixed_orientation();
+    return solve_to_desired(s, target, q);
+  }
+
+  /// solve_to toward the path's point and (orientation tasks) orientation at t.
+  template <typename Solver, typename Path>
+  static IkResult<typename Solver::Scalar> solve_to(Solver& s, const Path& path, typename Solver::Scalar t,
+                                                    typename Solver::Joints& q) {
+    const Vec3<typename Solver::Scalar> target = s.desired_at(path, t).position;
+    if (s.orientation_refused_) return {};
+    return solve_to_desired(s, target, q);
+  }
+
+  /// solve_to toward target and the orientation the solver holds.
+  template <typename Solver>
+  static IkResult<typename Solver::Scalar> solve_to_desired(Solver& s, const Vec3<typename Solver::Scalar>& target,
+                                                            typename Solver::Joints& q) {
     using S = typename Solver::Scalar;
     IkResult<S> result;
     if (s.setup_.status != Status::ok || q.size() != s.model_->dof() || !target.allFinite() || !q.allFinite())
@@ -162,6 +180,14 @@ struct ClikAccess {
 template <typename S, int N, Task T>
 IkResult<S> solve_to(ClikSolver<S, N, T>& solver, const Vec3<S>& target, JointVector<S, N>& q) {
   return detail::ClikAccess::solve_to(solver, target, q);
+}
+
+/// The same toward a path at time t: its point and, for the orientation tasks, its desired
+/// orientation there (evaluate_orientation; the options' targets when it has none). A pose
+/// task on a path of directions only is invalid_input.
+template <typename S, int N, Task T, typename Path>
+IkResult<S> solve_to(ClikSolver<S, N, T>& solver, const Path& path, S t, JointVector<S, N>& q) {
+  return detail::ClikAccess::solve_to(solver, path, t, q);
 }
 
 }  // namespace ccr

@@ -43,6 +43,10 @@ constexpr S kMaxSlerpAngle = S(179.0 * 3.14159265358979323846 / 180.0);
 template <typename S>
 constexpr S kUnitTolerance = S(1e-6);
 
+/// Scenario files and pyccr accept typed directions and quaternions whose norm is within
+/// this of 1 (e.g. [0.7071, 0, 0.7071]) and store them normalised.
+inline constexpr double kTypedUnitTolerance = 1e-3;
+
 namespace detail {
 
 /// Slerp from unit a to unit b at u in [0, 1]: z = (sin((1 - u) W) a + sin(u W) b) / sin W,
@@ -103,6 +107,11 @@ struct OrientationTrack {
   std::vector<Eigen::Quaternion<S>> rotations;  ///< unit quaternion per point (world from tool)
 
   bool empty() const noexcept { return directions.empty() && rotations.empty(); }
+  /// What the track holds.
+  OrientationKind kind() const noexcept {
+    return !directions.empty() ? OrientationKind::direction
+                               : (!rotations.empty() ? OrientationKind::rotation : OrientationKind::none);
+  }
 
   /// The orientation between points k and k + 1 at u (du_dt [1/s]), into out. A direction
   /// track fills direction and its rate; a rotation track fills rotation, angular_velocity and

@@ -95,6 +95,7 @@ struct LinePath {
 /// orientation per waypoint, if given, is slerped with the same timing (it stops too).
 template <typename S>
 struct WaypointPath {
+  using Scalar = S;
   std::vector<S> times;           ///< t_k [s], at least 2, strictly increasing
   std::vector<Vec3<S>> points;    ///< p_k [m], one per time
   OrientationTrack<S> orientation{};  ///< none, or a direction or rotation per waypoint
@@ -121,6 +122,7 @@ struct WaypointPath {
 /// within each interval).
 template <typename S>
 struct SampledPath {
+  using Scalar = S;
   std::vector<S> times;         ///< t_k [s]
   std::vector<Vec3<S>> points;  ///< p_k [m]
   OrientationTrack<S> orientation{};  ///< none, or a direction or rotation per sample
@@ -173,10 +175,15 @@ PathPoint<S> evaluate_path(const AnyPath<S>& path, S t) {
 }
 
 namespace detail {
+/// Whether a path type has orientation_at(t, OrientationPoint&) (waypoints, samples, or a
+/// user's path type that gives an orientation).
 template <typename Path, typename = void>
 struct has_orientation_track : std::false_type {};
 template <typename Path>
-struct has_orientation_track<Path, std::void_t<decltype(std::declval<const Path&>().orientation)>> : std::true_type {};
+struct has_orientation_track<
+    Path, std::void_t<decltype(std::declval<const Path&>().orientation_at(
+              std::declval<typename Path::Scalar>(), std::declval<OrientationPoint<typename Path::Scalar>&>()))>>
+    : std::true_type {};
 }  // namespace detail
 
 /// The desired orientation of a path at t into out, and what it gave: none for a path
@@ -193,6 +200,22 @@ OrientationKind evaluate_orientation(const Path& path, S t, OrientationPoint<S>&
 template <typename S>
 OrientationKind evaluate_orientation(const AnyPath<S>& path, S t, OrientationPoint<S>& out) noexcept {
   return std::visit([&](const auto& p) { return evaluate_orientation(p, t, out); }, path);
+}
+
+/// What a built-in path's orientation track holds (none for the paths without one). Set-up:
+/// to check that a task can follow it (a pose task needs rotations).
+template <typename S>
+OrientationKind orientation_kind(const AnyPath<S>& path) noexcept {
+  return std::visit(
+      [](const auto& p) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(p)>, WaypointPath<S>> ||
+                      std::is_same_v<std::decay_t<decltype(p)>, SampledPath<S>>) {
+          return p.orientation.kind();
+        } else {
+          return OrientationKind::none;
+        }
+      },
+      path);
 }
 
 namespace detail {

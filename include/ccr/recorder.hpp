@@ -21,6 +21,8 @@ struct StepRecord {
   Vec3<S> x;                  ///< tip position reached [m]
   Vec3<S> e;                  ///< tracking error xd - x [m]
   S orientation_error = S(0); ///< |orientation rows of the task error| (direction, pose tasks)
+  Vec3<S> direction_d = Vec3<S>::UnitZ();  ///< desired tool z axis, unit (direction task)
+  Vec4<S> rotation_d = Vec4<S>(S(1), S(0), S(0), S(0));  ///< desired tool rotation as a unit quaternion (w, x, y, z), w >= 0 (pose task)
   JointVector<S, N> q;        ///< configuration, in the model's chart and angle convention
   JointVector<S, N> qdot;     ///< its rate (eq. 17) [units of q / s]
   SectionVector<S, N> s;      ///< arc lengths [m]
@@ -73,6 +75,13 @@ class StepRecorder {
     record_.x = kin.op_tip;
     record_.e = error.template head<3>();
     record_.orientation_error = error.size() > 3 ? error.template tail<3>().norm() : S(0);
+    if constexpr (T != Task::position) {
+      const OrientationPoint<S>& target = solver.desired_orientation();
+      record_.direction_d = target.direction;
+      const Eigen::Quaternion<S> rotation(target.rotation);
+      const S sign = rotation.w() < S(0) ? S(-1) : S(1);
+      record_.rotation_d = sign * Vec4<S>(rotation.w(), rotation.x(), rotation.y(), rotation.z());
+    }
     record_.q = q;
     for (int i = 0; i < model.n; ++i) record_.s[i] = kin.sections[i].s;
     status = worst(status, cable_lengths(model, kin, cables_));

@@ -102,7 +102,7 @@ class ClikRun {
     status_ = Status::ok;
     k_ = 0;
     if (start_on_path) {
-      const IkResult<S> ik = solve_to(*solver_, evaluate_path(*path_, t0_).position, q);
+      const IkResult<S> ik = solve_to(*solver_, *path_, t0_, q);
       if (ik.status == Status::unreachable || ik.status == Status::invalid_input) return status_ = ik.status;
       status_ = worst(status_, ik.status);
     } else if (solver_->options().enforce_limits && start_inside_limits(q)) {

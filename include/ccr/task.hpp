@@ -54,12 +54,14 @@ struct TaskData {
 };
 
 /// Fills task.J, task.error and task.gram at kin (a valid forward kinematics, layout L)
-/// for the desired point and, for the orientation tasks, the options' target direction or
-/// rotation. Direction: rows -[z]x J_w (z_dot = w x z, rank 2), error z_d - z; pose: rows
-/// J_w, error (1/2) sum_k R e_k x R_d e_k.
+/// for the desired point and, for the orientation tasks, the desired direction
+/// (target.direction) or rotation (target.rotation). Direction: rows -[z]x J_w (z_dot =
+/// w x z, rank 2), error z_d - z; pose: rows J_w, error (1/2) sum_k R e_k x R_d e_k. The
+/// position task never reads target.
 template <typename L, typename S, int N, Task T>
 CCR_FLATTEN void evaluate_task(const Model<S, N>& model, const KinematicsData<S, N>& kin,
-                               const PathPoint<S>& desired, const SolverOptions<S>& options, TaskData<S, N, T>& task) {
+                               const PathPoint<S>& desired, const OrientationPoint<S>& target,
+                               TaskData<S, N, T>& task) {
   constexpr int M = L::template joints<N>();
   if constexpr (T == Task::position) {
     auto J = task.template jacobian<M>();
@@ -85,11 +87,11 @@ CCR_FLATTEN void evaluate_task(const Model<S, N>& model, const KinematicsData<S,
   if constexpr (T == Task::direction) {
     const Vec3<S> z = kin.oR_tip.col(2);
     for (int c = 0; c < task.J.cols(); ++c) task.J.col(c).template tail<3>() = -z.cross(task.J_w.col(c));
-    task.error.template tail<3>() = options.target_direction - z;
+    task.error.template tail<3>() = target.direction - z;
   } else if constexpr (T == Task::pose) {
     task.J.template bottomRows<3>() = task.J_w;
     const Mat3<S>& R = kin.oR_tip;
-    const Mat3<S>& Rd = options.target_rotation;
+    const Mat3<S>& Rd = target.rotation;
     task.error.template tail<3>() =
         S(0.5) * (R.col(0).cross(Rd.col(0)) + R.col(1).cross(Rd.col(1)) + R.col(2).cross(Rd.col(2)));
   }
@@ -99,9 +101,9 @@ CCR_FLATTEN void evaluate_task(const Model<S, N>& model, const KinematicsData<S,
 /// evaluate_task with the model's layout chosen at run time.
 template <typename S, int N, Task T>
 void evaluate_task(const Model<S, N>& model, const KinematicsData<S, N>& kin, const PathPoint<S>& desired,
-                   const SolverOptions<S>& options, TaskData<S, N, T>& task) {
+                   const OrientationPoint<S>& target, TaskData<S, N, T>& task) {
   dispatch_layout(model, 0, [&](auto layout) {
-    evaluate_task<decltype(layout)>(model, kin, desired, options, task);
+    evaluate_task<decltype(layout)>(model, kin, desired, target, task);
     return 0;
   });
 }
