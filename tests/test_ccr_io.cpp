@@ -149,11 +149,16 @@ TEST_CASE("trajectory columns: DESIGN section 6 names and order", "[io][columns]
   CHECK(c.back() == "status");
   CHECK(ccr::io::csv_header(sc).rfind("t_s,xd_m,yd_m,zd_m,", 0) == 0);
 
-  // The direction and pose tasks add the orientation error after status.
+  // The direction and pose tasks add the orientation error after status, then the desired
+  // direction (direction task) or rotation (pose task).
   const Scenario d = ccr::io::load_scenario_file(scenario_path("direction_task.toml"));
   const std::vector<std::string> cd = ccr::io::trajectory_columns(d);
-  CHECK(cd[cd.size() - 2] == "status");
-  CHECK(cd.back() == "eo_rad");
+  CHECK(std::vector<std::string>(cd.end() - 5, cd.end()) ==
+        std::vector<std::string>{"status", "eo_rad", "dx_des", "dy_des", "dz_des"});
+  const Scenario p = ccr::io::load_scenario_file(scenario_path("direction_task.toml"), {"solver.task=pose"});
+  const std::vector<std::string> cp = ccr::io::trajectory_columns(p);
+  CHECK(std::vector<std::string>(cp.end() - 6, cp.end()) ==
+        std::vector<std::string>{"status", "eo_rad", "qw_des", "qx_des", "qy_des", "qz_des"});
 }
 
 TEST_CASE("the paper run: tracking floor, positive arc lengths, finite rows", "[io][run]") {

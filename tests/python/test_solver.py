@@ -19,6 +19,10 @@ def expected_columns(robot, task="position"):
     names.append("status")
     if task != "position":
         names.append("eo_rad")
+    if task == "direction":
+        names += ["dx_des", "dy_des", "dz_des"]
+    if task == "pose":
+        names += ["qw_des", "qx_des", "qy_des", "qz_des"]
     return names
 
 
