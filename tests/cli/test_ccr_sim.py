@@ -218,6 +218,43 @@ def test_frames():
         check(max(abs(a - b) for a, b in zip(tip, row[7:10])) < 1e-12, "frames: the last frame is at the CSV's tip")
 
 
+def test_direction_path():
+    """scenarios/direction_path.toml end to end: the tool follows the per-waypoint directions
+    (slerp, quintic timing; computed here from the file's numbers), the motor angles are dL / r."""
+    with tempfile.TemporaryDirectory() as d:
+        rc, _, err = run(["-q", "--scenario", os.path.join(SCENARIOS, "direction_path.toml"), "-o", "dp.csv"], d)
+        check(rc == 0, f"direction_path.toml runs (got {rc}: {err})")
+        header, rows = read_csv(os.path.join(d, "dp.csv"))
+        col = {name: k for k, name in enumerate(header)}
+        check(header[col["status"] + 1:col["status"] + 5] == ["eo_rad", "dx_des", "dy_des", "dz_des"],
+              "the desired direction follows eo_rad")
+        check(header[-9:] == [f"phi{i}_{k}_rad" for i in (1, 2, 3) for k in (1, 2, 3)], "motor angles last")
+        times = [0.0, 1.5, 3.0, 4.5, 6.0]
+        s, c = 0.34202, 0.93969
+        dirs = [(0, 0, 1), (s, 0, c), (0, s, c), (-s, 0, c), (0, 0, 1)]
+        dirs = [tuple(v / math.sqrt(sum(x * x for x in d_)) for v in d_) for d_ in dirs]
+        worst_eo = worst_dir = worst_phi = 0.0
+        for r in rows:
+            t = r[col["t_s"]]
+            k = min(int(t // 1.5), 3)
+            tau = min(1.0, max(0.0, (t - times[k]) / 1.5))
+            u = tau ** 3 * (10 - 15 * tau + 6 * tau * tau)
+            a, b = dirs[k], dirs[k + 1]
+            w = math.acos(max(-1.0, min(1.0, sum(x * y for x, y in zip(a, b)))))
+            z = [(math.sin((1 - u) * w) * x + math.sin(u * w) * y) / math.sin(w) for x, y in zip(a, b)]
+            got = [r[col["dx_des"]], r[col["dy_des"]], r[col["dz_des"]]]
+            worst_dir = max(worst_dir, max(abs(g - e) for g, e in zip(got, z)))
+            worst_eo = max(worst_eo, r[col["eo_rad"]])
+            worst_phi = max(worst_phi, abs(r[col["phi2_1_rad"]] - r[col["dL2_1_m"]] / 0.01))
+        check(worst_dir < 1e-12, f"dx_des.. is the slerp of the waypoint directions (max diff {worst_dir})")
+        check(worst_eo < 1e-3, f"the tool follows the turning direction (max eo_rad {worst_eo} rad)")
+        check(worst_phi < 1e-12, f"phi = dL / spool_radius (max diff {worst_phi})")
+        rc, _, err = run(["--check", "--scenario", os.path.join(SCENARIOS, "direction_path.toml"),
+                          "--set", "path.directions=[[0, 0, 1], [0, 0, -1], [0, 0, 1], [0, 0, 1], [0, 0, 1]]"], d)
+        check(rc != 0 and "directions 1 and 2 are 180.000000 degrees apart" in err,
+              f"antipodal neighbours are refused with a clear message (got {rc}: {err})")
+
+
 def test_bad_inputs():
     """Each class of bad input: exit code, one message with its substring, nothing created or changed."""
     def write(d, name, text):
@@ -487,7 +524,7 @@ def test_signals_remove_temporaries():
 
 def main():
     for test in (test_default_run, test_overrides_and_outputs, test_help_version, test_examples, test_frames,
-                 test_bad_inputs, test_outputs_never_destroy_inputs_or_special_files, test_inputs_regular_bounded_valid,
+                 test_direction_path, test_bad_inputs, test_outputs_never_destroy_inputs_or_special_files, test_inputs_regular_bounded_valid,
                  test_signals_remove_temporaries):
         print("==", test.__name__)
         test()
