@@ -147,7 +147,8 @@ Solver(robot, task="position", *, dt=1e-3, gain=10.0, damping=1e-3,
        rest_gain=0.0, q_rest=None, limit_gain=0.0, limit_margin=0.1,
        enforce_limits=True, target_direction=(0, 0, 1), target_rotation=None,
        unreachable_error=1e-2, unreachable_window=200, ik_tolerance=1e-9,
-       ik_max_iterations=200, ik_max_step=0.2)
+       ik_max_iterations=200, ik_max_step=0.2, active_set_passes=0,
+       travel_sweeps=32, travel_halvings=30)
 
 task: "position" (3 rows, the paper's), "direction" (position and tool z axis, 5-DoF)
 or "pose" (position and tool orientation, 6-DoF). Every keyword is the field of
@@ -158,7 +159,9 @@ floor (adaptive); damping_max, singular_threshold (adaptive damping); rest_gain
 (limit avoidance); enforce_limits (project onto the robot's hard limits);
 target_direction (3,) unit (direction task), target_rotation (3, 3) (pose task);
 unreachable_error [m], unreachable_window (stall detection); ik_tolerance [m],
-ik_max_iterations, ik_max_step (one-shot IK). Bad options raise CcrError with the
+ik_max_iterations, ik_max_step (one-shot IK); active_set_passes (0: one per joint
+variable), travel_sweeps, travel_halvings: the caps of the loops inside one step
+(docs/solver.md, "What one step costs"). Bad options raise CcrError with the
 message of ccr::check_solver_options.
 
 Paths: a pyccr path (PaperPath, CirclePath, ...) is evaluated in C++; a Python
@@ -195,7 +198,8 @@ void bind_solver(py::module_& m) {
                          py::object rest_gain, py::object q_rest, py::object limit_gain, py::object limit_margin,
                          py::object enforce_limits, py::object target_direction, py::object target_rotation,
                          py::object unreachable_error, py::object unreachable_window, py::object ik_tolerance,
-                         py::object ik_max_iterations, py::object ik_max_step) {
+                         py::object ik_max_iterations, py::object ik_max_step, py::object active_set_passes,
+                         py::object travel_sweeps, py::object travel_halvings) {
                const ccr::Task t = task_arg(task);
                py::dict kw;
                kw["dt"] = dt;
@@ -216,6 +220,9 @@ void bind_solver(py::module_& m) {
                kw["ik_tolerance"] = ik_tolerance;
                kw["ik_max_iterations"] = ik_max_iterations;
                kw["ik_max_step"] = ik_max_step;
+               kw["active_set_passes"] = active_set_passes;
+               kw["travel_sweeps"] = travel_sweeps;
+               kw["travel_halvings"] = travel_halvings;
                return std::make_unique<Solver>(robot, t, options_from(robot, t, kw));
              }),
              py::arg("robot"), py::arg("task") = "position", py::kw_only(), py::arg("dt") = kDefaults.dt,
@@ -226,7 +233,9 @@ void bind_solver(py::module_& m) {
              py::arg("enforce_limits") = kDefaults.enforce_limits, py::arg("target_direction") = py::make_tuple(0.0, 0.0, 1.0),
              py::arg("target_rotation") = py::none(), py::arg("unreachable_error") = kDefaults.unreachable_error,
              py::arg("unreachable_window") = kDefaults.unreachable_window, py::arg("ik_tolerance") = kDefaults.ik_tolerance,
-             py::arg("ik_max_iterations") = kDefaults.ik_max_iterations, py::arg("ik_max_step") = kDefaults.ik_max_step);
+             py::arg("ik_max_iterations") = kDefaults.ik_max_iterations, py::arg("ik_max_step") = kDefaults.ik_max_step,
+             py::arg("active_set_passes") = kDefaults.active_set_passes,
+             py::arg("travel_sweeps") = kDefaults.travel_sweeps, py::arg("travel_halvings") = kDefaults.travel_halvings);
 
   solver.def_property_readonly("robot", &Solver::robot, "The robot (shared, immutable).")
       .def_property_readonly("task", [](const Solver& s) { return ccr::to_string(s.task()); },
@@ -403,6 +412,9 @@ py::dict options_dict(const ccr::SolverOptions<double>& o, ccr::Task task) {
   d["ik_tolerance"] = o.ik_tolerance;
   d["ik_max_iterations"] = o.ik_max_iterations;
   d["ik_max_step"] = o.ik_max_step;
+  d["active_set_passes"] = o.active_set_passes;
+  d["travel_sweeps"] = o.travel_sweeps;
+  d["travel_halvings"] = o.travel_halvings;
   return d;
 }
 
@@ -415,7 +427,8 @@ ccr::SolverOptions<double> options_from(const Robot& robot, ccr::Task task, cons
   static const char* const known[] = {"dt", "gain", "damping", "damping_mode", "damping_max", "singular_threshold",
                                       "rest_gain", "q_rest", "limit_gain", "limit_margin", "enforce_limits",
                                       "target_direction", "target_rotation", "unreachable_error",
-                                      "unreachable_window", "ik_tolerance", "ik_max_iterations", "ik_max_step"};
+                                      "unreachable_window", "ik_tolerance", "ik_max_iterations", "ik_max_step",
+                                      "active_set_passes", "travel_sweeps", "travel_halvings"};
   for (auto item : kw) {
     const std::string key = py::str(item.first).cast<std::string>();
     bool found = false;
@@ -492,6 +505,9 @@ ccr::SolverOptions<double> options_from(const Robot& robot, ccr::Task task, cons
   number("ik_tolerance", o.ik_tolerance);
   integer("ik_max_iterations", o.ik_max_iterations);
   number("ik_max_step", o.ik_max_step);
+  integer("active_set_passes", o.active_set_passes);
+  integer("travel_sweeps", o.travel_sweeps);
+  integer("travel_halvings", o.travel_halvings);
   return o;
 }
 

@@ -165,7 +165,9 @@ const std::vector<std::string> kSolverKeys = {
     "target_rotation_rpy_deg", "q0",
     "start_on_path", "ik_tolerance",
     "ik_max_iterations", "ik_max_step",
-    "unreachable_error", "unreachable_window"};
+    "unreachable_error", "unreachable_window",
+    "active_set_passes", "travel_sweeps",
+    "travel_halvings"};
 const std::vector<std::string> kOutputKeys = {"file", "decimation"};
 
 const std::vector<std::string> kLayouts = {"paper", "constant_disks", "varied_disks", "explicit", "none"};
@@ -948,6 +950,22 @@ void Parser::parse_solver_options(Scenario& sc, const Model<double, Dynamic>& mo
     o.ik_max_iterations = static_cast<int>(w);
   }
   if (auto v = opt_number(solver_, "solver", "ik_max_step")) o.ik_max_step = *v;
+  // The caps of the loops inside one step (docs/solver.md, "What one step costs").
+  struct Cap {
+    const char* name;
+    int* field;
+    int lo;
+  };
+  for (const Cap& cap : {Cap{"active_set_passes", &o.active_set_passes, 0}, Cap{"travel_sweeps", &o.travel_sweeps, 1},
+                         Cap{"travel_halvings", &o.travel_halvings, 1}}) {
+    const std::string key = std::string("solver.") + cap.name;
+    if (const toml::node* n = node_at(solver_, cap.name)) {
+      const long long w = integer(key, *n);
+      if (w < cap.lo || w > 1000000)
+        fail(key, n, "must be an integer in " + std::to_string(cap.lo) + "..1000000 (got " + repr(*n) + ")");
+      *cap.field = static_cast<int>(w);
+    }
+  }
   if (const toml::node* n = node_at(solver_, "start_on_path")) sc.start_on_path = boolean("solver.start_on_path", *n);
 
   const BuildResult checked = check_solver_options(model, o, sc.task);
@@ -1423,6 +1441,9 @@ std::string scenario_json(const Scenario& sc) {
   w.key("ik_tolerance").value(o.ik_tolerance);
   w.key("ik_max_iterations").value(o.ik_max_iterations);
   w.key("ik_max_step").value(o.ik_max_step);
+  w.key("active_set_passes").value(o.active_set_passes);
+  w.key("travel_sweeps").value(o.travel_sweeps);
+  w.key("travel_halvings").value(o.travel_halvings);
   w.key("q0").numbers(to_vector(sc.q0));
   w.key("start_on_path").value(sc.start_on_path);
   w.end_object();

@@ -722,3 +722,29 @@ TEST_CASE("SHA-256: the FIPS 180-4 / NIST test vectors", "[io][sha256]") {
   }
   CHECK(sha256_hex(std::string(56, 'a')) == "b35439a4ac6f0948b6d6f9e3c6af0f5f590ce20f1bde7090ef7970686ec6738a");
 }
+
+TEST_CASE("the step's caps as scenario keys: solver.active_set_passes, travel_sweeps, travel_halvings", "[io][scenario]") {
+  const Scenario sc = ccr::io::paper_scenario({"solver.active_set_passes=2", "solver.travel_sweeps=5",
+                                               "solver.travel_halvings=7", "limits.cable_travel=0.2"});
+  CHECK(sc.solver.active_set_passes == 2);
+  CHECK(sc.solver.travel_sweeps == 5);
+  CHECK(sc.solver.travel_halvings == 7);
+  CHECK(ccr::io::scenario_json(sc).find("\"travel_halvings\": 7") != std::string::npos);
+  // The solver's bounds follow them: 4 + 5 + 7 + 1 evaluations, 4 (1 + 2) solves.
+  ccr::Model<double, ccr::Dynamic> model;
+  REQUIRE(ccr::make_model(sc.robot, model).status == ccr::Status::ok);
+  const ccr::ClikSolver<double, ccr::Dynamic> solver(model, sc.solver);
+  CHECK(solver.max_evaluations_per_step() == 17);
+  CHECK(solver.max_solves_per_step() == 12);
+  // Defaults when absent.
+  const Scenario d = ccr::io::paper_scenario();
+  CHECK(d.solver.active_set_passes == 0);
+  CHECK(d.solver.travel_sweeps == 32);
+  CHECK(d.solver.travel_halvings == 30);
+  CHECK_THAT(error_of([] { ccr::io::paper_scenario({"solver.travel_sweeps=0"}); }),
+             Catch::Contains("solver.travel_sweeps: must be an integer in 1..1000000 (got 0)"));
+  CHECK_THAT(error_of([] { ccr::io::paper_scenario({"solver.active_set_passes=-1"}); }),
+             Catch::Contains("solver.active_set_passes: must be an integer in 0..1000000 (got -1)"));
+  CHECK_THAT(error_of([] { ccr::io::paper_scenario({"solver.travel_halvings=2.5"}); }),
+             Catch::Contains("solver.travel_halvings: must be an integer"));
+}

@@ -264,14 +264,34 @@ class LinePath(Path):
     duration: float
 
 class WaypointPath(Path):
-    def __init__(self, times: ArrayLike, points: ArrayLike) -> None: ...
+    def __init__(
+        self,
+        times: ArrayLike,
+        points: ArrayLike,
+        *,
+        directions: Optional[ArrayLike] = None,
+        rotations: Optional[ArrayLike] = None,
+    ) -> None: ...
     times: F64
     points: F64
+    directions: Optional[F64]  # (K, 3) unit tool z axes, or None
+    rotations: Optional[F64]  # (K, 4) unit quaternions [w, x, y, z], or None
+    def orientation(self, t: float) -> Optional[Tuple[F64, F64, F64, F64]]: ...
 
 class SampledPath(Path):
-    def __init__(self, times: ArrayLike, points: ArrayLike) -> None: ...
+    def __init__(
+        self,
+        times: ArrayLike,
+        points: ArrayLike,
+        *,
+        directions: Optional[ArrayLike] = None,
+        rotations: Optional[ArrayLike] = None,
+    ) -> None: ...
     times: F64
     points: F64
+    directions: Optional[F64]  # (K, 3) unit tool z axes, or None
+    rotations: Optional[F64]  # (K, 4) unit quaternions [w, x, y, z], or None
+    def orientation(self, t: float) -> Optional[Tuple[F64, F64, F64, F64]]: ...
 
 class RateResult(_Convention):
     @property
