@@ -156,8 +156,25 @@ void check_model(const char* label) {
 
   // 4. Invalid input is reported by status (kappa = 0 in the paper chart), not by an exception.
   ccr::KinematicsData<S, N> kin(model);
-  q[0] = S(0);
-  if (ccr::forward_kinematics(model, kin, q) != ccr::Status::invalid_input) fail("kappa = 0 was accepted", label);
+  ccr::JointVector<S, N> q_bad = q;
+  q_bad[0] = S(0);
+  if (ccr::forward_kinematics(model, kin, q_bad) != ccr::Status::invalid_input) fail("kappa = 0 was accepted", label);
+
+  // 5. The direction task following a direction per sample (slerp in the step).
+  ccr::SampledPath<S> path;
+  path.times = {S(0), S(0.05)};
+  kin.status = ccr::forward_kinematics(model, kin, q);
+  path.points = {kin.tip_position(), kin.tip_position()};
+  const ccr::Vec3<S> z = kin.tip_rotation().col(2);
+  path.orientation.directions = {z, (z + S(0.05) * ccr::Vec3<S>::UnitX()).normalized()};
+  if (ccr::check_path(ccr::AnyPath<S>(path)).status != ccr::Status::ok) fail("the sampled directions were refused", label);
+  ccr::SolverOptions<S> options;
+  options.enforce_limits = false;
+  ccr::ClikSolver<S, N, ccr::Task::direction> solver(model, options);
+  for (int k = 0; k < 20; ++k)
+    if (solver.step(path, S(k) * options.dt, q) == ccr::Status::invalid_input) fail("a direction-task step failed", label);
+  if (!finite(solver.task_error()) || !(solver.task_error().norm() < S(1e-2)))
+    fail("the direction task lost its turning target", label);
 }
 
 }  // namespace
