@@ -188,6 +188,7 @@ class ClikSolver {
   CCR_ALWAYS_INLINE PathPoint<S> desired_at(const Path& path, S t) noexcept {
     if constexpr (T != Task::position) {
       const OrientationKind kind = evaluate_orientation(path, t, orientation_);
+      if (kind == OrientationKind::none) fixed_orientation();
       orientation_refused_ = T == Task::pose && kind == OrientationKind::direction;
     }
     return evaluate_path(path, t);
@@ -227,6 +228,7 @@ class ClikSolver {
       step_far_ = !(task_.error.squaredNorm() < options_.unreachable_error * options_.unreachable_error);
       if (step_far_) {
         step_desired_ = desired_.position;
+        if constexpr (T == Task::direction) step_direction_ = orientation_.direction;
         step_error_ = task_.error;
         step_command_ = task_.error.dot(v);
       }
@@ -314,7 +316,8 @@ class ClikSolver {
   /// robot's own motion closed less than half of the error it was commanded to close. Per
   /// step, the commanded part is (e . v) h and the closed part e . (dxd - de) (= e . dx, the
   /// task's own displacement), e and v = xd_dot + Kp e at the step's start, dxd and de the
-  /// changes of the desired point and of the error to the step's last evaluation. A target
+  /// changes of the desired point (with a turning orientation target: the direction's change,
+  /// or w_d h for the pose) and of the error to the step's last evaluation. A target
   /// beyond reach and a limit that pins the robot close nothing; tracking with a steady lag
   /// (the tip moving with the target) closes what it is commanded to, and converging halves
   /// the error. The status holds until the next window ends or the error falls below
@@ -331,6 +334,10 @@ class ClikSolver {
     }
     TaskVector moved = step_error_ - task_.error;  // -de
     moved.template head<3>() += desired_.position - step_desired_;  // + dxd
+    // The orientation rows' share of dxd: the direction's change, or (pose) the rotation
+    // the target turned through, w_d h to first order.
+    if constexpr (T == Task::direction) moved.template tail<3>() += orientation_.direction - step_direction_;
+    if constexpr (T == Task::pose) moved.template tail<3>() += h * orientation_.angular_velocity;
     closed_sum_ += step_error_.dot(moved);
     commanded_sum_ += step_command_ * h;
     if (++stall_ == options_.unreachable_window) {
@@ -424,6 +431,7 @@ class ClikSolver {
   typename Task_::Jacobian J_free_;  ///< task_.J before clamping (clamped_damped_solve)
   Joints q0dot_free_;            ///< q0dot_ before clamping
   Vec3<S> step_desired_ = Vec3<S>::Zero();   ///< desired position at the step's start [m]
+  Vec3<S> step_direction_ = Vec3<S>::UnitZ();  ///< desired direction at the step's start (direction task)
   TaskVector step_error_ = TaskVector::Zero();  ///< task error e at the step's start
   S step_command_ = S(0);        ///< e . v at the step's start: the error the step is commanded to close, per second
   int stall_ = 0;                ///< steps in the current window (update_stall)
