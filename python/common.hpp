@@ -336,8 +336,17 @@ class SolverPath {
  public:
   /// From a pyccr path object or a callable (either must outlive this); else CcrError.
   explicit SolverPath(py::handle obj);
+  using Scalar = double;
   ccr::PathPoint<double> operator()(double t) const {
     return builtin_ ? ccr::evaluate_path(*builtin_, t) : (*callable_)(t);
+  }
+  /// The built-in path's desired orientation (ccr::evaluate_orientation); none for a callable.
+  ccr::OrientationKind orientation_at(double t, ccr::OrientationPoint<double>& out) const noexcept {
+    return builtin_ ? ccr::evaluate_orientation(*builtin_, t, out) : ccr::OrientationKind::none;
+  }
+  /// What the built-in path's orientation track holds (none for a callable).
+  ccr::OrientationKind orientation_kind() const noexcept {
+    return builtin_ ? ccr::orientation_kind(*builtin_) : ccr::OrientationKind::none;
   }
   /// Raises the callable's recorded exception, if any.
   void rethrow() const {
@@ -381,12 +390,9 @@ ccr::Task task_arg(py::handle obj);
 ccr::DampingMode damping_mode_arg(py::handle obj);
 
 // ---------------------------------------------------------------------------
-// Trajectories (DESIGN section 6): the CSV columns and the values of a record. With
-// ccr_io built in, both come from ccr::io (trajectory_columns, trajectory_row), so a
-// run's dict has exactly ccr_sim's columns; without it, from the fallback in common.cpp.
-
-/// Per-section numbering of cables: cable j (0-based) is cable number_in_section[j] (1-based) of its section.
-std::vector<int> cable_numbers_in_section(const ccr::RobotSpec<double>& spec);
+// Trajectories (DESIGN section 6): the CSV columns and the values of a record, from the
+// one table of columns (ccr/columns.hpp) with or without ccr_io, so a run's dict has
+// exactly ccr_sim's columns.
 
 /// Collects the rows of a run in C++, straight into one preallocated NumPy block
 /// (columns x capacity), and hands them to Python as a dict of 1-D arrays, one per
@@ -414,6 +420,8 @@ class Trajectory {
     record_.x = rec.x;
     record_.e = rec.e;
     record_.orientation_error = rec.orientation_error;
+    record_.direction_d = rec.direction_d;
+    record_.rotation_d = rec.rotation_d;
     record_.q = rec.q;
     record_.qdot = rec.qdot;
     record_.s = rec.s;

@@ -148,7 +148,7 @@ const std::vector<std::string> kRobotKeys = {"lengths",        "chart",         
                                              "base_rotation_rpy_deg",            "tool_offset",
                                              "tool_rotation",  "tool_rotation_rpy", "tool_rotation_rpy_deg"};
 const std::vector<std::string> kSpacerKeys = {"after", "length"};
-const std::vector<std::string> kCableCommonKeys = {"layout", "model", "disk_gaps", "disk_thickness"};
+const std::vector<std::string> kCableCommonKeys = {"layout", "model", "disk_gaps", "disk_thickness", "spool_radius"};
 const std::vector<std::string> kCableListKeys = {"section", "radius", "angle", "angle_deg"};
 const std::vector<std::string> kLimitKeys = {"beta_max",    "beta_max_deg",  "kappa_max",  "s_min",
                                              "s_min_ratio", "s_max",         "s_max_ratio", "cable_travel"};
@@ -165,7 +165,9 @@ const std::vector<std::string> kSolverKeys = {
     "target_rotation_rpy_deg", "q0",
     "start_on_path", "ik_tolerance",
     "ik_max_iterations", "ik_max_step",
-    "unreachable_error", "unreachable_window"};
+    "unreachable_error", "unreachable_window",
+    "active_set_passes", "travel_sweeps",
+    "travel_halvings"};
 const std::vector<std::string> kOutputKeys = {"file", "decimation"};
 
 const std::vector<std::string> kLayouts = {"paper", "constant_disks", "varied_disks", "explicit", "none"};
@@ -183,8 +185,8 @@ std::vector<std::string> layout_keys(const std::string& layout) {
 std::vector<std::string> path_keys(const std::string& type) {
   if (type == "circle") return {"center", "radius", "omega", "phase", "phase_deg", "e1", "e2"};
   if (type == "line") return {"start", "end", "t0", "duration"};
-  if (type == "waypoints") return {"times", "points"};
-  if (type == "samples") return {"times", "points", "file"};
+  if (type == "waypoints") return {"times", "points", "directions", "rotations"};
+  if (type == "samples") return {"times", "points", "file", "directions", "rotations"};
   return {};
 }
 
@@ -409,6 +411,9 @@ class Parser {
   void parse_q0(Scenario& sc, const Model<double, Dynamic>& model);
   void parse_output(Scenario& sc);
   std::vector<Vec3<double>> points(const std::string& key, const toml::node& n) const;
+  std::vector<Eigen::VectorXd> unit_vectors(const std::string& key, const toml::node& n, int size,
+                                            const std::string& what) const;
+  void parse_orientation_track(const Scenario& sc, OrientationTrack<double>& track) const;
   void read_samples_csv(const std::string& key, const toml::node& n, SampledPath<double>& path, Scenario& sc) const;
 
   const toml::table& root_;
@@ -618,6 +623,23 @@ void Parser::parse_cables(Scenario& sc) {
     cable_order_.resize(r.cables.size());
     for (std::size_t k = 0; k < cable_order_.size(); ++k) cable_order_[k] = k;
   }
+  // Spool radii (motor-angle columns): one number for every cable, or one per cable in the
+  // order the cables are listed; make_model checks the values.
+  if (const toml::node* sp = node_at(cables_, "spool_radius")) {
+    const std::size_t count = r.cables.size();
+    if (count == 0) fail("cables.spool_radius", sp, "the robot has no cables to wind (layout \"none\")");
+    if (sp->is_number()) {
+      const double radius = number("cables.spool_radius", *sp);
+      if (!std::isfinite(radius) || !(radius > 0))
+        fail("cables.spool_radius", sp, "a spool radius must be finite and > 0 m (got " + repr(*sp) + ")");
+      r.spool_radii.assign(count, radius);
+    } else {
+      r.spool_radii = numbers("cables.spool_radius", *sp);
+      if (r.spool_radii.size() != count)
+        fail("cables.spool_radius", sp, "must be a number (every cable) or an array of " + std::to_string(count) +
+                                            " numbers, one per cable (got " + std::to_string(r.spool_radii.size()) + ")");
+    }
+  }
 }
 
 void Parser::parse_limits(Scenario& sc) {
@@ -664,6 +686,54 @@ std::vector<Vec3<double>> Parser::points(const std::string& key, const toml::nod
     out.emplace_back(p[0], p[1], p[2]);
   }
   return out;
+}
+
+/// An array of vectors of `size` numbers, each of norm within kTypedUnitTolerance of 1, normalised.
+std::vector<Eigen::VectorXd> Parser::unit_vectors(const std::string& key, const toml::node& n, int size,
+                                                  const std::string& what) const {
+  const toml::array& a = array(key, n);
+  std::vector<Eigen::VectorXd> out;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const std::string at = "element " + std::to_string(k + 1);
+    if (!a[k].is_array()) fail(key, &n, at + " must be " + what + " (got " + describe(a[k]) + ")");
+    const std::vector<double> v = numbers(key, a[k]);
+    if (static_cast<int>(v.size()) != size)
+      fail(key, &n, at + " must be " + what + " (got " + std::to_string(v.size()) + " numbers)");
+    Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(v.data(), size);
+    const double norm = x.norm();
+    if (!x.allFinite() || !(std::abs(norm - 1) <= kTypedUnitTolerance))
+      fail(key, &n, at + " must have norm 1 (within " + short_double(kTypedUnitTolerance) + "; it is then normalised), got " + repr(a[k]) +
+                        " of norm " + short_double(norm));
+    out.push_back(x / norm);
+  }
+  return out;
+}
+
+/// path.directions or path.rotations of a waypoint or sampled path, for the task that follows them.
+void Parser::parse_orientation_track(const Scenario& sc, OrientationTrack<double>& track) const {
+  const toml::node* dirs = node_at(path_, "directions");
+  const toml::node* rots = node_at(path_, "rotations");
+  if (dirs && rots) fail("path.rotations", rots, "give path.directions or path.rotations, not both");
+  if (!dirs && !rots) return;
+  const std::string key = dirs ? "path.directions" : "path.rotations";
+  const toml::node* node = dirs ? dirs : rots;
+  if (sc.task == Task::position)
+    fail(key, node, "needs an orientation task: set solver.task = \"direction\"" +
+                        std::string(rots ? " or \"pose\"" : "") + " (the position task follows no orientation)");
+  if (dirs && sc.task == Task::pose)
+    fail(key, node, "a direction per point does not fix a rotation: the pose task needs path.rotations "
+                    "(quaternions [w, x, y, z])");
+  const std::string fixed = sc.task == Task::direction
+                                ? (node_at(solver_, "target_direction") ? "solver.target_direction" : "")
+                                : target_rotation_key_;
+  if (!fixed.empty()) fail(key, node, "give " + key + " or " + fixed + " (a fixed target), not both");
+  if (dirs) {
+    for (const Eigen::VectorXd& d : unit_vectors(key, *dirs, 3, "a unit vector [x, y, z]"))
+      track.directions.push_back(Vec3<double>(d[0], d[1], d[2]));
+  } else {
+    for (const Eigen::VectorXd& q : unit_vectors(key, *rots, 4, "a unit quaternion [w, x, y, z]"))
+      track.rotations.push_back(Eigen::Quaterniond(q[0], q[1], q[2], q[3]));
+  }
 }
 
 void Parser::read_samples_csv(const std::string& key, const toml::node& n, SampledPath<double>& path,
@@ -784,6 +854,7 @@ void Parser::parse_path(Scenario& sc) {
     WaypointPath<double> w;
     w.times = numbers("path.times", required("times", "the times t_k in s, strictly increasing"));
     w.points = points("path.points", required("points", "the points [[x, y, z], ...] in m, one per time"));
+    parse_orientation_track(sc, w.orientation);
     sc.path = w;
   } else {  // samples
     SampledPath<double> s;
@@ -798,6 +869,7 @@ void Parser::parse_path(Scenario& sc) {
       s.times = numbers("path.times", required("times", "the sample times in s (or path.file, a CSV with t, x, y, z)"));
       s.points = points("path.points", required("points", "the sampled points [[x, y, z], ...] in m"));
     }
+    parse_orientation_track(sc, s.orientation);
     sc.path = s;
   }
   const BuildResult checked = check_path(sc.path);
@@ -878,6 +950,22 @@ void Parser::parse_solver_options(Scenario& sc, const Model<double, Dynamic>& mo
     o.ik_max_iterations = static_cast<int>(w);
   }
   if (auto v = opt_number(solver_, "solver", "ik_max_step")) o.ik_max_step = *v;
+  // The caps of the loops inside one step (docs/solver.md, "What one step costs").
+  struct Cap {
+    const char* name;
+    int* field;
+    int lo;
+  };
+  for (const Cap& cap : {Cap{"active_set_passes", &o.active_set_passes, 0}, Cap{"travel_sweeps", &o.travel_sweeps, 1},
+                         Cap{"travel_halvings", &o.travel_halvings, 1}}) {
+    const std::string key = std::string("solver.") + cap.name;
+    if (const toml::node* n = node_at(solver_, cap.name)) {
+      const long long w = integer(key, *n);
+      if (w < cap.lo || w > 1000000)
+        fail(key, n, "must be an integer in " + std::to_string(cap.lo) + "..1000000 (got " + repr(*n) + ")");
+      *cap.field = static_cast<int>(w);
+    }
+  }
   if (const toml::node* n = node_at(solver_, "start_on_path")) sc.start_on_path = boolean("solver.start_on_path", *n);
 
   const BuildResult checked = check_solver_options(model, o, sc.task);
@@ -973,6 +1061,11 @@ Scenario Parser::parse() {
     std::vector<CableSpec<double>> sorted;
     for (std::size_t k : cable_order_) sorted.push_back(sc.robot.cables[k]);
     sc.robot.cables = sorted;
+    if (!sc.robot.spool_radii.empty()) {
+      std::vector<double> radii;
+      for (std::size_t k : cable_order_) radii.push_back(sc.robot.spool_radii[k]);
+      sc.robot.spool_radii = radii;
+    }
   }
 
   solver_ = table_at(root_, "", "solver");
@@ -1262,6 +1355,7 @@ std::string scenario_json(const Scenario& sc) {
     w.key("angle_rad").value(c.angle);
     w.key("angle_deg").value(c.angle / kDeg);
     w.key("rest_length_m").value(model.cable_rest_length[static_cast<Eigen::Index>(k)]);
+    if (!r.spool_radii.empty()) w.key("spool_radius_m").value(r.spool_radii[r.spool_radii.size() == 1 ? 0 : k]);
     w.end_object();
   }
   w.end_array();
@@ -1300,6 +1394,15 @@ std::string scenario_json(const Scenario& sc) {
           w.key("times_s").numbers(p.times);
           w.key("points_m");
           write_points(w, p.points);
+          if (!p.orientation.directions.empty()) {
+            w.key("directions");
+            write_points(w, p.orientation.directions);
+          }
+          if (!p.orientation.rotations.empty()) {
+            w.key("rotations_wxyz").begin_array();
+            for (const Eigen::Quaterniond& q : p.orientation.rotations) w.numbers(std::vector<double>{q.w(), q.x(), q.y(), q.z()});
+            w.end_array();
+          }
         }
       },
       sc.path);
@@ -1338,6 +1441,9 @@ std::string scenario_json(const Scenario& sc) {
   w.key("ik_tolerance").value(o.ik_tolerance);
   w.key("ik_max_iterations").value(o.ik_max_iterations);
   w.key("ik_max_step").value(o.ik_max_step);
+  w.key("active_set_passes").value(o.active_set_passes);
+  w.key("travel_sweeps").value(o.travel_sweeps);
+  w.key("travel_halvings").value(o.travel_halvings);
   w.key("q0").numbers(to_vector(sc.q0));
   w.key("start_on_path").value(sc.start_on_path);
   w.end_object();
