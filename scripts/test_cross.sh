@@ -106,12 +106,12 @@ aarch64() {
   cross_tools aarch64-linux-gnu-g++ qemu-aarch64 || return 0
   local dir="$CCR_ROOT/build/aarch64"
   # The core's suites only: no toml++ (ccr_io is x86-64 here), no apps, benchmarks or Python.
-  # CCR_NO_FORCED_INLINE (include/ccr/detail/config.hpp): a third of the compile time. The
-  # suites' tolerances hold for any contraction GCC chooses (tests/support/platform.hpp), and
-  # the firmware stage runs the forced-inline code on ARM against the host to 1e-12 m.
+  # The tests compile without forced inlining (tests/CMakeLists.txt); their tolerances hold
+  # for any contraction GCC chooses (tests/support/platform.hpp), and the firmware stage runs
+  # the forced-inline code on ARM against the host to 1e-12 m.
   ccr_configure "$dir" "-DCMAKE_TOOLCHAIN_FILE=$CCR_ROOT/cmake/aarch64-linux-gnu.cmake" \
     -DCMAKE_BUILD_TYPE=Release -DCCR_BUILD_APPS=OFF -DCCR_BUILD_BENCH=OFF -DCCR_BUILD_PYTHON=OFF \
-    -DCMAKE_DISABLE_FIND_PACKAGE_tomlplusplus=ON -DCMAKE_CXX_FLAGS=-DCCR_NO_FORCED_INLINE
+    -DCMAKE_DISABLE_FIND_PACKAGE_tomlplusplus=ON
   local suites=(test_alloc_counter_selftest test_kinematics test_cables test_clik test_clik_tasks)
   ccr_build "$dir" --target "${suites[@]}"
   # long double is IEEE quad in software on aarch64, and everything runs emulated: the

@@ -9,8 +9,14 @@ include(Catch)
 # Settings shared by every test executable.
 add_library(ccr_test_options INTERFACE)
 target_link_libraries(ccr_test_options INTERFACE ccr::ccr)
+# CCR_NO_FORCED_INLINE (include/ccr/detail/config.hpp): the tests compile the kernels
+# without always_inline/flatten, in every build. On x86-64 (SSE2, no contraction) that
+# gives the same numbers as the shipped code, for a half to a third of the compile time
+# (docs/testing.md); the shipped, forced-inline code is what the benchmarks, ccr_sim,
+# pyccr (the python stage) and the firmware (checked against the host) run.
 target_compile_definitions(ccr_test_options INTERFACE
   EIGEN_RUNTIME_NO_MALLOC
+  CCR_NO_FORCED_INLINE
   CCR_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # "support/alloc_counter.hpp" and "alloc_counter.hpp" both resolve.
 target_include_directories(ccr_test_options INTERFACE

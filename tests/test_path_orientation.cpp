@@ -339,7 +339,7 @@ TEST_CASE("path.directions and path.rotations in a scenario: the bad keys", "[or
   CHECK_THAT(error("directions = [[0, 0, 1]]", "task = \"direction\""),
              Catch::Contains("path (waypoints): 1 directions but 2 points (one per point)"));
   CHECK_THAT(error("directions = [[0, 0, 1], [0, 0, 2]]", "task = \"direction\""),
-             Catch::Contains("path.directions: element 2 must have norm 1 (within 1e-3; it is then normalised), got "
+             Catch::Contains("path.directions: element 2 must have norm 1 (within 0.001; it is then normalised), got "
                              "[0, 0, 2] of norm 2"));
   CHECK_THAT(error("directions = [[0, 0, 1], [0, 1]]", "task = \"direction\""),
              Catch::Contains("path.directions: element 2 must be a unit vector [x, y, z] (got 2 numbers)"));

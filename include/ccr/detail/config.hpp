@@ -24,8 +24,8 @@
 /// CCR_NO_FORCED_INLINE (define it before including ccr) turns CCR_ALWAYS_INLINE and
 /// CCR_FLATTEN below into plain `inline` and nothing: the same results on targets without
 /// FMA contraction (x86-64 SSE2), slower code, and a third of the compile time and two
-/// thirds of the memory of a sanitizer build (the sanitizer test builds use it:
-/// docs/testing.md). Release builds, benchmarks and the cross targets keep the forcing.
+/// thirds of the memory of a test unit (the tests and the sanitizer builds use it:
+/// docs/testing.md). ccr_sim, the benchmarks, pyccr and the firmware keep the forcing.
 ///
 /// Forces inlining of a small per-section kernel into its loop, so that its values stay in
 /// registers instead of being spilled around a call.
