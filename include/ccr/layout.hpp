@@ -59,13 +59,22 @@ constexpr bool one_chart_enabled() {
   return count == 1;
 }
 
-/// f(Uniform<C>{}) when every section of model is of kind C, else f(Mixed{}).
+/// f(Uniform<C>{}) when every section of model is of kind C and N is fixed, else
+/// f(Mixed{}). A Dynamic model always takes Mixed: its sizes are run-time values anyway, so
+/// a copy of every kernel per kind would buy only constant offsets and no per-section
+/// switch (docs/benchmarks.md: clik_step with --size dynamic), for one copy instead of one per
+/// chart in every unit that instantiates it (ccr_io's runs, pyccr, the tests).
 template <typename S, int N, typename R, typename F>
 R dispatch_layout(const Model<S, N>& model, R fallback, F&& f) {
-  if constexpr (!one_chart_enabled()) {
-    if (model.mixed) return f(Mixed{});
+  if constexpr (N == Dynamic && !one_chart_enabled()) {
+    static_cast<void>(fallback);
+    return f(Mixed{});
+  } else {
+    if constexpr (!one_chart_enabled()) {
+      if (model.mixed) return f(Mixed{});
+    }
+    return dispatch_chart(model.chart, fallback, [&](auto c) { return f(Uniform<decltype(c)::value>{}); });
   }
-  return dispatch_chart(model.chart, fallback, [&](auto c) { return f(Uniform<decltype(c)::value>{}); });
 }
 
 /// f(i, SectionKind<C>{}) for every section i, C its kind: one dispatch for a robot of one
