@@ -30,11 +30,13 @@
 
 namespace ccr {
 
-/// Workspace of the cable router: one per thread, built once from a model.
+/// Workspace of the cable router: one per thread, built once from a model. S is the
+/// model's scalar, or a packet of lanes of it (ccr::Lanes, batch/batch.hpp).
 template <typename S, int N>
 struct CableData {
   /// Sizes every buffer for model (the only allocation, and only for N = Dynamic).
-  explicit CableData(const Model<S, N>& model)
+  template <typename ModelScalar>
+  explicit CableData(const Model<ModelScalar, N>& model)
       : length(model.cable_count),
         delta(model.cable_count),
         delta_bend(model.cable_count),
@@ -49,32 +51,34 @@ struct CableData {
   SectionVector<S, N> a, b, c;   ///< length terms [m], [rad·1], [rad·1]
   SectionVector<S, N> D, T, k;   ///< gradient terms: sinc'(phi)/(4 m^2 phi), t sinc(phi)/(4m), sinc(phi)
   SectionVector<S, N> prefix_a, prefix_b, prefix_c, prefix_s;  ///< sums of a, b, c, s over sections 1..i
-  Status status = Status::invalid_input;  ///< status of the last cable_lengths
+  StatusOf<S> status = Status::invalid_input;  ///< status of the last cable_lengths
 };
 
 namespace detail {
 
-/// Per-section length and gradient terms of the model's length model.
-template <typename S, int N>
-void cable_section_terms(const Model<S, N>& model, const SectionState<S>& st, S& a, S& b, S& c, S& D, S& T, S& k) {
+/// Per-section length and gradient terms of the model's length model (X: the model's
+/// scalar S or lanes of it).
+template <typename S, int N, typename X>
+void cable_section_terms(const Model<S, N>& model, const SectionState<X>& st, X& a, X& b, X& c, X& D, X& T, X& k) {
   if (model.cable_model == CableModel::continuous) {
     a = st.s;
     b = st.u;
     c = st.v;
-    D = S(0);
-    T = S(0);
-    k = S(1);
+    D = X(0);
+    T = X(0);
+    k = X(1);
     return;
   }
-  const S m = S(model.disk_gaps);
-  const S phi = st.beta / (S(2) * m);
-  const ArcFunctions<S> fn = arc_functions(phi);
+  const X m = X(S(model.disk_gaps));
+  const X t = X(model.disk_thickness);
+  const X phi = st.beta / (X(2) * m);
+  const ArcFunctions<X> fn = arc_functions(phi);
   k = fn.f;
-  a = k * st.s + m * model.disk_thickness * phi * phi * fn.g;
+  a = k * st.s + m * t * phi * phi * fn.g;
   b = k * st.u;
   c = k * st.v;
-  D = fn.df / (S(4) * m * m);
-  T = model.disk_thickness * fn.f / (S(4) * m);
+  D = fn.df / (X(4) * m * m);
+  T = t * fn.f / (X(4) * m);
 }
 
 /// Gradient of one section's cable length with respect to (s, u, v), for the hole (rc, rs) = r (cos sigma, sin sigma).
@@ -83,6 +87,53 @@ Vec3<S> cable_section_gradient(const CableData<S, N>& cd, const SectionState<S>&
   const S w = st.s - rc * st.u - rs * st.v;  // continuous length through the section
   const S D = cd.D[i], T = cd.T[i], k = cd.k[i];
   return Vec3<S>(k, D * st.u * w + T * st.u - k * rc, D * st.v * w + T * st.v - k * rs);
+}
+
+}  // namespace detail
+
+namespace detail {
+
+/// cable_lengths from kin's status on (X: the model's scalar S, or lanes of it, each lane
+/// with its own status).
+template <typename S, int N, typename X>
+StatusOf<X> cable_lengths_in(const Model<S, N>& model, const KinematicsData<X, N>& kin, CableData<X, N>& cd) {
+  using std::abs;
+  using std::cos;
+  StatusOf<X> status = kin.status;
+  for (int i = 0; i < model.n; ++i) {
+    const SectionState<X>& st = kin.sections[i];
+    cable_section_terms(model, st, cd.a[i], cd.b[i], cd.c[i], cd.D[i], cd.T[i], cd.k[i]);
+    status = worst_where(status, X(model.hole_radius_max[i]) * st.beta >= st.s, Status::limit_active);  // r kappa >= 1
+  }
+  X A = X(0), B = X(0), C = X(0), arc = X(0);
+  for (int i = 0; i < model.n; ++i) {
+    if (i > 0) {  // a spacer: the cables beyond it run straight through it
+      A += X(model.spacer_after[i - 1]);
+      arc += X(model.spacer_after[i - 1]);
+    }
+    cd.prefix_a[i] = A += cd.a[i];
+    cd.prefix_b[i] = B += cd.b[i];
+    cd.prefix_c[i] = C += cd.c[i];
+    cd.prefix_s[i] = arc += kin.sections[i].s;
+  }
+  for (int j = 0; j < model.cable_count; ++j) {
+    const int sec = model.cable_section[j];
+    cd.length[j] = cd.prefix_a[sec] - X(model.cable_rc[j]) * cd.prefix_b[sec] - X(model.cable_rs[j]) * cd.prefix_c[sec];
+    cd.delta[j] = X(model.cable_rest_length[j]) - cd.length[j];
+    cd.delta_bend[j] = cd.prefix_s[sec] - cd.length[j];
+    status = worst_where(status, abs(cd.delta[j]) > X(model.cable_travel), Status::limit_active);
+  }
+  if (model.cable_model == CableModel::discrete && model.disk_thickness > S(0)) {
+    // Free span between two disks: (l_i - m t (1 - cos phi)) / m - t cos phi, for the innermost hole.
+    const X m = X(S(model.disk_gaps));
+    for (int i = 0; i < model.n; ++i) {
+      const SectionState<X>& st = kin.sections[i];
+      const X phi = st.beta / (X(2) * m);
+      const X inner = cd.k[i] * (st.s - X(model.hole_radius_max[i]) * st.beta) / m;
+      status = worst_where(status, inner - X(model.disk_thickness) * cos(phi) <= X(0), Status::limit_active);
+    }
+  }
+  return status;
 }
 
 }  // namespace detail
@@ -97,42 +148,7 @@ template <typename S, int N>
 Status cable_lengths(const Model<S, N>& model, const KinematicsData<S, N>& kin, CableData<S, N>& cd) {
   cd.status = Status::invalid_input;
   if (kin.status == Status::invalid_input) return Status::invalid_input;
-  Status status = kin.status;
-  for (int i = 0; i < model.n; ++i) {
-    const SectionState<S>& st = kin.sections[i];
-    detail::cable_section_terms(model, st, cd.a[i], cd.b[i], cd.c[i], cd.D[i], cd.T[i], cd.k[i]);
-    if (model.hole_radius_max[i] * st.beta >= st.s) status = worst(status, Status::limit_active);  // r kappa >= 1
-  }
-  S A = S(0), B = S(0), C = S(0), arc = S(0);
-  for (int i = 0; i < model.n; ++i) {
-    if (i > 0) {  // a spacer: the cables beyond it run straight through it
-      A += model.spacer_after[i - 1];
-      arc += model.spacer_after[i - 1];
-    }
-    cd.prefix_a[i] = A += cd.a[i];
-    cd.prefix_b[i] = B += cd.b[i];
-    cd.prefix_c[i] = C += cd.c[i];
-    cd.prefix_s[i] = arc += kin.sections[i].s;
-  }
-  for (int j = 0; j < model.cable_count; ++j) {
-    const int sec = model.cable_section[j];
-    cd.length[j] = cd.prefix_a[sec] - model.cable_rc[j] * cd.prefix_b[sec] - model.cable_rs[j] * cd.prefix_c[sec];
-    cd.delta[j] = model.cable_rest_length[j] - cd.length[j];
-    cd.delta_bend[j] = cd.prefix_s[sec] - cd.length[j];
-    if (std::abs(cd.delta[j]) > model.cable_travel) status = worst(status, Status::limit_active);
-  }
-  if (model.cable_model == CableModel::discrete && model.disk_thickness > S(0)) {
-    // Free span between two disks: (l_i - m t (1 - cos phi)) / m - t cos phi, for the innermost hole.
-    const S m = S(model.disk_gaps);
-    for (int i = 0; i < model.n; ++i) {
-      const SectionState<S>& st = kin.sections[i];
-      const S phi = st.beta / (S(2) * m);
-      const S inner = cd.k[i] * (st.s - model.hole_radius_max[i] * st.beta) / m;
-      if (inner - model.disk_thickness * std::cos(phi) <= S(0)) status = worst(status, Status::limit_active);
-    }
-  }
-  cd.status = status;
-  return status;
+  return cd.status = detail::cable_lengths_in(model, kin, cd);
 }
 
 /// The explicit cable Jacobian J_l_q = d(L_now)/dq (cables x m, pre-sized) at the state of

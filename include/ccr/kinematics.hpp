@@ -10,6 +10,7 @@
 /// (sections/*.hpp) through the layouts of layout.hpp.
 
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -21,11 +22,13 @@
 namespace ccr {
 
 /// Workspace of the chain kinematics: one per thread, built once from a model.
-/// Holds the result of the last forward_kinematics call.
+/// Holds the result of the last forward_kinematics call. S is the model's scalar, or a
+/// packet of lanes of it (ccr::Lanes: one configuration per lane, batch/batch.hpp).
 template <typename S, int N>
 struct KinematicsData {
   /// Sizes every buffer for model (the only allocation, and only for N = Dynamic).
-  explicit KinematicsData(const Model<S, N>& model) {
+  template <typename ModelScalar>
+  explicit KinematicsData(const Model<ModelScalar, N>& model) {
     detail::resize(sections, model.n);
     detail::resize(oRs, model.n);
     detail::resize(ops, model.n);
@@ -39,7 +42,7 @@ struct KinematicsData {
   SectionArray<Vec3<S>, N> ops;             ///< world position of the end of section i [m]
   Mat3<S> oR_tip = Mat3<S>::Identity();     ///< world from tool, rotation
   Vec3<S> op_tip = Vec3<S>::Zero();         ///< world position of the tool point [m]
-  Status status = Status::invalid_input;    ///< status of the last forward_kinematics (invalid_input before the first)
+  StatusOf<S> status = Status::invalid_input;  ///< status of the last forward_kinematics (invalid_input before the first)
   /// Per-section world vectors for the Jacobians (internal).
   SectionArray<SectionGeometry<S>, N> geometry;
 
@@ -66,11 +69,11 @@ Vec3<S> section_base_position(const Model<S, N>& model, const KinematicsData<S, 
 
 namespace detail {
 
-/// v padded with a fourth component 0.
-template <typename Derived>
-CCR_ALWAYS_INLINE Vec4<typename Derived::Scalar> pad(const Eigen::MatrixBase<Derived>& v) {
-  using S = typename Derived::Scalar;
-  return Vec4<S>(v[0], v[1], v[2], S(0));
+/// v padded with a fourth component 0, as a vector of T (the model's scalar or lanes of it).
+template <typename T = void, typename Derived>
+CCR_ALWAYS_INLINE auto pad(const Eigen::MatrixBase<Derived>& v) {
+  using S = std::conditional_t<std::is_void<T>::value, typename Derived::Scalar, T>;
+  return Vec4<S>(S(v[0]), S(v[1]), S(v[2]), S(0));
 }
 
 /// R = [b0 b1 b2] and p = base, from padded vectors.
@@ -114,41 +117,42 @@ CCR_ALWAYS_INLINE void chain_section(const SectionState<S>& st, int i, Vec4<S>& 
 }
 
 /// forward_kinematics for a layout L (Uniform<C> or Mixed, layout.hpp) and, for fixed N,
-/// a compile-time section count.
-template <typename L, typename S, int N, typename Derived>
-CCR_FLATTEN Status forward_kinematics_in(const Model<S, N>& model, KinematicsData<S, N>& data,
-                                         const Eigen::MatrixBase<Derived>& q) {
+/// a compile-time section count. T, the scalar of q and data, is the model's S, or lanes
+/// of it (batch/batch.hpp): then every lane is one configuration, with its own status.
+template <typename L, typename S, int N, typename T, typename Derived>
+CCR_FLATTEN StatusOf<T> forward_kinematics_in(const Model<S, N>& model, KinematicsData<T, N>& data,
+                                              const Eigen::MatrixBase<Derived>& q) {
   const int n = N == Dynamic ? model.n : N;
-  Status status = Status::ok;
-  AngleChain<S> angles{model.angles == AngleConvention::relative};
+  StatusOf<T> status = Status::ok;
+  AngleChain<T> angles{model.angles == AngleConvention::relative};
   // The start frame of the current section (columns, position), padded.
-  Vec4<S> b0 = pad(model.base_rotation.col(0)), b1 = pad(model.base_rotation.col(1)),
-          b2 = pad(model.base_rotation.col(2)), base = pad(model.base_position);
+  Vec4<T> b0 = pad<T>(model.base_rotation.col(0)), b1 = pad<T>(model.base_rotation.col(1)),
+          b2 = pad<T>(model.base_rotation.col(2)), base = pad<T>(model.base_position);
   for (int i = 0; i < n; ++i) {
     bool valid = true;
     L::visit(model, i, [&](auto kind) {
       using K = decltype(kind);
       const int offset = L::offset(model, i);
-      S q_i[K::kDof];
+      T q_i[K::kDof];
       for (int c = 0; c < K::kDof; ++c) q_i[c] = q(offset + c);
-      const S theta = angles.template next<K>(q_i, model.plane_angle[i]);
-      SectionState<S>& st = data.sections[i];
-      const Status si = K::calc(q_i, theta, model.lengths[i], st);
-      valid = si != Status::invalid_input;
+      const T theta = angles.template next<K>(q_i, T(model.plane_angle[i]));
+      SectionState<T>& st = data.sections[i];
+      const StatusOf<T> si = K::calc(q_i, theta, T(model.lengths[i]), st);
+      valid = !all_invalid(si);
       status = worst(status, si);
       if (valid) chain_section<K>(st, i, b0, b1, b2, base, data);
     });
     if (!valid) return Status::invalid_input;
-    if (model.has_spacers) base += model.spacer_after[i] * b2;  // straight along the end tangent
+    if (model.has_spacers) base += T(model.spacer_after[i]) * b2;  // straight along the end tangent
   }
   if (model.tool_is_trivial) {
     // From the registers, not by copying what was just stored: a copy of a matrix written
     // column by column as 2 + 1 values reads across those stores, which stalls.
     store_frame(b0, b1, b2, base, data.oR_tip, data.op_tip);
   } else {
-    data.oR_tip.noalias() = data.oRs[n - 1] * model.tool_rotation;
+    data.oR_tip.noalias() = data.oRs[n - 1] * model.tool_rotation.template cast<T>();
     data.op_tip = data.ops[n - 1];
-    data.op_tip.noalias() += data.oRs[n - 1] * model.tool_offset;
+    data.op_tip.noalias() += data.oRs[n - 1] * model.tool_offset.template cast<T>();
   }
   return status;
 }
@@ -183,22 +187,22 @@ struct IgnoreColumn {
 /// tip_jacobians for a layout L; J_w_q may be null. visit(dx) sees every column of J_x_q,
 /// padded to 4, as it is written (the solver accumulates J J^T from them). Each section's
 /// kind writes its columns from the polar columns of its geometry (SectionKind::columns).
-template <typename L, typename S, int N, typename JX, typename JW, typename Visit = IgnoreColumn>
-CCR_ALWAYS_INLINE void tip_jacobians_in(const Model<S, N>& model, const KinematicsData<S, N>& data, JX& J_x_q,
+template <typename L, typename S, int N, typename T, typename JX, typename JW, typename Visit = IgnoreColumn>
+CCR_ALWAYS_INLINE void tip_jacobians_in(const Model<S, N>& model, const KinematicsData<T, N>& data, JX& J_x_q,
                                         JW* J_w_q, Visit&& visit = Visit{}) {
   const int n = N == Dynamic ? model.n : N;
   const bool relative = model.angles == AngleConvention::relative;
-  AngleSuffix<Vec4<S>> turn_x{relative, Vec4<S>::Zero()}, turn_w{relative, Vec4<S>::Zero()};
-  const Vec4<S> tip = pad(data.op_tip);
+  AngleSuffix<Vec4<T>> turn_x{relative, Vec4<T>::Zero()}, turn_w{relative, Vec4<T>::Zero()};
+  const Vec4<T> tip = pad(data.op_tip);
   CCR_UNROLL_SECTIONS
   for (int i = n - 1; i >= 0; --i) {
     L::visit(model, i, [&](auto kind) {
       using K = decltype(kind);
-      const SectionGeometry<S>& geo = data.geometry[i];
-      const Vec4<S> lever = tip - geo.end;
+      const SectionGeometry<T>& geo = data.geometry[i];
+      const Vec4<T> lever = tip - geo.end;
       const int offset = L::offset(model, i);
       // Every column computed before any is stored (a store to J could alias the state it reads).
-      SectionColumn<S> cols[K::kDof];
+      SectionColumn<T> cols[K::kDof];
       K::columns(data.sections[i], geo, lever, cols);
       if constexpr (K::kThetaColumn >= 0) {
         turn_x.template turn<K>(cols[K::kThetaColumn].dx);
@@ -209,8 +213,8 @@ CCR_ALWAYS_INLINE void tip_jacobians_in(const Model<S, N>& model, const Kinemati
         if (J_w_q) J_w_q->col(offset + k) = cols[k].dw.template head<3>();
         visit(cols[k].dx);
       }
-      turn_x.template passed<K>(Vec4<S>::Zero());
-      turn_w.template passed<K>(Vec4<S>::Zero());
+      turn_x.template passed<K>(Vec4<T>::Zero());
+      turn_w.template passed<K>(Vec4<T>::Zero());
     });
   }
 }

@@ -71,8 +71,8 @@ template <typename S>
 void evaluate_section(S s, S u, S v, SectionState<S>& st) {
   using std::sqrt;
   const S beta = sqrt(u * u + v * v);
-  if (beta > S(0)) evaluate_section(s, beta, u / beta, v / beta, st);
-  else evaluate_section(s, S(0), S(1), S(0), st);
+  const auto bent = beta > S(0);
+  evaluate_section(s, beta, select(bent, u / beta, S(1)), select(bent, v / beta, S(0)), st);
 }
 
 /// R = exp([w]x) and p = s (g u, g v, f) of an evaluated section (see the file comment).

@@ -10,6 +10,7 @@
 
 #include <cmath>
 
+#include "ccr/detail/lanewise.hpp"
 #include "ccr/detail/sincos.hpp"
 
 namespace ccr {
@@ -75,20 +76,23 @@ CCR_ALWAYS_INLINE ArcValues<S> arc_values(S b) {
   const S half = b / S(2);
   S sh, ch;
   sincos(half, sh, ch);
-  const S shb = half > S(0) ? sh / half : S(1);  // sin(b/2) / (b/2)
+  const S shb = select(half > S(0), sh / half, S(1));  // sin(b/2) / (b/2)
   return {S(1) - S(2) * sh * sh, shb * ch, S(0.5) * shb * shb};
 }
 
-/// c2 = (b - sin b) / b^3 from b and its ArcValues.
+/// c2 = (b - sin b) / b^3 from b and its ArcValues (lanes: the series only where a lane needs it).
 template <typename S>
 S arc_c2(S b, const ArcValues<S>& a) {
-  return b < series_threshold<S>() ? series<S, 3, false>(b * b) : (S(1) - a.f) / (b * b);
+  return blend_where(
+      b < series_threshold<S>(), [&] { return series<S, 3, false>(b * b); }, [&] { return (S(1) - a.f) / (b * b); });
 }
 
 /// dg = (f - 2 g) / b^2 from b and its ArcValues.
 template <typename S>
 S arc_dg(S b, const ArcValues<S>& a) {
-  return b < series_threshold<S>() ? series<S, 4, true>(b * b) : (a.f - S(2) * a.g) / (b * b);
+  return blend_where(
+      b < series_threshold<S>(), [&] { return series<S, 4, true>(b * b); },
+      [&] { return (a.f - S(2) * a.g) / (b * b); });
 }
 
 /// The derivative functions added to b's ArcValues.

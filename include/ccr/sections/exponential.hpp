@@ -20,11 +20,12 @@ struct ExponentialKind {
   static constexpr bool kFixedPlane = false;
 
   template <typename S>
-  static CCR_ALWAYS_INLINE Status calc(const S* q, S, S L0, SectionState<S>& st) {
+  static CCR_ALWAYS_INLINE StatusOf<S> calc(const S* q, S, S L0, SectionState<S>& st) {
     const S s = Extensible ? q[2] : L0;
-    if (!finite_values(q[0], q[1], s) || !(s > S(0))) return Status::invalid_input;
+    const auto valid = finite_values(q[0], q[1], s) && (s > S(0));
+    if (!any_lane(valid)) return section_status(valid);
     evaluate_section(s, q[0], q[1], st);
-    return Status::ok;
+    return section_status(valid);
   }
 
   /// d(s, u, v)/dq_c: the unit vectors of u, v (and s).

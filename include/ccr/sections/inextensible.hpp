@@ -21,13 +21,15 @@ struct SectionKind<Chart::inextensible> {
   static constexpr const char* kSummary = "(beta [rad], theta [rad]), arc length fixed at L0";
 
   template <typename S>
-  static CCR_ALWAYS_INLINE Status calc(const S* q, S theta_abs, S L0, SectionState<S>& st) {
+  static CCR_ALWAYS_INLINE StatusOf<S> calc(const S* q, S theta_abs, S L0, SectionState<S>& st) {
+    using detail::sincos;
     const S bend = q[0];
-    if (!detail::finite_values(bend, theta_abs, L0)) return Status::invalid_input;
+    const auto valid = detail::finite_values(bend, theta_abs, L0);
+    if (!any_lane(valid)) return section_status(valid);
     S sn, ct;
-    detail::sincos(theta_abs, sn, ct);
+    sincos(theta_abs, sn, ct);
     evaluate_section(L0, bend, ct, sn, st);
-    return st.beta <= near_straight_angle<S>() ? Status::near_singular : Status::ok;
+    return section_status(valid, st.beta <= near_straight_angle<S>());
   }
 
   /// d(s, u, v)/dq_c: bend, theta.

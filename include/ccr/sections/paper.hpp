@@ -22,17 +22,19 @@ struct SectionKind<Chart::paper> {
   static constexpr const char* kSummary = "(kappa [1/m], beta [rad], theta [rad]), arc length beta / kappa free (eq. 12)";
 
   template <typename S>
-  static CCR_ALWAYS_INLINE Status calc(const S* q, S theta_abs, S, SectionState<S>& st) {
+  static CCR_ALWAYS_INLINE StatusOf<S> calc(const S* q, S theta_abs, S, SectionState<S>& st) {
+    using detail::sincos;
     const S bend = q[1];
     const S s = bend / q[0];
     // s in (0, inf) also rejects kappa = 0 and NaN.
-    if (!(s > S(0)) || !detail::finite_values(s, bend, theta_abs)) return Status::invalid_input;
+    const auto valid = (s > S(0)) && detail::finite_values(s, bend, theta_abs);
+    if (!any_lane(valid)) return section_status(valid);
     const S inv_kappa = S(1) / q[0];
     S sn, ct;
-    detail::sincos(theta_abs, sn, ct);
+    sincos(theta_abs, sn, ct);
     evaluate_section(s, bend, ct, sn, st);
     st.inv_kappa = inv_kappa;
-    return st.beta <= near_straight_angle<S>() ? Status::near_singular : Status::ok;
+    return section_status(valid, st.beta <= near_straight_angle<S>());
   }
 
   /// d(s, u, v)/dq_c: kappa at fixed bend (s = bend / kappa), bend at fixed kappa, theta.

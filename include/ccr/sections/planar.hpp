@@ -24,13 +24,14 @@ struct PlanarKind {
 
   /// plane: the section's fixed plane angle [rad].
   template <typename S>
-  static CCR_ALWAYS_INLINE Status calc(const S* q, S plane, S L0, SectionState<S>& st) {
+  static CCR_ALWAYS_INLINE StatusOf<S> calc(const S* q, S plane, S L0, SectionState<S>& st) {
     const S s = Extensible ? q[1] : L0;
-    if (!finite_values(q[0], s, plane) || !(s > S(0))) return Status::invalid_input;
+    const auto valid = finite_values(q[0], s, plane) && (s > S(0));
+    if (!any_lane(valid)) return section_status(valid);
     S sn, ct;
-    detail::sincos(plane, sn, ct);
+    sincos(plane, sn, ct);
     evaluate_section(s, q[0], ct, sn, st);
-    return Status::ok;
+    return section_status(valid);
   }
 
   /// d(s, u, v)/dq_c: bend in the fixed plane (and s).

@@ -12,7 +12,8 @@
 ///   calc(q_i, theta_abs, L0, st)  its state from its variables (theta_abs: the absolute
 ///                                 plane angle, from the angle convention, angles.hpp);
 ///                                 invalid_input outside its regular set, near_singular
-///                                 where its columns degenerate;
+///                                 where its columns degenerate (a StatusOf<S>: one per
+///                                 lane when S is ccr::Lanes, batch/lanes.hpp);
 ///   natural_column(st, c)         d(s, u, v)/d(its variable c), theta absolute (cables, limits);
 ///   keep(st, e, a, b0, b1, b2, z_end, geo)  what its Jacobian columns need, into its
 ///                                 SectionGeometry, while the forward kinematics has the
@@ -64,9 +65,9 @@ CCR_ALWAYS_INLINE bool clamp_to(S& x, S lo, S hi) {
   return false;
 }
 
-/// True when every value is finite.
+/// True when every value is finite (for lanes: a mask).
 template <typename S>
-CCR_ALWAYS_INLINE bool finite_values(S a, S b, S c) {
+CCR_ALWAYS_INLINE auto finite_values(S a, S b, S c) {
   using std::isfinite;
   return isfinite(a) && isfinite(b) && isfinite(c);
 }

@@ -1,0 +1,159 @@
+#pragma once
+/// \file batch/batch.hpp
+/// Forward kinematics, tip Jacobians and cable lengths of many configurations at once:
+/// the per-step kernels of kinematics.hpp and cables.hpp run unchanged with a packet of W
+/// configurations as their scalar (ccr::Lanes, batch/lanes.hpp: structure of arrays, one
+/// configuration per lane), packet after packet, over the threads of a ThreadPool
+/// (batch/parallel.hpp). Not included by ccr.hpp (it starts threads).
+///
+/// Results equal the single-configuration calls (forward_kinematics, tip_jacobians,
+/// cable_lengths) to round-off: the operations are the same, lane by lane, except where
+/// the compiler contracts a multiply and an add into one fused multiply-add differently in
+/// the two (with -march=native on a machine with FMA; never with the baseline x86-64
+/// flags), which changes results by an ulp or so of the values involved.
+
+#include <algorithm>
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "ccr/batch/lanes.hpp"
+#include "ccr/batch/parallel.hpp"
+#include "ccr/cables.hpp"
+#include "ccr/kinematics.hpp"
+
+namespace ccr {
+
+/// Where a batch call writes, in caller-owned buffers of K rows (row k for configuration k,
+/// each row contiguous, rows one after the other). A null pointer skips that output. Rows
+/// of configurations whose status is invalid_input are NaN.
+template <typename S>
+struct BatchOutput {
+  S* positions = nullptr;              ///< K x 3: tool point in the world frame [m]
+  S* rotations = nullptr;              ///< K x 3 x 3: world from tool, each row-major
+  S* position_jacobians = nullptr;     ///< K x 3 x m: J_x_q, each row-major [m per unit q]
+  S* orientation_jacobians = nullptr;  ///< K x 3 x m: J_w_q, each row-major [rad per unit q]
+  S* cable_lengths = nullptr;          ///< K x cables: L_now [m]
+  S* cable_deltas = nullptr;           ///< K x cables: Delta L = L_rest - L_now [m]
+  S* cable_deltas_bend = nullptr;      ///< K x cables: Delta L_bend, the paper's bending-only change [m]
+  /// K: per configuration, what the single calls return: forward_kinematics' status, made
+  /// worse by cable_lengths' when a cable output is asked for.
+  Status* status = nullptr;
+
+  bool wants_jacobians() const { return position_jacobians || orientation_jacobians; }
+  bool wants_cables() const { return cable_lengths || cable_deltas || cable_deltas_bend; }
+};
+
+/// The workspace of one thread of the batch kernels: the per-step workspaces with a packet
+/// of W configurations as their scalar.
+template <typename S, int N, int W = kBatchLanes>
+struct BatchData {
+  using Packet = Lanes<S, W>;
+  /// Sizes every buffer for model (allocates for N = Dynamic).
+  explicit BatchData(const Model<S, N>& model)
+      : kin(model), cables(model), q(model.dof()), J_x(3, model.dof()), J_w(3, model.dof()) {}
+
+  KinematicsData<Packet, N> kin;  ///< the kinematics of the last packet
+  CableData<Packet, N> cables;    ///< its cable lengths
+  JointVector<Packet, N> q;       ///< its configurations, one per lane
+  TipJacobian<Packet, N> J_x;     ///< its tip position Jacobians
+  TipJacobian<Packet, N> J_w;     ///< its tip orientation Jacobians
+};
+
+namespace detail {
+
+/// Copies lane `lane` of a 3 x cols Eigen matrix of lanes into row-major out (3 x cols).
+template <typename M>
+void scatter_lane(const M& m, int lane, typename M::Scalar::Scalar* out) {
+  for (Eigen::Index r = 0; r < m.rows(); ++r)
+    for (Eigen::Index c = 0; c < m.cols(); ++c) out[r * m.cols() + c] = m(r, c)[lane];
+}
+
+/// Configurations [begin, end) of Q (K x m, row-major) in packets of W, for the layout L.
+/// The lanes of a last, partial packet repeat its last configuration and are not written.
+template <typename L, typename S, int N, int W>
+CCR_FLATTEN void evaluate_range(const Model<S, N>& model, BatchData<S, N, W>& data, const S* Q, long begin,
+                                long end, const BatchOutput<S>& out) {
+  using P = Lanes<S, W>;
+  const int m = model.dof(), cables = model.cable_count;
+  const S nan = std::numeric_limits<S>::quiet_NaN();
+  for (long k0 = begin; k0 < end; k0 += W) {
+    const int lanes = static_cast<int>(std::min<long>(W, end - k0));
+    for (int c = 0; c < m; ++c) {
+      P& qc = data.q[c];
+      for (int l = 0; l < W; ++l) qc[l] = Q[(k0 + std::min(l, lanes - 1)) * m + c];
+    }
+    StatusOf<P> status = forward_kinematics_in<L>(model, data.kin, data.q);
+    data.kin.status = status;
+    if (out.wants_jacobians())
+      tip_jacobians_in<L>(model, data.kin, data.J_x, out.orientation_jacobians ? &data.J_w : nullptr);
+    if (out.wants_cables()) status = worst(status, cable_lengths_in(model, data.kin, data.cables));
+    for (int l = 0; l < lanes; ++l) {
+      const long k = k0 + l;
+      const bool invalid = status[l] == Status::invalid_input;
+      if (out.status) out.status[k] = status[l];
+      if (out.positions)
+        for (int a = 0; a < 3; ++a) out.positions[3 * k + a] = invalid ? nan : data.kin.op_tip[a][l];
+      if (out.rotations)
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) out.rotations[9 * k + 3 * r + c] = invalid ? nan : data.kin.oR_tip(r, c)[l];
+      if (out.position_jacobians) scatter_lane(data.J_x, l, out.position_jacobians + 3 * m * k);
+      if (out.orientation_jacobians) scatter_lane(data.J_w, l, out.orientation_jacobians + 3 * m * k);
+      for (int j = 0; j < cables; ++j) {
+        if (out.cable_lengths) out.cable_lengths[cables * k + j] = invalid ? nan : data.cables.length[j][l];
+        if (out.cable_deltas) out.cable_deltas[cables * k + j] = invalid ? nan : data.cables.delta[j][l];
+        if (out.cable_deltas_bend) out.cable_deltas_bend[cables * k + j] = invalid ? nan : data.cables.delta_bend[j][l];
+      }
+      if (invalid) {
+        for (S* J : {out.position_jacobians, out.orientation_jacobians})
+          if (J) std::fill(J + 3 * m * k, J + 3 * m * (k + 1), nan);
+      }
+    }
+  }
+}
+
+}  // namespace detail
+
+/// Evaluates many configurations of one model in packets of W, over the threads of a pool.
+/// Built once (set-up: it allocates a workspace per thread and starts the threads); then
+/// each evaluate() allocates nothing. One evaluator serves one caller at a time.
+template <typename S, int N, int W = kBatchLanes>
+class BatchEvaluator {
+ public:
+  /// Configurations per chunk of work handed to a thread (a multiple of W).
+  static constexpr long kChunk = 32 * W;
+
+  /// For model (which must outlive the evaluator), on `threads` threads in total (the
+  /// caller's included; 0: std::thread::hardware_concurrency()).
+  explicit BatchEvaluator(const Model<S, N>& model, int threads = 0) : model_(&model), pool_(threads) {
+    data_.reserve(static_cast<std::size_t>(pool_.size()));
+    for (int t = 0; t < pool_.size(); ++t) data_.emplace_back(model);
+  }
+
+  /// Threads in use, the caller's included.
+  int threads() const { return pool_.size(); }
+
+  /// Evaluates the K configurations of Q (K x m, row-major, in the model's charts and angle
+  /// convention) into out (BatchOutput: what it names, nothing else). Never throws; a
+  /// configuration the single calls reject gets their status (invalid_input) and NaN rows,
+  /// and changes nothing in the other rows.
+  void evaluate(const S* Q, long K, const BatchOutput<S>& out) {
+    const long chunks = (K + kChunk - 1) / kChunk;
+    dispatch_layout(*model_, 0, [&](auto layout) {
+      using L = decltype(layout);
+      pool_.run(chunks, [&](long chunk, int worker) {
+        const long begin = chunk * kChunk;
+        detail::evaluate_range<L>(*model_, data_[static_cast<std::size_t>(worker)], Q, begin,
+                                  std::min(K, begin + kChunk), out);
+      });
+      return 0;
+    });
+  }
+
+ private:
+  const Model<S, N>* model_;
+  ThreadPool pool_;
+  std::vector<BatchData<S, N, W>> data_;
+};
+
+}  // namespace ccr
