@@ -25,17 +25,61 @@
 
 namespace ccr {
 
-/// Lanes per packet of the batch kernels: 4 doubles (two SSE2 registers, one AVX register).
+/// Lanes per packet of the batch kernels: as many doubles as one SIMD register holds (2
+/// with SSE2, the x86-64 baseline; 4 with AVX): wider packets than the registers only spill.
+#if defined(__AVX__)
 inline constexpr int kBatchLanes = 4;
+#else
+inline constexpr int kBatchLanes = 2;
+#endif
+
+// CCR_LANES_NATIVE: the lanes are a GCC/Clang vector type, so that every operation is one
+// SIMD operation per register whatever the inliner makes of the code around it (loops over
+// the lanes are vectorised only where the compiler's SLP pass sees them whole, which in a
+// kernel of several hundred operations it often does not). Elsewhere: plain loops.
+#if defined(__GNUC__) || defined(__clang__)
+#define CCR_LANES_NATIVE 1
+#endif
+
+namespace detail {
+/// The storage of W lanes of T and of their masks (integers of T's width).
+template <typename T, int W>
+struct LaneStorage {
+  using Bits = std::conditional_t<sizeof(T) == 8, std::int64_t, std::int32_t>;
+#if defined(CCR_LANES_NATIVE)
+  typedef T Values __attribute__((vector_size(sizeof(T) * W)));
+  typedef Bits Masks __attribute__((vector_size(sizeof(T) * W)));
+#else
+  struct alignas(sizeof(T) * W) Values {
+    T e[W];
+    T& operator[](int i) { return e[i]; }
+    const T& operator[](int i) const { return e[i]; }
+  };
+  struct alignas(sizeof(T) * W) Masks {
+    Bits e[W];
+    Bits& operator[](int i) { return e[i]; }
+    const Bits& operator[](int i) const { return e[i]; }
+  };
+#endif
+};
+}  // namespace detail
+
+// r.field = a.field OP b.field for every lane: one vector operation, or a loop.
+#if defined(CCR_LANES_NATIVE)
+#define CCR_LANES_APPLY(r, a, op, b) (r) = (a)op(b)
+#else
+#define CCR_LANES_APPLY(r, a, op, b) \
+  for (int i_ = 0; i_ < W; ++i_) (r)[i_] = (a)[i_] op (b)[i_]
+#endif
 
 /// One truth value per lane, stored as an integer of the lanes' width (all bits set or none),
 /// as SIMD comparisons give them.
 template <typename T, int W>
 struct LaneMask {
-  using Bits = std::conditional_t<sizeof(T) == 8, std::int64_t, std::int32_t>;
-  alignas(sizeof(T) * W) Bits m[W];
+  using Bits = typename detail::LaneStorage<T, W>::Bits;
+  typename detail::LaneStorage<T, W>::Masks m;
   /// Lane i's value.
-  bool operator[](int i) const { return m[i] != 0; }
+  CCR_ALWAYS_INLINE bool operator[](int i) const { return m[i] != 0; }
 };
 
 /// W values of T, one per lane.
@@ -44,42 +88,47 @@ struct Lanes {
   static_assert(W >= 1 && (W & (W - 1)) == 0, "the lane count is a power of two");
   using Scalar = T;
   static constexpr int kWidth = W;
-  alignas(sizeof(T) * W) T v[W];
+  typename detail::LaneStorage<T, W>::Values v;
 
   Lanes() = default;
   /// Every lane x (implicit, so that S(0) and mixed expressions read as for a scalar).
   CCR_ALWAYS_INLINE Lanes(T x) {  // NOLINT(google-explicit-constructor)
+#if defined(CCR_LANES_NATIVE)
+    v = x - typename detail::LaneStorage<T, W>::Values{};  // broadcast
+#else
     for (int i = 0; i < W; ++i) v[i] = x;
+#endif
   }
-  CCR_ALWAYS_INLINE T& operator[](int i) { return v[i]; }
-  CCR_ALWAYS_INLINE const T& operator[](int i) const { return v[i]; }
+  /// Lane i (a vector type's elements may be accessed through a pointer to its element type).
+  CCR_ALWAYS_INLINE T& operator[](int i) { return reinterpret_cast<T*>(&v)[i]; }
+  CCR_ALWAYS_INLINE const T& operator[](int i) const { return reinterpret_cast<const T*>(&v)[i]; }
 
-#define CCR_LANES_ASSIGN(op)                                          \
-  CCR_ALWAYS_INLINE Lanes& operator op(const Lanes& o) {              \
-    for (int i = 0; i < W; ++i) v[i] op o.v[i];                        \
-    return *this;                                                     \
+#define CCR_LANES_ASSIGN(op)                                 \
+  CCR_ALWAYS_INLINE Lanes& operator op##=(const Lanes& o) {  \
+    CCR_LANES_APPLY(v, v, op, o.v);                          \
+    return *this;                                            \
   }
-  CCR_LANES_ASSIGN(+=)
-  CCR_LANES_ASSIGN(-=)
-  CCR_LANES_ASSIGN(*=)
-  CCR_LANES_ASSIGN(/=)
+  CCR_LANES_ASSIGN(+)
+  CCR_LANES_ASSIGN(-)
+  CCR_LANES_ASSIGN(*)
+  CCR_LANES_ASSIGN(/)
 #undef CCR_LANES_ASSIGN
 };
 
-#define CCR_LANES_BINARY(op)                                                                     \
-  template <typename T, int W>                                                                   \
-  CCR_ALWAYS_INLINE Lanes<T, W> operator op(const Lanes<T, W>& a, const Lanes<T, W>& b) {        \
-    Lanes<T, W> r;                                                                               \
-    for (int i = 0; i < W; ++i) r.v[i] = a.v[i] op b.v[i];                                       \
-    return r;                                                                                    \
-  }                                                                                              \
-  template <typename T, int W>                                                                   \
-  CCR_ALWAYS_INLINE Lanes<T, W> operator op(const Lanes<T, W>& a, const T& b) {                  \
-    return a op Lanes<T, W>(b);                                                                  \
-  }                                                                                              \
-  template <typename T, int W>                                                                   \
-  CCR_ALWAYS_INLINE Lanes<T, W> operator op(const T& a, const Lanes<T, W>& b) {                  \
-    return Lanes<T, W>(a) op b;                                                                  \
+#define CCR_LANES_BINARY(op)                                                              \
+  template <typename T, int W>                                                            \
+  CCR_ALWAYS_INLINE Lanes<T, W> operator op(const Lanes<T, W>& a, const Lanes<T, W>& b) { \
+    Lanes<T, W> r;                                                                        \
+    CCR_LANES_APPLY(r.v, a.v, op, b.v);                                                   \
+    return r;                                                                             \
+  }                                                                                       \
+  template <typename T, int W>                                                            \
+  CCR_ALWAYS_INLINE Lanes<T, W> operator op(const Lanes<T, W>& a, const T& b) {           \
+    return a op Lanes<T, W>(b);                                                           \
+  }                                                                                       \
+  template <typename T, int W>                                                            \
+  CCR_ALWAYS_INLINE Lanes<T, W> operator op(const T& a, const Lanes<T, W>& b) {           \
+    return Lanes<T, W>(a) op b;                                                           \
   }
 CCR_LANES_BINARY(+)
 CCR_LANES_BINARY(-)
@@ -90,20 +139,31 @@ CCR_LANES_BINARY(/)
 template <typename T, int W>
 CCR_ALWAYS_INLINE Lanes<T, W> operator-(const Lanes<T, W>& a) {
   Lanes<T, W> r;
+#if defined(CCR_LANES_NATIVE)
+  r.v = -a.v;
+#else
   for (int i = 0; i < W; ++i) r.v[i] = -a.v[i];
+#endif
   return r;
 }
 
-#define CCR_LANES_COMPARE(op)                                                                     \
-  template <typename T, int W>                                                                    \
-  CCR_ALWAYS_INLINE LaneMask<T, W> operator op(const Lanes<T, W>& a, const Lanes<T, W>& b) {      \
-    LaneMask<T, W> r;                                                                             \
-    for (int i = 0; i < W; ++i) r.m[i] = a.v[i] op b.v[i] ? -1 : 0;                               \
-    return r;                                                                                     \
-  }                                                                                               \
-  template <typename T, int W>                                                                    \
-  CCR_ALWAYS_INLINE LaneMask<T, W> operator op(const Lanes<T, W>& a, const T& b) {                \
-    return a op Lanes<T, W>(b);                                                                   \
+// Comparisons: a vector comparison gives all bits set or none per lane, as LaneMask stores them.
+#if defined(CCR_LANES_NATIVE)
+#define CCR_LANES_COMPARE_APPLY(r, a, op, b) (r) = (a)op(b)
+#else
+#define CCR_LANES_COMPARE_APPLY(r, a, op, b) \
+  for (int i_ = 0; i_ < W; ++i_) (r)[i_] = (a)[i_] op (b)[i_] ? -1 : 0
+#endif
+#define CCR_LANES_COMPARE(op)                                                                \
+  template <typename T, int W>                                                               \
+  CCR_ALWAYS_INLINE LaneMask<T, W> operator op(const Lanes<T, W>& a, const Lanes<T, W>& b) { \
+    LaneMask<T, W> r;                                                                        \
+    CCR_LANES_COMPARE_APPLY(r.m, a.v, op, b.v);                                              \
+    return r;                                                                                \
+  }                                                                                          \
+  template <typename T, int W>                                                               \
+  CCR_ALWAYS_INLINE LaneMask<T, W> operator op(const Lanes<T, W>& a, const T& b) {           \
+    return a op Lanes<T, W>(b);                                                              \
   }
 CCR_LANES_COMPARE(<)
 CCR_LANES_COMPARE(<=)
@@ -112,24 +172,34 @@ CCR_LANES_COMPARE(>=)
 CCR_LANES_COMPARE(==)
 CCR_LANES_COMPARE(!=)
 #undef CCR_LANES_COMPARE
+#undef CCR_LANES_COMPARE_APPLY
 
-/// Lane-wise and, or, not of masks (both sides are evaluated).
+/// Lane-wise and, or, exclusive or, not of masks (both sides are evaluated).
 template <typename T, int W>
 CCR_ALWAYS_INLINE LaneMask<T, W> operator&&(const LaneMask<T, W>& a, const LaneMask<T, W>& b) {
   LaneMask<T, W> r;
-  for (int i = 0; i < W; ++i) r.m[i] = a.m[i] & b.m[i];
+  CCR_LANES_APPLY(r.m, a.m, &, b.m);
   return r;
 }
 template <typename T, int W>
 CCR_ALWAYS_INLINE LaneMask<T, W> operator||(const LaneMask<T, W>& a, const LaneMask<T, W>& b) {
   LaneMask<T, W> r;
-  for (int i = 0; i < W; ++i) r.m[i] = a.m[i] | b.m[i];
+  CCR_LANES_APPLY(r.m, a.m, |, b.m);
+  return r;
+}
+/// Lanes where exactly one of a, b holds.
+template <typename T, int W>
+CCR_ALWAYS_INLINE LaneMask<T, W> operator!=(const LaneMask<T, W>& a, const LaneMask<T, W>& b) {
+  LaneMask<T, W> r;
+  CCR_LANES_APPLY(r.m, a.m, ^, b.m);
   return r;
 }
 template <typename T, int W>
 CCR_ALWAYS_INLINE LaneMask<T, W> operator!(const LaneMask<T, W>& a) {
+  LaneMask<T, W> all;
+  for (int i = 0; i < W; ++i) all.m[i] = -1;
   LaneMask<T, W> r;
-  for (int i = 0; i < W; ++i) r.m[i] = ~a.m[i];
+  CCR_LANES_APPLY(r.m, a.m, ^, all.m);
   return r;
 }
 
@@ -151,7 +221,13 @@ CCR_ALWAYS_INLINE bool all_lanes(const LaneMask<T, W>& c) {
 template <typename T, int W>
 CCR_ALWAYS_INLINE Lanes<T, W> select(const LaneMask<T, W>& c, const Lanes<T, W>& a, const Lanes<T, W>& b) {
   Lanes<T, W> r;
+#if defined(CCR_LANES_NATIVE)
+  using M = typename detail::LaneStorage<T, W>::Masks;
+  using V = typename detail::LaneStorage<T, W>::Values;
+  r.v = (V)(((M)a.v & c.m) | ((M)b.v & ~c.m));
+#else
   for (int i = 0; i < W; ++i) r.v[i] = c.m[i] ? a.v[i] : b.v[i];
+#endif
   return r;
 }
 
@@ -163,17 +239,18 @@ CCR_ALWAYS_INLINE auto blend_where(const LaneMask<T, W>& c, Near&& near, Far&& f
   return r;
 }
 
-#define CCR_LANES_UNARY(name, expr)                             \
-  template <typename T, int W>                                  \
-  CCR_ALWAYS_INLINE Lanes<T, W> name(const Lanes<T, W>& a) {    \
-    using std::name;                                            \
-    Lanes<T, W> r;                                              \
-    for (int i = 0; i < W; ++i) r.v[i] = expr;                  \
-    return r;                                                   \
-  }
-CCR_LANES_UNARY(abs, a.v[i] < T(0) ? -a.v[i] : a.v[i])
-CCR_LANES_UNARY(sqrt, sqrt(a.v[i]))
-#undef CCR_LANES_UNARY
+template <typename T, int W>
+CCR_ALWAYS_INLINE Lanes<T, W> abs(const Lanes<T, W>& a) {
+  return select(a < T(0), -a, a);
+}
+
+template <typename T, int W>
+CCR_ALWAYS_INLINE Lanes<T, W> sqrt(const Lanes<T, W>& a) {
+  using std::sqrt;
+  Lanes<T, W> r;
+  for (int i = 0; i < W; ++i) r[i] = sqrt(a[i]);
+  return r;
+}
 
 /// Finite lanes (x - x is 0 for a finite x and NaN otherwise).
 template <typename T, int W>
@@ -181,44 +258,74 @@ CCR_ALWAYS_INLINE LaneMask<T, W> isfinite(const Lanes<T, W>& a) {
   return (a - a) == Lanes<T, W>(T(0));
 }
 
+namespace detail {
+/// The lanes' bits as integers of their width.
+template <typename T, int W>
+CCR_ALWAYS_INLINE typename LaneStorage<T, W>::Masks lane_bits(const Lanes<T, W>& a) {
+  typename LaneStorage<T, W>::Masks r;
+  std::memcpy(&r, &a.v, sizeof r);
+  return r;
+}
+#if defined(CCR_LANES_NATIVE)
+/// The lanes of a with their bits XORed with `bits`.
+template <typename T, int W>
+CCR_ALWAYS_INLINE Lanes<T, W> xor_bits(const Lanes<T, W>& a, const typename LaneStorage<T, W>::Masks& bits) {
+  Lanes<T, W> out;
+  out.v = (typename LaneStorage<T, W>::Values)(lane_bits(a) ^ bits);
+  return out;
+}
+#endif
+}  // namespace detail
+
 /// sin and cos of every lane. double: the kernel of detail/sincos.hpp on all lanes at once
-/// (every lane reduced by pi/2, which is exact where |x| <= pi/4; the quadrant chosen per
-/// lane by selects), lanes beyond its range by the library; other T: lane by lane.
+/// (every lane reduced by pi/2, which is exact where |x| <= pi/4, where n = 0; the quadrant
+/// chosen per lane by selects), lanes beyond its range by the library; other T: lane by lane.
 template <typename T, int W>
 CCR_ALWAYS_INLINE void sincos(const Lanes<T, W>& x, Lanes<T, W>& s, Lanes<T, W>& c) {
   if constexpr (std::is_same<T, double>::value) {
     using namespace detail::sincos_constants;
-    bool beyond = false;
+    using L = Lanes<double, W>;
+    // n = round(x 2/pi) by the 1.5 * 2^52 trick; the low bits of the rounded sum are n mod 4.
+    const L shifted = x * kTwoOverPi + L(kRound);
+    const L n = shifted - L(kRound);
+    const L r = (((x - n * kPio2_1) - n * kPio2_2) - n * kPio2_3) - n * kPio2_3t;
+    const L z = r * r;
+    const L ps = S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6))));
+    const L pc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+    const L hz = 0.5 * z;
+    const L w = 1.0 - hz;
+    const L ks = r + r * z * ps, kc = w + (((1.0 - w) - hz) + z * pc);
+    // Quadrant q: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s) for q = 0, 1, 2, 3: swapped
+    // where q is odd (a mask of all bits: 0 - (q & 1)), signs flipped by q's bits moved to
+    // the sign bit (sin by bit 1; cos by bit 0 XOR bit 1, i.e. bit 1 of q + 1).
+#if defined(CCR_LANES_NATIVE)
+    using Bits = typename detail::LaneStorage<double, W>::Masks;
+    const Bits q = detail::lane_bits(shifted);
+    const Bits one = q - q + 1;
+    LaneMask<double, W> odd;
+    odd.m = (q - q) - (q & one);
+    const L sin_q = select(odd, kc, ks), cos_q = select(odd, ks, kc);
+    s = detail::xor_bits(sin_q, (q & (one + one)) << 62);
+    c = detail::xor_bits(cos_q, ((q + one) & (one + one)) << 62);
+#else
+    const auto q = detail::lane_bits(shifted);
     for (int i = 0; i < W; ++i) {
-      const double xi = x.v[i];
-      beyond |= !(std::abs(xi) <= kLimit);
-      // n = round(x 2/pi) by the 1.5 * 2^52 trick; the low bits of the rounded sum are n mod 4.
-      const double shifted = xi * kTwoOverPi + kRound;
-      const double n = shifted - kRound;
-      std::int64_t bits;
-      std::memcpy(&bits, &shifted, sizeof bits);
-      const double r = (((xi - n * kPio2_1) - n * kPio2_2) - n * kPio2_3) - n * kPio2_3t;
-      double ps, pc;
-      const double z = r * r;
-      detail::sincos_polynomials_scalar(z, ps, pc);
-      const double hz = 0.5 * z;
-      const double w = 1.0 - hz;
-      const double ks = r + r * z * ps, kc = w + (((1.0 - w) - hz) + z * pc);
-      // Quadrant q: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s) for q = 0, 1, 2, 3.
-      const std::int64_t q = bits & 3;
-      const double sin_q = (q & 1) ? kc : ks, cos_q = (q & 1) ? ks : kc;
-      s.v[i] = (q & 2) ? -sin_q : sin_q;
-      c.v[i] = ((q + 1) & 2) ? -cos_q : cos_q;
+      const bool odd = (q[i] & 1) != 0;
+      const double sin_q = odd ? kc[i] : ks[i], cos_q = odd ? ks[i] : kc[i];
+      s[i] = (q[i] & 2) ? -sin_q : sin_q;
+      c[i] = ((q[i] + 1) & 2) ? -cos_q : cos_q;
     }
-    if (beyond)
+#endif
+    const LaneMask<double, W> beyond = !(abs(x) <= kLimit);
+    if (any_lane(beyond))
       for (int i = 0; i < W; ++i)
-        if (!(std::abs(x.v[i]) <= kLimit)) {
-          const detail::SinCos r = detail::sincos_libm(x.v[i]);
-          s.v[i] = r.s;
-          c.v[i] = r.c;
+        if (beyond[i]) {
+          const detail::SinCos libm = detail::sincos_libm(x[i]);
+          s[i] = libm.s;
+          c[i] = libm.c;
         }
   } else {
-    for (int i = 0; i < W; ++i) detail::sincos(x.v[i], s.v[i], c.v[i]);
+    for (int i = 0; i < W; ++i) detail::sincos(x[i], s[i], c[i]);
   }
 }
 
@@ -280,6 +387,8 @@ CCR_ALWAYS_INLINE bool all_invalid(const LaneStatus<W>& status) {
   for (int i = 0; i < W; ++i) all = all && status.s[i] == Status::invalid_input;
   return all;
 }
+
+#undef CCR_LANES_APPLY
 
 }  // namespace ccr
 

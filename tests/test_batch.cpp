@@ -1,0 +1,241 @@
+// The batch kernels (ccr/batch/batch.hpp) against the single-configuration calls they are
+// made of: forward kinematics, tip Jacobians and cable lengths of K configurations, every
+// chart, a mixed robot with spacers, a tool offset and a base transform; bad configurations
+// (NaN, s <= 0, kappa = 0) get the single call's status and leave their neighbours alone;
+// K not a multiple of the packet width; 1, 2 and 3 threads. And the lanes' sincos against
+// the scalar one.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "ccr/batch/batch.hpp"
+#include "ccr/ccr.hpp"
+#include "support/build_model.hpp"
+#include "support/test_seed.hpp"
+
+namespace {
+
+using ccr::Chart;
+using Model = ccr::Model<double, ccr::Dynamic>;
+
+/// Sections of 0.3, 0.25, 0.35 (and 0.2) m of the given kinds, three cables on each, a
+/// turned and shifted base, planar planes at 0.4 and -1.1 rad, optional spacers after
+/// sections 1 and 2 and a tool offset.
+ccr::RobotSpec<double> robot(const std::vector<Chart>& kinds, ccr::AngleConvention angles, bool spacers,
+                             bool tool) {
+  ccr::RobotSpec<double> spec;
+  const double lengths[] = {0.3, 0.25, 0.35, 0.2};
+  for (std::size_t i = 0; i < kinds.size(); ++i) {
+    spec.lengths.push_back(lengths[i]);
+    const bool planar = kinds[i] == Chart::planar || kinds[i] == Chart::planar_extensible;
+    spec.plane_angles.push_back(!planar ? 0.0 : (i % 2 == 0 ? 0.4 : -1.1));
+    for (int k = 0; k < 3; ++k) spec.cables.push_back({int(i) + 1, 0.006 + 0.002 * double(i), 2.1 * k + 0.2 * double(i)});
+  }
+  spec.chart = kinds[0];
+  spec.section_charts = kinds;
+  spec.angles = angles;
+  if (spacers) spec.spacers = {{1, 0.04}, {2, 0.02}};
+  if (tool) {
+    spec.tool_offset = Eigen::Vector3d(0.01, 0.0, 0.02);
+    spec.tool_rotation = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  }
+  spec.base_position = Eigen::Vector3d(0.02, -0.01, 0.05);
+  spec.base_rotation = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, -2, 2).normalized()).toRotationMatrix();
+  return spec;
+}
+
+/// K random configurations (rows of a K x m row-major array), each section's from random
+/// natural coordinates: bend up to 1.2 rad (down to 1e-9 in one row in ten, to reach the
+/// series branches), any direction, arc length 0.7 to 1.4 L0.
+std::vector<double> configurations(const Model& model, long K, std::mt19937& rng) {
+  std::uniform_real_distribution<double> bend(-1.2, 1.2), turn(-3.1, 3.1), stretch(0.7, 1.4);
+  const int m = model.dof();
+  std::vector<double> Q(static_cast<std::size_t>(K * m));
+  for (long k = 0; k < K; ++k)
+    ccr::for_each_section(model, [&](int i, auto kind) {
+      using K_ = decltype(kind);
+      const double b = k % 10 == 3 ? 1e-9 : bend(rng), th = turn(rng);
+      K_::from_natural(stretch(rng) * model.lengths[i], b * std::cos(th), b * std::sin(th), th,
+                       Q.data() + k * m + model.offset(i));
+    });
+  return Q;
+}
+
+/// Every output of a batch, in vectors it owns.
+struct Outputs {
+  std::vector<double> positions, rotations, J_x, J_w, lengths, deltas, bends;
+  std::vector<ccr::Status> status;
+  Outputs(const Model& model, long K)
+      : positions(3 * K), rotations(9 * K), J_x(3 * model.dof() * K), J_w(3 * model.dof() * K),
+        lengths(model.cable_count * K), deltas(model.cable_count * K), bends(model.cable_count * K), status(K) {}
+  ccr::BatchOutput<double> view() {
+    ccr::BatchOutput<double> out;
+    out.positions = positions.data();
+    out.rotations = rotations.data();
+    out.position_jacobians = J_x.data();
+    out.orientation_jacobians = J_w.data();
+    out.cable_lengths = lengths.data();
+    out.cable_deltas = deltas.data();
+    out.cable_deltas_bend = bends.data();
+    out.status = status.data();
+    return out;
+  }
+};
+
+/// Checks row k of a batch against the single calls at that configuration: status equal,
+/// and for a valid one every value within 1e-15 of the robot's length scale (rotations: of 1).
+void check_row(const Model& model, const double* q, const Outputs& o, long k, double scale) {
+  const int m = model.dof(), c = model.cable_count;
+  ccr::KinematicsData<double, ccr::Dynamic> kin(model);
+  ccr::CableData<double, ccr::Dynamic> cd(model);
+  ccr::TipJacobian<double, ccr::Dynamic> J_x(3, m), J_w(3, m);
+  const Eigen::Map<const Eigen::VectorXd> qk(q, m);
+  ccr::Status status = ccr::forward_kinematics(model, kin, qk);
+  if (status != ccr::Status::invalid_input) {
+    ccr::tip_jacobians(model, kin, J_x, J_w);
+    status = ccr::worst(status, ccr::cable_lengths(model, kin, cd));
+  }
+  INFO("row " << k);
+  REQUIRE(o.status[k] == status);
+  if (status == ccr::Status::invalid_input) {
+    CHECK(std::isnan(o.positions[3 * k]));
+    CHECK(std::isnan(o.J_x[3 * m * k]));
+    return;
+  }
+  const double tol = 1e-15 * scale;
+  for (int a = 0; a < 3; ++a) CHECK(std::abs(o.positions[3 * k + a] - kin.op_tip[a]) <= tol);
+  for (int a = 0; a < 9; ++a) CHECK(std::abs(o.rotations[9 * k + a] - kin.oR_tip(a / 3, a % 3)) <= 1e-15);
+  for (int a = 0; a < 3 * m; ++a) {
+    const double jx = J_x(a / m, a % m), jw = J_w(a / m, a % m);
+    CHECK(std::abs(o.J_x[3 * m * k + a] - jx) <= tol * std::max(1.0, std::abs(jx)));
+    CHECK(std::abs(o.J_w[3 * m * k + a] - jw) <= 1e-15 * std::max(1.0, std::abs(jw)));
+  }
+  for (int j = 0; j < c; ++j) {
+    CHECK(std::abs(o.lengths[c * k + j] - cd.length[j]) <= tol);
+    CHECK(std::abs(o.deltas[c * k + j] - cd.delta[j]) <= tol);
+    CHECK(std::abs(o.bends[c * k + j] - cd.delta_bend[j]) <= tol);
+  }
+}
+
+/// The robot's length scale [m]: its longest reach, every section at 1.4 L0, the spacers and the tool.
+double length_scale(const Model& model) {
+  return 1.4 * model.lengths.sum() + model.spacer_after.sum() + model.tool_offset.norm();
+}
+
+}  // namespace
+
+TEST_CASE("batch kernels equal the single calls for every chart and a mixed robot with spacers", "[batch]") {
+  const ccr::AngleConvention abs = ccr::AngleConvention::absolute, rel = ccr::AngleConvention::relative;
+  struct Case {
+    std::vector<Chart> kinds;
+    ccr::AngleConvention angles;
+    bool spacers, tool;
+  };
+  const std::vector<Case> cases = {
+      {{Chart::paper, Chart::paper, Chart::paper}, rel, false, false},
+      {{Chart::paper, Chart::paper, Chart::paper}, abs, true, true},
+      {{Chart::inextensible, Chart::inextensible, Chart::inextensible}, rel, false, true},
+      {{Chart::exponential, Chart::exponential, Chart::exponential}, abs, false, false},
+      {{Chart::exponential_extensible, Chart::exponential_extensible, Chart::exponential_extensible}, abs, true, false},
+      {{Chart::planar, Chart::planar, Chart::planar}, abs, false, false},
+      {{Chart::planar_extensible, Chart::planar_extensible, Chart::planar_extensible}, abs, false, true},
+      {{Chart::paper, Chart::exponential_extensible, Chart::planar, Chart::inextensible}, abs, true, true},
+      {{Chart::inextensible, Chart::planar_extensible, Chart::paper}, rel, true, false},
+  };
+  std::mt19937 rng = ccr_test::make_rng("batch", "configurations", 16);
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    for (const ccr::CableModel cable_model : {ccr::CableModel::continuous, ccr::CableModel::discrete}) {
+      ccr::RobotSpec<double> spec = robot(cases[c].kinds, cases[c].angles, cases[c].spacers, cases[c].tool);
+      spec.cable_model = cable_model;
+      spec.disk_thickness = cable_model == ccr::CableModel::discrete ? 0.002 : 0.0;
+      const Model model = ccr_test::build<ccr::Dynamic>(spec);
+      const long K = 41;  // not a multiple of any packet width
+      const std::vector<double> Q = configurations(model, K, rng);
+      Outputs o(model, K);
+      ccr::BatchEvaluator<double, ccr::Dynamic> batch(model, 1);
+      batch.evaluate(Q.data(), K, o.view());
+      INFO("case " << c << ", " << ccr::to_string(cable_model));
+      for (long k = 0; k < K; ++k) check_row(model, Q.data() + k * model.dof(), o, k, length_scale(model));
+    }
+  }
+}
+
+TEST_CASE("a bad configuration gets the single call's status and leaves its neighbours alone", "[batch]") {
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const Model model = ccr_test::build<ccr::Dynamic>(
+      robot({Chart::paper, Chart::exponential_extensible, Chart::planar_extensible}, ccr::AngleConvention::absolute,
+            true, false));
+  const int m = model.dof();  // paper (kappa, beta, theta), (u, v, s), (beta, s)
+  std::mt19937 rng = ccr_test::make_rng("batch", "bad lanes", 17);
+  const long K = 23;
+  std::vector<double> Q = configurations(model, K, rng);
+  // Every lane position of a packet bad in turn, alone and beside another bad one.
+  const std::vector<std::pair<long, std::pair<int, double>>> bad = {
+      {1, {0, nan}},   {2, {0, 0.0}},  {4, {1, -0.5}}, {5, {5, -0.1}}, {6, {7, 0.0}},
+      {9, {3, inf}},   {10, {6, nan}}, {11, {2, inf}}, {15, {4, -inf}}, {22, {0, -1.0}}};
+  for (const auto& b : bad) Q[static_cast<std::size_t>(b.first * m + b.second.first)] = b.second.second;
+  Outputs o(model, K);
+  ccr::BatchEvaluator<double, ccr::Dynamic> batch(model, 1);
+  batch.evaluate(Q.data(), K, o.view());
+  long invalid = 0;
+  for (long k = 0; k < K; ++k) {
+    check_row(model, Q.data() + k * m, o, k, length_scale(model));
+    invalid += o.status[k] == ccr::Status::invalid_input ? 1 : 0;
+  }
+  CHECK(invalid == static_cast<long>(bad.size()));  // each edit above leaves its chart
+}
+
+TEST_CASE("batch results do not depend on the thread count", "[batch]") {
+  const Model model = ccr_test::build<ccr::Dynamic>(
+      robot({Chart::paper, Chart::inextensible, Chart::exponential}, ccr::AngleConvention::absolute, true, true));
+  std::mt19937 rng = ccr_test::make_rng("batch", "threads", 18);
+  const long K = 1001;  // several chunks of work, and a partial packet
+  const std::vector<double> Q = configurations(model, K, rng);
+  Outputs one(model, K);
+  ccr::BatchEvaluator<double, ccr::Dynamic>(model, 1).evaluate(Q.data(), K, one.view());
+  for (long k = 0; k < K; k += 7) check_row(model, Q.data() + k * model.dof(), one, k, length_scale(model));
+  for (const int threads : {2, 3}) {
+    Outputs many(model, K);
+    ccr::BatchEvaluator<double, ccr::Dynamic> batch(model, threads);
+    CHECK(batch.threads() == threads);
+    batch.evaluate(Q.data(), K, many.view());
+    INFO(threads << " threads");
+    CHECK(many.status == one.status);
+    CHECK(many.positions == one.positions);
+    CHECK(many.J_x == one.J_x);
+    CHECK(many.lengths == one.lengths);
+  }
+}
+
+TEST_CASE("the lanes' sincos equals the scalar sincos lane by lane", "[batch][sincos]") {
+  constexpr int W = ccr::kBatchLanes;
+  using L = ccr::Lanes<double, W>;
+  std::mt19937 rng = ccr_test::make_rng("batch", "angles", 19);
+  std::uniform_real_distribution<double> small(-1.0, 1.0), large(-2e6, 2e6), unit(0.0, 1.0);
+  const double specials[] = {0.0, -0.0, 0.785398163397448279, 1.5707963267948966, -3.141592653589793,
+                             1e-300, 823549.6644, 823549.7, std::numeric_limits<double>::infinity(),
+                             std::numeric_limits<double>::quiet_NaN(), 1e22, -7.0e5};
+  std::vector<double> x(std::begin(specials), std::end(specials));
+  for (int k = 0; k < 4000; ++k) x.push_back(k % 3 == 0 ? large(rng) : small(rng) * std::pow(10.0, 3 * unit(rng)));
+  for (std::size_t k = 0; k + W <= x.size(); k += W) {
+    L a, s, c;
+    for (int i = 0; i < W; ++i) a[i] = x[k + std::size_t(i)];
+    ccr::sincos(a, s, c);
+    for (int i = 0; i < W; ++i) {
+      double s_ref, c_ref;
+      ccr::detail::sincos(a[i], s_ref, c_ref);
+      INFO("x = " << a[i]);
+      if (std::isnan(s_ref)) {
+        CHECK(std::isnan(s[i]));
+        CHECK(std::isnan(c[i]));
+      } else {
+        CHECK(std::abs(s[i] - s_ref) <= 2.3e-16 * std::max(1e-300, std::abs(s_ref)));
+        CHECK(std::abs(c[i] - c_ref) <= 2.3e-16 * std::max(1e-300, std::abs(c_ref)));
+      }
+    }
+  }
+}
