@@ -1,13 +1,14 @@
 #pragma once
 /// \file bench_cases.hpp
 /// The body of every ccr_bench case (fk, fk_jac, cables, clik_step, clik_step_paper,
-/// clik_step_limits, clik_step_travel, clik_run, baseline_step).
+/// clik_step_limits, clik_step_travel, clik_run, baseline_step; the batch cases: bench_batch.hpp).
 
 #include <algorithm>
 #include <limits>
 #include <type_traits>
 
 #include "baseline.hpp"
+#include "bench_batch.hpp"
 #include "bench_support.hpp"
 
 namespace ccr_bench {
@@ -166,6 +167,12 @@ bool run_case(const std::string& name, int n, ccr::Chart chart, const Config& cf
     run_or_time(call, cfg, std::max(10, cfg.samples / 100), 1, out);
     for (double* v : {&out.mean_ns, &out.p50_ns, &out.p99_ns, &out.max_ns}) *v /= double(steps);
     return true;
+  }
+  if constexpr (std::is_same<S, double>::value && (N == 3 || N == ccr::Dynamic)) {
+    if (run_batch_case<S, N>(
+            name, fx, cfg, [&](auto&& batch_call, int samples) { return run_or_time(batch_call, cfg, samples, 1, out); },
+            out))
+      return true;
   }
   if (name == "baseline_step") {
     if (!(n == 3 && N == 3 && chart == ccr::Chart::paper && std::is_same<S, double>::value)) return false;

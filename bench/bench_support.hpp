@@ -27,6 +27,7 @@ struct Config {
   long iters = 0;         // > 0: untimed run of one case
   std::string format = "table";
   int samples = 2000;
+  int threads = 0;        // batch cases: threads (0: 1 and 2)
 };
 
 struct Result {
@@ -34,6 +35,7 @@ struct Result {
   int sections = 0;
   double mean_ns = 0, p50_ns = 0, p99_ns = 0, max_ns = 0;
   int batch = 1;
+  int threads = 0;  // batch cases: the threads used
   // Solver cases: the largest evaluation and solve counts of any step, the solver's bounds
   // (max_evaluations_per_step, max_solves_per_step) and the steps that reached a cap.
   int max_evaluations = 0, max_solves = 0, bound_evaluations = 0, bound_solves = 0;

@@ -14,10 +14,13 @@
 /// scenario's limits over the whole path; and a binding 0.2 m cable travel; with the largest
 /// evaluation and solve counts of any step), baseline_step (baseline.hpp's step, n = 3),
 /// clik_run (ccr::run over 1 s of the paper's robot and path, reported per step: the C++
-/// side of pyccr's Solver.run).
+/// side of pyccr's Solver.run); batch_fk, batch_fk_jac, loop_fk, loop_fk_jac (per
+/// configuration: the batch kernels, batch/batch.hpp, on --threads threads, and the
+/// one-at-a-time loop beside them; double, n = 3 or Dynamic; bench_batch.hpp).
 ///
 /// Options: --case {fk, fk_jac, cables, clik_step, clik_step_paper, clik_step_limits,
-/// clik_step_travel, baseline_step, clik_run}, --sections N,
+/// clik_step_travel, baseline_step, clik_run, batch_fk, batch_fk_jac, loop_fk, loop_fk_jac},
+/// --sections N, --threads T (batch cases; default: 1 and 2),
 /// --scalar {double, float}, --size {fixed, dynamic}, --chart {paper, inextensible,
 /// exponential}, --iters K, --format {table, csv, json}, --samples S (timed batches).
 
@@ -99,7 +102,8 @@ void print(const std::vector<Result>& results, const std::string& format) {
 int usage(const char* message) {
   std::fprintf(stderr,
                "ccr_bench: %s\nusage: ccr_bench [--case fk|fk_jac|cables|clik_step|clik_step_paper|clik_step_limits|\n"
-               "                         clik_step_travel|baseline_step|clik_run] [--sections N]\n"
+               "                         clik_step_travel|baseline_step|clik_run|batch_fk|batch_fk_jac|loop_fk|\n"
+               "                         loop_fk_jac] [--sections N] [--threads T]\n"
                "                 [--scalar double|float] [--size fixed|dynamic] [--chart paper|inextensible|exponential]\n"
                "                 [--iters K] [--format table|csv|json] [--samples S]\n",
                message);
@@ -126,11 +130,13 @@ int main(int argc, char** argv) {
     else if (key == "--iters") cfg.iters = std::atol(value.c_str());
     else if (key == "--format") cfg.format = value;
     else if (key == "--samples") cfg.samples = std::max(10, std::atoi(value.c_str()));
+    else if (key == "--threads") cfg.threads = std::max(1, std::atoi(value.c_str()));
     else return usage(("unknown option " + key).c_str());
   }
   const std::vector<std::string> cases = {"fk",         "fk_jac",           "cables",        "clik_step",
                                           "clik_step_paper", "clik_step_limits", "clik_step_travel", "baseline_step",
-                                          "clik_run"};
+                                          "clik_run",   "batch_fk",         "batch_fk_jac",  "loop_fk",
+                                          "loop_fk_jac"};
   const std::vector<int> counts = {1, 2, 3, 4, 8, 16, 32};
   const std::vector<std::string> scalars = {"double", "float"};
   const std::vector<std::string> sizes = {"fixed", "dynamic"};
@@ -159,8 +165,16 @@ int main(int argc, char** argv) {
       for (const std::string& chart : pick(charts, cfg.chart))
         for (const std::string& scalar : pick(scalars, cfg.scalar))
           for (const std::string& size : pick(sizes, cfg.size)) {
-            Result r;
-            if (dispatch(name, n, scalar, size, chart, cfg, r)) results.push_back(r);
+            const bool batch = name.rfind("batch_", 0) == 0;
+            if ((batch || name.rfind("loop_", 0) == 0) && n != 3) continue;  // the batch cases: n = 3 only
+            for (const int threads : batch && cfg.threads == 0 ? std::vector<int>{1, 2} : std::vector<int>{cfg.threads}) {
+              Config c = cfg;
+              c.threads = threads;
+              Result r;
+              if (!dispatch(name, n, scalar, size, chart, c, r)) continue;
+              if (batch) r.case_name += "/t" + std::to_string(threads);
+              results.push_back(r);
+            }
           }
   print(results, cfg.format);
   return 0;

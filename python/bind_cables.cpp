@@ -2,6 +2,7 @@
 /// cables.hpp: cable lengths and changes (single and batch), the cable Jacobian and its
 /// O(n) products, the inverse cable map and motor angles.
 
+#include "batch_calls.hpp"
 #include "common.hpp"
 
 namespace pyccr {
@@ -202,30 +203,20 @@ CcrError when no configuration produces delta.)doc");
 
   robot.def(
       "cable_lengths_batch",
-      [](const Robot& self, py::object Q) {
+      [](const Robot& self, py::object Q, py::object threads) {
         const Array qa = joints_batch_arg(self, Q);
-        const py::ssize_t K = qa.shape(0), dof = self.dof(), k = self.cable_count();
+        const int count = threads_arg(threads);
+        const py::ssize_t K = qa.shape(0), k = self.cable_count();
         py::array_t<double> length = new_array({K, k}), delta = new_array({K, k}), bend = new_array({K, k});
+        std::vector<ccr::Status> statuses(static_cast<std::size_t>(K));
+        ccr::BatchOutput<double> o;
+        o.cable_lengths = length.mutable_data();
+        o.cable_deltas = delta.mutable_data();
+        o.cable_deltas_bend = bend.mutable_data();
+        o.status = statuses.data();
+        run_batch(self, qa, o, count);
         py::array_t<std::int8_t> status({K});
-        double *L = length.mutable_data(), *D = delta.mutable_data(), *B = bend.mutable_data();
-        std::int8_t* st = status.mutable_data();
-        const double* q = qa.data();
-        self.visit([&](const auto& model) {
-          ccr::KinematicsData<double, sections_of<decltype(model)>> kin(model);
-          CableDataOf<std::decay_t<decltype(model)>> cd(model);
-          const py::ssize_t bad = batch_loop(K, [&](py::ssize_t r) {
-            const Eigen::Map<const Eigen::VectorXd> qr(q + r * dof, dof);
-            if (ccr::forward_kinematics(model, kin, qr) == ccr::Status::invalid_input) return false;
-            st[r] = static_cast<std::int8_t>(ccr::cable_lengths(model, kin, cd));
-            for (py::ssize_t j = 0; j < k; ++j) {
-              L[r * k + j] = cd.length[j];
-              D[r * k + j] = cd.delta[j];
-              B[r * k + j] = cd.delta_bend[j];
-            }
-            return true;
-          });
-          if (bad >= 0) fail(explain_invalid_configuration(model, q + bad * dof, "Q[" + std::to_string(bad) + "]"));
-        });
+        for (py::ssize_t r = 0; r < K; ++r) status.mutable_data()[r] = static_cast<std::int8_t>(statuses[std::size_t(r)]);
         py::dict d;
         d["length"] = length;
         d["delta"] = delta;
@@ -233,9 +224,9 @@ CcrError when no configuration produces delta.)doc");
         d["status"] = status;
         return d;
       },
-      py::arg("Q"),
-      "Cable lengths of a batch Q (K, m), computed in C++ without the GIL: dict of length, delta, delta_bend, "
-      "each (K, k) [m], and status (K,), " PYCCR_STATUS_CODES ".");
+      py::arg("Q"), py::kw_only(), py::arg("threads") = py::none(),
+      "Cable lengths of a batch Q (K, m), by the batch kernels on `threads` threads (default: every core) without "
+      "the GIL: dict of length, delta, delta_bend, each (K, k) [m], and status (K,), " PYCCR_STATUS_CODES ".");
 
   m.def(
       "motor_angles",

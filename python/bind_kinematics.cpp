@@ -2,6 +2,7 @@
 /// kinematics.hpp, disks.hpp: forward kinematics, tip Jacobians (single and batch), the
 /// disks and holes, backbone sampling, the paper's frames and the frames-as-rows export.
 
+#include "batch_calls.hpp"
 #include "common.hpp"
 
 namespace pyccr {
@@ -280,54 +281,35 @@ allocation-free C++ call; raises CcrError for a q outside the chart.)doc");
 
   robot.def(
       "tip_positions",
-      [](const Robot& self, py::object Q) {
+      [](const Robot& self, py::object Q, py::object threads) {
         const Array qa = joints_batch_arg(self, Q);
-        const py::ssize_t K = qa.shape(0), dof = self.dof();
-        py::array_t<double> out = new_array({K, 3});
-        double* o = out.mutable_data();
-        const double* q = qa.data();
-        py::ssize_t bad = -1;
-        self.visit([&](const auto& model) {
-          using Data = ccr::KinematicsData<double, sections_of<decltype(model)>>;
-          Data data(model);
-          bad = batch_loop(K, [&](py::ssize_t k) {
-            const Eigen::Map<const Eigen::VectorXd> qk(q + k * dof, dof);
-            if (ccr::forward_kinematics(model, data, qk) == ccr::Status::invalid_input) return false;
-            for (int a = 0; a < 3; ++a) o[3 * k + a] = data.op_tip[a];
-            return true;
-          });
-          if (bad >= 0) fail(explain_invalid_configuration(model, q + bad * dof, "Q[" + std::to_string(bad) + "]"));
-        });
+        const int count = threads_arg(threads);
+        py::array_t<double> out = new_array({qa.shape(0), 3});
+        ccr::BatchOutput<double> o;
+        o.positions = out.mutable_data();
+        run_batch(self, qa, o, count);
         return out;
       },
-      py::arg("Q"),
+      py::arg("Q"), py::kw_only(), py::arg("threads") = py::none(),
       R"doc(Tip positions of a batch of configurations Q, shape (K, m): returns (K, 3) [m], world
-frame. Computed in C++ with the GIL released; raises CcrError naming the first row
-outside the chart.)doc");
+frame. Computed by the batch kernels (several configurations per SIMD register) on
+`threads` threads (default: every core) with the GIL released; raises CcrError naming
+the first row outside the chart.)doc");
 
   robot.def(
       "tip_jacobian_batch",
-      [](const Robot& self, py::object Q) {
+      [](const Robot& self, py::object Q, py::object threads) {
         const Array qa = joints_batch_arg(self, Q);
-        const py::ssize_t K = qa.shape(0), dof = self.dof();
-        py::array_t<double> out = new_array({K, 3, dof});
-        double* o = out.mutable_data();
-        const double* q = qa.data();
-        self.visit([&](const auto& model) {
-          ccr::KinematicsData<double, sections_of<decltype(model)>> data(model);
-          const py::ssize_t bad = batch_loop(K, [&](py::ssize_t k) {
-            const Eigen::Map<const Eigen::VectorXd> qk(q + k * dof, dof);
-            if (ccr::forward_kinematics(model, data, qk) == ccr::Status::invalid_input) return false;
-            RowMajorMap J(o + k * 3 * dof, 3, dof);
-            ccr::tip_position_jacobian(model, data, J);
-            return true;
-          });
-          if (bad >= 0) fail(explain_invalid_configuration(model, q + bad * dof, "Q[" + std::to_string(bad) + "]"));
-        });
+        const int count = threads_arg(threads);
+        py::array_t<double> out = new_array({qa.shape(0), 3, self.dof()});
+        ccr::BatchOutput<double> o;
+        o.position_jacobians = out.mutable_data();
+        run_batch(self, qa, o, count);
         return out;
       },
-      py::arg("Q"),
-      "Tip position Jacobians of a batch Q (K, m): returns (K, 3, m), computed in C++ without the GIL.");
+      py::arg("Q"), py::kw_only(), py::arg("threads") = py::none(),
+      "Tip position Jacobians of a batch Q (K, m): returns (K, 3, m), by the batch kernels on `threads` threads "
+      "(default: every core) without the GIL.");
 
   robot.def(
       "backbone",

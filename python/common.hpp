@@ -170,20 +170,6 @@ ccr::KinematicsData<double, sections_of<M>> checked_forward(const M& model, cons
   return data;
 }
 
-/// Runs body(k) for k in [0, count) without the GIL; body returns false to stop. Returns
-/// the index where it stopped, or -1. No Python object may be touched inside body.
-template <typename Body>
-py::ssize_t batch_loop(py::ssize_t count, Body&& body) {
-  py::ssize_t stopped = -1;
-  py::gil_scoped_release release;
-  for (py::ssize_t k = 0; k < count; ++k)
-    if (!body(k)) {
-      stopped = k;
-      break;
-    }
-  return stopped;
-}
-
 // ---------------------------------------------------------------------------
 // Outputs
 

@@ -207,8 +207,8 @@ class Robot:
     def tip_position(self, q: ArrayLike) -> F64: ...  # (3,)
     def tip_jacobian(self, q: ArrayLike) -> F64: ...  # (3, m)
     def tip_jacobians(self, q: ArrayLike) -> TipJacobians: ...
-    def tip_positions(self, Q: ArrayLike) -> F64: ...  # (K, m) -> (K, 3)
-    def tip_jacobian_batch(self, Q: ArrayLike) -> F64: ...  # (K, m) -> (K, 3, m)
+    def tip_positions(self, Q: ArrayLike, *, threads: Optional[int] = None) -> F64: ...  # (K, m) -> (K, 3)
+    def tip_jacobian_batch(self, Q: ArrayLike, *, threads: Optional[int] = None) -> F64: ...  # (K, m) -> (K, 3, m)
     def backbone(self, q: ArrayLike, per_section: int = 10) -> F64: ...  # (1 + n per_section, 4, 4)
     def disks(self, q: ArrayLike) -> Disks: ...  # every disk frame and hole (docs/cables.md)
     def write_frames(self, path: str, Q: ArrayLike, t: ArrayLike) -> None: ...  # CRVisToolkit frames file (docs/crvis.md)
@@ -220,7 +220,7 @@ class Robot:
     def cable_length_rates(self, q: ArrayLike, qdot: ArrayLike) -> F64: ...  # (k,) [m/s]
     def cable_jacobian_transpose_times(self, q: ArrayLike, y: ArrayLike) -> F64: ...  # (m,)
     def configuration_from_cables(self, delta: ArrayLike) -> CableConfiguration: ...
-    def cable_lengths_batch(self, Q: ArrayLike) -> Dict[str, NDArray[Any]]: ...  # (K, k) each, status (K,) int8 Status codes
+    def cable_lengths_batch(self, Q: ArrayLike, *, threads: Optional[int] = None) -> Dict[str, NDArray[Any]]: ...  # (K, k) each, status (K,) int8 Status codes
 
 def paper_robot(dynamic: bool = False) -> Robot: ...
 def paper_cables(sections: int, radius: float) -> F64: ...

@@ -76,3 +76,22 @@ def test_many_cables_fall_back_to_dynamic():
     cables = [(1, 0.01, a) for a in np.linspace(0, 6, 5)]  # 5 cables on one section > 4 per section
     robot = pyccr.Robot([0.3], cables=cables)
     assert robot.is_dynamic and robot.cable_count == 5
+
+
+def test_batch_threads_give_the_same_results(rng, paper_robot):
+    Q = np.array([random_paper_q(rng, 3, [0.3, 0.5, 0.7]) for _ in range(1001)])  # several chunks, a partial packet
+    one = paper_robot.tip_positions(Q, threads=1)
+    for k in (0, 500, 1000):
+        np.testing.assert_array_equal(one[k], paper_robot.tip_position(Q[k]))
+    for threads in (2, 3, None):
+        np.testing.assert_array_equal(paper_robot.tip_positions(Q, threads=threads), one)
+        np.testing.assert_array_equal(paper_robot.tip_jacobian_batch(Q, threads=threads),
+                                      paper_robot.tip_jacobian_batch(Q, threads=1))
+        np.testing.assert_array_equal(paper_robot.cable_lengths_batch(Q, threads=threads)["delta"],
+                                      paper_robot.cable_lengths_batch(Q, threads=1)["delta"])
+
+
+@pytest.mark.parametrize("bad", [0, -1, 2.5, "two"])
+def test_batch_threads_must_be_a_positive_int(paper_robot, bad):
+    with pytest.raises(pyccr.CcrError, match="threads"):
+        paper_robot.tip_positions(np.zeros((0, 9)), threads=bad)
