@@ -30,7 +30,8 @@ python_add_library(_pyccr MODULE WITH_SOABI
   bind_cables.cpp
   bind_paths.cpp
   bind_scenario.cpp
-  bind_frames.cpp)
+  bind_frames.cpp
+  bind_workspace.cpp)
 target_link_libraries(_pyccr PRIVATE ccr::ccr pybind11::headers)
 # pybind11, Eigen and the core, parsed once for the nine units instead of once each
 # (docs/testing.md: the python stage's time).

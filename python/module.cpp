@@ -16,6 +16,7 @@ void bind_paths(py::module_& m);
 void bind_solver(py::module_& m);
 void bind_scenario(py::module_& m);
 void bind_frames(py::module_& m);
+void bind_workspace(py::module_& m);
 }  // namespace pyccr
 
 PYBIND11_MODULE(_pyccr, m) {
@@ -31,4 +32,5 @@ PYBIND11_MODULE(_pyccr, m) {
   pyccr::bind_solver(m);
   pyccr::bind_scenario(m);
   pyccr::bind_frames(m);
+  pyccr::bind_workspace(m);
 }

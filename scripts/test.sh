@@ -88,7 +88,8 @@ stage_python() {
   ccr_pip_install_project
   if [[ -d tests/python ]]; then
     local rc=0
-    .venv/bin/python -m pytest -q tests/python || rc=$?
+    # tests/cli/test_workspace_cli.py: python -m pyccr.workspace (the other CLI test, ccr_sim's, runs in CTest).
+    .venv/bin/python -m pytest -q tests/python tests/cli/test_workspace_cli.py || rc=$?
     if [[ $rc -eq 5 ]]; then
       echo "python: pytest collected no tests in tests/python"
     elif [[ $rc -ne 0 ]]; then

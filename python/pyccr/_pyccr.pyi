@@ -221,6 +221,23 @@ class Robot:
     def cable_jacobian_transpose_times(self, q: ArrayLike, y: ArrayLike) -> F64: ...  # (m,)
     def configuration_from_cables(self, delta: ArrayLike) -> CableConfiguration: ...
     def cable_lengths_batch(self, Q: ArrayLike, *, threads: Optional[int] = None) -> Dict[str, NDArray[Any]]: ...  # (K, k) each, status (K,) int8 Status codes
+    def workspace(
+        self,
+        samples: int,
+        *,
+        sampling: str = "halton",  # "halton", "uniform" or "grid"
+        seed: int = 0,
+        box: Optional[ArrayLike] = None,  # (n, 3): beta_max [rad], s_min [m], s_max [m] per section
+        voxel: Optional[float] = None,  # [m]
+        max_voxels: int = 1 << 24,
+        dexterity: bool = False,
+        cables: bool = False,
+        configurations: bool = False,
+        keep: Optional[int] = None,
+        chunk: int = 1 << 16,
+        threads: Optional[int] = None,
+        progress: Any = None,  # True, or callable(done, total) -> Optional[bool]
+    ) -> Dict[str, Any]: ...  # points (K, 3), status (K,), q, sigma_min, manipulability, travel; volume, convergence
 
 def paper_robot(dynamic: bool = False) -> Robot: ...
 def paper_cables(sections: int, radius: float) -> F64: ...

@@ -69,6 +69,9 @@ __all__ = [
     "plot_run",
     "animate_run",
     "save_run",
+    "read_workspace",
+    "workspace_slice",
+    "plot_workspace",
     "main",
 ]
 
@@ -577,6 +580,113 @@ def save_run(csv_path, run: Dict[str, np.ndarray], robot, frame_count: int = 60)
     frames = frames_path(csv_path)
     robot.write_frames(str(frames), configurations(run, robot)[picks], np.asarray(run["t_s"])[picks])
     return csv_path, json_path, frames
+
+
+# ---------------------------------------------------------------------------
+# Workspaces (Robot.workspace, python -m pyccr.workspace)
+
+# The per-sample values a workspace may carry, with their colour-bar labels.
+_WORKSPACE_VALUES = {
+    "sigma_min": "smallest singular value of J_x [m/rad]",
+    "manipulability": "manipulability sqrt(det(J J^T)) [m^3/rad^3]",
+    "travel": "largest cable travel |Delta L| [m]",
+}
+
+
+def read_workspace(source) -> Dict[str, np.ndarray]:
+    """The arrays of a workspace: a dict from Robot.workspace (returned as it is) or the
+    ``workspace.npz`` that ``python -m pyccr.workspace`` writes (points (K, 3) [m], status,
+    and sigma_min, manipulability, travel when computed). Needs no compiled extension."""
+    if isinstance(source, dict):
+        return source
+    with np.load(Path(source)) as data:
+        return {key: data[key] for key in data.files}
+
+
+def workspace_slice(points: np.ndarray, plane: str, at: float, thickness: float) -> np.ndarray:
+    """Indices of the points within thickness / 2 of a plane: "xz" (y = at) or "xy" (z = at) [m]."""
+    axis = {"xz": 1, "xy": 2}.get(plane)
+    if axis is None:
+        raise ValueError(f"plane = {plane!r}: must be 'xz' or 'xy'")
+    if not thickness > 0:
+        raise ValueError(f"thickness = {thickness}: must be > 0 m")
+    return np.flatnonzero(np.abs(points[:, axis] - at) <= thickness / 2)
+
+
+def _valid(ws: Dict[str, np.ndarray]) -> np.ndarray:
+    points = np.asarray(ws["points"], dtype=float)
+    ok = np.all(np.isfinite(points), axis=1)
+    if "status" in ws:
+        ok &= np.asarray(ws["status"]) != 4  # invalid_input
+    return ok
+
+
+def plot_workspace(source, out_dir, *, heights: Optional[Sequence[float]] = None, y: float = 0.0,
+                   thickness: Optional[float] = None, prefix: str = "workspace",
+                   max_points_3d: int = 20000) -> List[Path]:
+    """Figures of a workspace (read_workspace's source) into out_dir: the x-z slice at y
+    (``{prefix}_xz.png``), x-y slices at the given heights z [m] (``{prefix}_xy.png``; default:
+    three between the lowest and highest tip) and a 3D view of a subsample
+    (``{prefix}_3d.png``), the slices coloured by each per-sample value present
+    (``{prefix}_xz_sigma_min.png``, ...). thickness: of each slice [m] (default: 2 % of the
+    workspace's extent). Returns the paths written."""
+    plt = _pyplot()
+    ws = read_workspace(source)
+    ok = _valid(ws)
+    points = np.asarray(ws["points"], dtype=float)[ok]
+    if len(points) == 0:
+        raise ValueError("the workspace has no valid tip points")
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    extent = float(np.max(hi - lo)) or 1.0
+    thickness = 0.02 * extent if thickness is None else thickness
+    heights = list(np.linspace(lo[2], hi[2], 5)[1:4]) if heights is None else list(heights)
+    values = {key: np.asarray(ws[key], dtype=float)[ok] for key in _WORKSPACE_VALUES if key in ws}
+    written: List[Path] = []
+
+    def slices(key: Optional[str]):
+        suffix = f"_{key}" if key else ""
+        fig, ax = plt.subplots(figsize=(6, 5))
+        idx = workspace_slice(points, "xz", y, thickness)
+        colour = values[key][idx] if key else "C0"
+        art = ax.scatter(points[idx, 0], points[idx, 2], c=colour, s=1, linewidths=0)
+        if key:
+            fig.colorbar(art, ax=ax, label=_WORKSPACE_VALUES[key])
+        ax.set(xlabel="x [m]", ylabel="z [m]", aspect="equal",
+               title=f"x-z slice |y - {y:g}| <= {thickness / 2:.3g} m ({len(idx):,} tips)")
+        path = out / f"{prefix}_xz{suffix}.png"
+        fig.savefig(path, dpi=120, bbox_inches="tight")
+        plt.close(fig)
+        written.append(path)
+        fig, axes = plt.subplots(1, len(heights), figsize=(4.5 * len(heights), 4.2), squeeze=False)
+        for ax, z in zip(axes[0], heights):
+            idx = workspace_slice(points, "xy", z, thickness)
+            colour = values[key][idx] if key else "C0"
+            art = ax.scatter(points[idx, 0], points[idx, 1], c=colour, s=1, linewidths=0)
+            ax.set(xlabel="x [m]", ylabel="y [m]", aspect="equal", title=f"z = {z:.3g} m ({len(idx):,} tips)")
+            if key and len(idx):
+                fig.colorbar(art, ax=ax, label=_WORKSPACE_VALUES[key] if ax is axes[0][-1] else None)
+        path = out / f"{prefix}_xy{suffix}.png"
+        fig.savefig(path, dpi=120, bbox_inches="tight")
+        plt.close(fig)
+        written.append(path)
+
+    slices(None)
+    for key in values:
+        slices(key)
+    fig = plt.figure(figsize=(6, 6))
+    ax = fig.add_subplot(projection="3d")
+    step = max(1, len(points) // max_points_3d)
+    sub = points[::step]
+    ax.scatter(sub[:, 0], sub[:, 1], sub[:, 2], s=1, alpha=0.3, linewidths=0)
+    _equal_3d(ax, sub)
+    ax.set(xlabel="x [m]", ylabel="y [m]", zlabel="z [m]", title=f"reachable tips ({len(sub):,} of {len(points):,})")
+    path = out / f"{prefix}_3d.png"
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    written.append(path)
+    return written
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:

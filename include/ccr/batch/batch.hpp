@@ -138,13 +138,22 @@ class BatchEvaluator {
   /// configuration the single calls reject gets their status (invalid_input) and NaN rows,
   /// and changes nothing in the other rows.
   void evaluate(const S* Q, long K, const BatchOutput<S>& out) {
+    evaluate(Q, K, out, [](long, long, int) {});
+  }
+
+  /// As evaluate(Q, K, out), and then, on the thread that evaluated rows [begin, end) of a
+  /// chunk, finish(begin, end, worker) (worker in [0, threads()); no two calls with the same
+  /// worker at once): per-row work on the outputs while they are in cache (workspace.hpp's
+  /// dexterity). finish must not throw.
+  template <typename Finish>
+  void evaluate(const S* Q, long K, const BatchOutput<S>& out, Finish&& finish) {
     const long chunks = (K + kChunk - 1) / kChunk;
     dispatch_layout(*model_, 0, [&](auto layout) {
       using L = decltype(layout);
       pool_.run(chunks, [&](long chunk, int worker) {
-        const long begin = chunk * kChunk;
-        detail::evaluate_range<L>(*model_, data_[static_cast<std::size_t>(worker)], Q, begin,
-                                  std::min(K, begin + kChunk), out);
+        const long begin = chunk * kChunk, end = std::min(K, begin + kChunk);
+        detail::evaluate_range<L>(*model_, data_[static_cast<std::size_t>(worker)], Q, begin, end, out);
+        finish(begin, end, worker);
       });
       return 0;
     });

@@ -115,20 +115,25 @@ struct Lanes {
 #undef CCR_LANES_ASSIGN
 };
 
-#define CCR_LANES_BINARY(op)                                                              \
+// a op b lane by lane, into the member `member` of a Result<T, W> with APPLY, and a op x for
+// a scalar x (broadcast).
+#define CCR_LANES_OPERATOR(op, Result, member, APPLY)                                     \
   template <typename T, int W>                                                            \
-  CCR_ALWAYS_INLINE Lanes<T, W> operator op(const Lanes<T, W>& a, const Lanes<T, W>& b) { \
-    Lanes<T, W> r;                                                                        \
-    CCR_LANES_APPLY(r.v, a.v, op, b.v);                                                   \
+  CCR_ALWAYS_INLINE Result<T, W> operator op(const Lanes<T, W>& a, const Lanes<T, W>& b) { \
+    Result<T, W> r;                                                                       \
+    APPLY(r.member, a.v, op, b.v);                                                        \
     return r;                                                                             \
   }                                                                                       \
   template <typename T, int W>                                                            \
-  CCR_ALWAYS_INLINE Lanes<T, W> operator op(const Lanes<T, W>& a, const T& b) {           \
+  CCR_ALWAYS_INLINE Result<T, W> operator op(const Lanes<T, W>& a, const T& b) {          \
     return a op Lanes<T, W>(b);                                                           \
-  }                                                                                       \
-  template <typename T, int W>                                                            \
-  CCR_ALWAYS_INLINE Lanes<T, W> operator op(const T& a, const Lanes<T, W>& b) {           \
-    return Lanes<T, W>(a) op b;                                                           \
+  }
+// Arithmetic: also x op b for a scalar x.
+#define CCR_LANES_BINARY(op)                                                    \
+  CCR_LANES_OPERATOR(op, Lanes, v, CCR_LANES_APPLY)                             \
+  template <typename T, int W>                                                  \
+  CCR_ALWAYS_INLINE Lanes<T, W> operator op(const T& a, const Lanes<T, W>& b) { \
+    return Lanes<T, W>(a) op b;                                                 \
   }
 CCR_LANES_BINARY(+)
 CCR_LANES_BINARY(-)
@@ -154,17 +159,7 @@ CCR_ALWAYS_INLINE Lanes<T, W> operator-(const Lanes<T, W>& a) {
 #define CCR_LANES_COMPARE_APPLY(r, a, op, b) \
   for (int i_ = 0; i_ < W; ++i_) (r)[i_] = (a)[i_] op (b)[i_] ? -1 : 0
 #endif
-#define CCR_LANES_COMPARE(op)                                                                \
-  template <typename T, int W>                                                               \
-  CCR_ALWAYS_INLINE LaneMask<T, W> operator op(const Lanes<T, W>& a, const Lanes<T, W>& b) { \
-    LaneMask<T, W> r;                                                                        \
-    CCR_LANES_COMPARE_APPLY(r.m, a.v, op, b.v);                                              \
-    return r;                                                                                \
-  }                                                                                          \
-  template <typename T, int W>                                                               \
-  CCR_ALWAYS_INLINE LaneMask<T, W> operator op(const Lanes<T, W>& a, const T& b) {           \
-    return a op Lanes<T, W>(b);                                                              \
-  }
+#define CCR_LANES_COMPARE(op) CCR_LANES_OPERATOR(op, LaneMask, m, CCR_LANES_COMPARE_APPLY)
 CCR_LANES_COMPARE(<)
 CCR_LANES_COMPARE(<=)
 CCR_LANES_COMPARE(>)
@@ -173,6 +168,7 @@ CCR_LANES_COMPARE(==)
 CCR_LANES_COMPARE(!=)
 #undef CCR_LANES_COMPARE
 #undef CCR_LANES_COMPARE_APPLY
+#undef CCR_LANES_OPERATOR
 
 /// Lane-wise and, or, exclusive or, not of masks (both sides are evaluated).
 template <typename T, int W>

@@ -1,0 +1,169 @@
+/// \file bind_workspace.cpp
+/// batch/workspace.hpp: Robot.workspace, sampled tip points, statuses, dexterity and cable
+/// travel, the voxel volume and its convergence, streamed in chunks with the GIL released.
+
+#include <ccr/batch/workspace.hpp>
+
+#include "common.hpp"
+
+namespace pyccr {
+
+namespace {
+
+ccr::Sampling sampling_arg(const std::string& name) {
+  if (name == "uniform") return ccr::Sampling::uniform;
+  if (name == "halton") return ccr::Sampling::halton;
+  if (name == "grid") return ccr::Sampling::grid;
+  fail("sampling = '" + name + "': must be 'uniform', 'halton' or 'grid'");
+}
+
+/// box: None or (n, 3) rows (beta_max [rad], s_min [m], s_max [m]).
+std::vector<ccr::SampleRange<double>> box_arg(const Robot& robot, py::handle obj) {
+  std::vector<ccr::SampleRange<double>> box;
+  if (obj.is_none()) return box;
+  const Array a = matrix_arg(obj, "box", robot.n(), 3);
+  for (int i = 0; i < robot.n(); ++i) box.push_back({a.at(i, 0), a.at(i, 1), a.at(i, 2)});
+  return box;
+}
+
+long long_arg(py::handle obj, const std::string& name, long lo) {
+  if (PyBool_Check(obj.ptr()) || !PyIndex_Check(obj.ptr())) fail(name + ": must be an integer");
+  const long long v = obj.cast<long long>();
+  if (v < lo) fail(name + " = " + std::to_string(v) + ": must be >= " + std::to_string(lo));
+  return static_cast<long>(v);
+}
+
+}  // namespace
+
+void bind_workspace(py::module_& m) {
+  auto robot = py::reinterpret_borrow<py::class_<Robot>>(m.attr("Robot"));
+  robot.def(
+      "workspace",
+      [](const Robot& self, py::object samples_obj, const std::string& sampling, py::object seed_obj, py::object box_obj,
+         py::object voxel_obj, py::object max_voxels_obj, bool dexterity, bool cables, bool configurations,
+         py::object keep_obj, py::object chunk_obj, py::object threads_obj, py::object progress) {
+        ccr::WorkspaceOptions<double> o;
+        o.samples = long_arg(samples_obj, "samples", 1);
+        o.sampling = sampling_arg(sampling);
+        o.seed = static_cast<std::uint64_t>(long_arg(seed_obj, "seed", 0));
+        o.box = box_arg(self, box_obj);
+        o.voxel = voxel_obj.is_none() ? 0.0 : scalar_arg(voxel_obj, "voxel");
+        if (!voxel_obj.is_none() && !(o.voxel > 0)) fail("voxel = " + std::to_string(o.voxel) + ": must be > 0 m");
+        o.max_voxels = long_arg(max_voxels_obj, "max_voxels", 1);
+        o.dexterity = dexterity;
+        o.cables = cables;
+        o.configurations = configurations;
+        o.chunk = long_arg(chunk_obj, "chunk", 1);
+        o.threads = threads_obj.is_none() ? 0 : int_arg(threads_obj, "threads", 1, 1024);
+        if (progress.is_none() || (PyBool_Check(progress.ptr()) && progress.cast<bool>() == false)) {
+          progress = py::none();
+        } else if (PyBool_Check(progress.ptr())) {
+          progress = py::module_::import("pyccr._progress").attr("ProgressBar")("workspace");
+        } else if (!PyCallable_Check(progress.ptr())) {
+          fail("progress: must be None, a bool or a callable(done, total)");
+        }
+        // The size of the sampled set (a grid rounds down), so that the kept rows can be allocated.
+        const long total = self.visit([&](const auto& model) {
+          return ccr::ConfigurationSampler<double, sections_of<decltype(model)>>(model, o.sampling, o.samples, o.seed, o.box)
+              .size();
+        });
+        const long keep = keep_obj.is_none() ? std::min(total, 1000000L) : std::min(total, long_arg(keep_obj, "keep", 0));
+        const long stride = keep == 0 ? total + 1 : (total + keep - 1) / keep;  // keep sample k when k % stride == 0
+        const long kept = keep == 0 ? 0 : (total + stride - 1) / stride;
+        const py::ssize_t K = kept, dof = self.dof();
+        py::array_t<double> points = new_array({K, 3});
+        py::array_t<std::int8_t> status({K});
+        py::array_t<double> q = new_array({configurations ? K : 0, dof}), sigma = new_array({dexterity ? K : 0}),
+                            w = new_array({dexterity ? K : 0}), travel = new_array({cables ? K : 0});
+        double *P = points.mutable_data(), *Qo = q.mutable_data(), *Sg = sigma.mutable_data(), *W = w.mutable_data(),
+               *T = travel.mutable_data();
+        std::int8_t* St = status.mutable_data();
+        ccr::WorkspaceSummary summary;
+        bool interrupted = false;
+        {
+          py::gil_scoped_release release;
+          self.visit([&](const auto& model) {
+            summary = ccr::explore_workspace(model, o, [&](const ccr::WorkspaceChunk<double>& c) {
+              for (long r = kept == 0 ? c.count : (stride - c.begin % stride) % stride; r < c.count; r += stride) {
+                const long k = (c.begin + r) / stride;
+                for (int a = 0; a < 3; ++a) P[3 * k + a] = c.positions[3 * r + a];
+                St[k] = static_cast<std::int8_t>(c.status[r]);
+                if (c.configurations)
+                  for (py::ssize_t j = 0; j < dof; ++j) Qo[k * dof + j] = c.configurations[r * dof + j];
+                if (c.sigma_min) {
+                  Sg[k] = c.sigma_min[r];
+                  W[k] = c.manipulability[r];
+                }
+                if (c.travel) T[k] = c.travel[r];
+              }
+              py::gil_scoped_acquire gil;
+              if (PyErr_CheckSignals() != 0) {  // Ctrl-C: stop, raise KeyboardInterrupt below
+                interrupted = true;
+                return false;
+              }
+              if (!progress.is_none()) {
+                const py::object go = progress(c.begin + c.count, total);
+                if (!go.is_none() && !go.cast<bool>()) return false;
+              }
+              return true;
+            });
+          });
+        }
+        if (interrupted) throw py::error_already_set();
+        py::dict d;
+        d["points"] = points;
+        d["status"] = status;
+        if (configurations) d["q"] = q;
+        if (dexterity) {
+          d["sigma_min"] = sigma;
+          d["manipulability"] = w;
+        }
+        if (cables) d["travel"] = travel;
+        d["samples"] = summary.samples;
+        d["stopped"] = summary.stopped;
+        d["stride"] = stride;
+        py::array_t<long long> counts({static_cast<py::ssize_t>(ccr::kStatusCount)});
+        for (int s = 0; s < ccr::kStatusCount; ++s) counts.mutable_data()[s] = summary.status_counts[std::size_t(s)];
+        d["status_counts"] = counts;
+        d["lo"] = py::make_tuple(summary.lo[0], summary.lo[1], summary.lo[2]);
+        d["hi"] = py::make_tuple(summary.hi[0], summary.hi[1], summary.hi[2]);
+        if (o.voxel > 0) {
+          d["voxel"] = o.voxel;
+          d["voxels"] = summary.voxels;
+          d["volume"] = summary.volume;
+          py::array_t<double> conv({static_cast<py::ssize_t>(summary.convergence.size()), py::ssize_t(2)});
+          for (std::size_t j = 0; j < summary.convergence.size(); ++j) {
+            conv.mutable_data()[2 * j] = double(summary.convergence[j].first);
+            conv.mutable_data()[2 * j + 1] = summary.convergence[j].second;
+          }
+          d["convergence"] = conv;
+        }
+        return d;
+      },
+      py::arg("samples"), py::kw_only(), py::arg("sampling") = "halton", py::arg("seed") = 0,
+      py::arg("box") = py::none(), py::arg("voxel") = py::none(), py::arg("max_voxels") = 1L << 24,
+      py::arg("dexterity") = false, py::arg("cables") = false, py::arg("configurations") = false,
+      py::arg("keep") = py::none(), py::arg("chunk") = 1L << 16, py::arg("threads") = py::none(),
+      py::arg("progress") = py::none(),
+      R"doc(Samples the workspace: `samples` configurations within the robot's limits (each
+section uniform in arc length s, bending angle beta and plane angle theta; docs/workspace.md),
+evaluated by the batch kernels on `threads` threads (default: every core) in chunks of `chunk`
+with the GIL released, so memory stays bounded for any sample count.
+
+sampling: 'halton' (low-discrepancy; seed shifts it), 'uniform' (seeded random) or 'grid'
+(floor(samples^(1/D)) cell midpoints per sampled parameter). box: None (the limits; an
+infinite beta_max or s_max raises CcrError naming it) or (n, 3) rows (beta_max [rad], s_min [m],
+s_max [m]) per section. voxel [m]: the edge of the voxels whose occupancy estimates the
+reachable volume (at most max_voxels occupied, else CcrError). dexterity: sigma_min and
+manipulability of the position Jacobian with its arc-length columns per L0 and the paper
+chart's curvature per 1/L0 [m per rad, m^3 per rad^3]; cables: the largest |Delta L| [m].
+
+Returns a dict: points (K, 3) [m, world], status (K,) int8 ()doc" PYCCR_STATUS_CODES R"doc(),
+q (K, m) when configurations, sigma_min / manipulability (K,), travel (K,) [m], for K kept
+samples (every stride-th, keep of them; default min(samples, 10^6)); samples (evaluated),
+status_counts (6,), lo / hi (bounding box [m]), stopped; with voxel: voxels, volume [m^3] and
+convergence (rows: samples so far, volume). progress: True (a text bar on stderr) or a
+callable(done, total) returning False to stop.)doc");
+}
+
+}  // namespace pyccr

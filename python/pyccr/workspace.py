@@ -1,0 +1,139 @@
+"""Design command: the workspace of a scenario's robot.
+
+    python -m pyccr.workspace SCENARIO.toml --samples 1000000 --out DIR
+
+samples the robot's configurations within its limits (Robot.workspace: each section
+uniform in arc length, bending angle and plane angle; --beta-max bounds a bending range the
+scenario leaves infinite), streams them in chunks through the batch kernels into a voxel
+grid (bounded memory for any --samples), and writes into DIR:
+
+- ``summary.csv``: one row per quantity (quantity, value, unit): samples, voxel edge,
+  occupied voxels, volume, bounding box, status counts, percentiles of sigma_min,
+  manipulability and cable travel;
+- ``convergence.csv``: the volume estimate as samples grow (samples, volume_m3);
+- ``workspace.npz``: the kept samples (points, status, sigma_min, manipulability, travel),
+  which ``pyccr.plot.plot_workspace`` draws without the compiled extension;
+- the figures of ``pyccr.plot.plot_workspace``: x-z and x-y slices, coloured by each value,
+  and a 3D view.
+
+A progress line goes to stderr. Bad input: one message naming the file, option or field,
+exit status 1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import sys
+from pathlib import Path
+from typing import Dict, List, Optional, Sequence
+
+import numpy as np
+
+_STATUS = ["ok", "limit_active", "near_singular", "unreachable", "invalid_input", "cap_reached"]
+
+
+def _box(robot, beta_max: Optional[float]):
+    """(n, 3) rows (beta_max, s_min, s_max) from the robot's limits with beta_max replaced, or None."""
+    if beta_max is None:
+        return None
+    limits = robot.limits
+    lengths = np.asarray(robot.lengths, dtype=float)
+    extensible = [c in ("paper", "exponential_extensible", "planar_extensible") for c in robot.section_charts]
+    rows = []
+    for i, L in enumerate(lengths):
+        s_min = float(limits["s_min"][i]) if extensible[i] else L
+        s_max = float(limits["s_max"][i]) if extensible[i] else L
+        rows.append((min(beta_max, float(limits["beta_max"][i])), s_min, s_max))
+    return np.array(rows)
+
+
+def summary_rows(ws: Dict[str, np.ndarray]) -> List[tuple]:
+    """(quantity, value, unit) rows of a Robot.workspace result."""
+    rows = [("samples", ws["samples"], "1")]
+    if "volume" in ws:
+        rows += [("voxel", ws["voxel"], "m"), ("voxels", ws["voxels"], "1"), ("volume", ws["volume"], "m^3")]
+    for axis, lo, hi in zip("xyz", ws["lo"], ws["hi"]):
+        rows += [(f"{axis}_min", lo, "m"), (f"{axis}_max", hi, "m")]
+    for name, count in zip(_STATUS, ws["status_counts"]):
+        rows.append((f"status_{name}", int(count), "1"))
+    units = {"sigma_min": "m/rad", "manipulability": "m^3/rad^3", "travel": "m"}
+    for key, unit in units.items():
+        if key in ws:
+            values = np.asarray(ws[key], dtype=float)
+            values = values[np.isfinite(values)]
+            if len(values):
+                for q in (0, 5, 50, 95, 100):
+                    rows.append((f"{key}_p{q}", float(np.percentile(values, q)), unit))
+    return rows
+
+
+def write_outputs(ws: Dict[str, np.ndarray], out: Path) -> List[Path]:
+    """summary.csv, convergence.csv and workspace.npz into out; returns their paths."""
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    path = out / "summary.csv"
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["quantity", "value", "unit"])
+        for name, value, unit in summary_rows(ws):
+            w.writerow([name, repr(float(value)) if isinstance(value, float) else value, unit])
+    written.append(path)
+    if "convergence" in ws:
+        path = out / "convergence.csv"
+        with open(path, "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["samples", "volume_m3"])
+            for n, v in ws["convergence"]:
+                w.writerow([int(n), repr(float(v))])
+        written.append(path)
+    path = out / "workspace.npz"
+    arrays = {k: ws[k] for k in ("points", "status", "sigma_min", "manipulability", "travel") if k in ws}
+    np.savez_compressed(path, **arrays)
+    written.append(path)
+    return written
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m pyccr.workspace",
+                                     description="Workspace, volume, dexterity and cable-travel maps of a scenario's robot.")
+    parser.add_argument("scenario", type=Path, help="scenario TOML file (its robot, cables and limits)")
+    parser.add_argument("--samples", type=int, default=1_000_000, help="configurations sampled (default 10^6)")
+    parser.add_argument("--out", type=Path, default=Path("workspace"), help="folder for the outputs (default: workspace)")
+    parser.add_argument("--sampling", choices=["halton", "uniform", "grid"], default="halton")
+    parser.add_argument("--seed", type=int, default=0, help="uniform: the seed; halton: the shift (default 0)")
+    parser.add_argument("--voxel", type=float, default=0.01, help="voxel edge [m] (default 0.01)")
+    parser.add_argument("--max-voxels", type=int, default=1 << 24, help="occupied voxels allowed (default 2^24)")
+    parser.add_argument("--beta-max", type=float, default=None,
+                        help="bending range of every section [rad] where the scenario's is wider or infinite")
+    parser.add_argument("--keep", type=int, default=200_000, help="samples kept for the figures (default 200,000)")
+    parser.add_argument("--threads", type=int, default=None, help="threads (default: every core)")
+    parser.add_argument("--heights", type=float, nargs="*", default=None, help="heights z of the x-y slices [m]")
+    parser.add_argument("--no-figures", action="store_true", help="write the CSV and NPZ files only")
+    args = parser.parse_args(argv)
+
+    import pyccr
+    from pyccr import plot
+    from pyccr._progress import ProgressBar
+
+    try:
+        if not args.scenario.is_file():
+            raise pyccr.CcrError(f"{args.scenario}: no such file")
+        robot = pyccr.load_scenario(str(args.scenario)).robot
+        ws = robot.workspace(args.samples, sampling=args.sampling, seed=args.seed, box=_box(robot, args.beta_max),
+                             voxel=args.voxel, max_voxels=args.max_voxels, dexterity=True,
+                             cables=robot.cable_count > 0, keep=args.keep, threads=args.threads,
+                             progress=ProgressBar("workspace"))
+    except pyccr.CcrError as e:
+        print(f"pyccr.workspace: {args.scenario}: {e}", file=sys.stderr)
+        return 1
+    written = write_outputs(ws, args.out)
+    if not args.no_figures:
+        written += plot.plot_workspace(ws, args.out, heights=args.heights)
+    for path in written:
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

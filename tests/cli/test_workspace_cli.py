@@ -1,0 +1,57 @@
+"""Command-line test of ``python -m pyccr.workspace`` (run by the python stage of
+scripts/test.sh with pytest): a short run of scenarios/spacer.toml writes its summary,
+convergence, arrays and figures with a progress line on stderr, and the summary agrees
+with the arrays; bad input exits 1 with one message naming the file or field."""
+
+import csv
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def run(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "pyccr.workspace", *map(str, args)], capture_output=True, text=True,
+                          cwd=cwd, timeout=600, env=dict(os.environ, MPLBACKEND="Agg"))
+
+
+def test_a_short_run_writes_summary_convergence_arrays_and_figures(tmp_path):
+    out = tmp_path / "out"
+    res = run(ROOT / "scenarios" / "spacer.toml", "--samples", 20000, "--out", out, "--beta-max", 1.5, "--voxel", 0.05,
+              "--keep", 5000, "--heights", 0.6, 1.0)
+    assert res.returncode == 0, res.stderr
+    assert "workspace [" in res.stderr and "20,000 / 20,000" in res.stderr  # the progress line
+    written = {Path(line).name for line in res.stdout.split()}
+    assert {"summary.csv", "convergence.csv", "workspace.npz", "workspace_xz.png", "workspace_xy.png",
+            "workspace_3d.png", "workspace_xz_sigma_min.png", "workspace_xy_travel.png"} <= written
+    with open(out / "summary.csv") as f:
+        rows = {r["quantity"]: (float(r["value"]), r["unit"]) for r in csv.DictReader(f)}
+    assert rows["samples"] == (20000, "1")
+    assert rows["volume"][0] == pytest.approx(rows["voxels"][0] * 0.05**3, rel=1e-15) and rows["volume"][1] == "m^3"
+    data = np.load(out / "workspace.npz")
+    assert data["points"].shape == (5000, 3)
+    # The summary's percentiles are those of the kept arrays.
+    assert rows["travel_p100"][0] == data["travel"].max() and rows["travel_p100"][1] == "m"
+    assert rows["z_max"][0] >= data["points"][:, 2].max()
+    # The spacers (0.05 + 0.03 m) make the straight robot 1.58 m at s = L0; s up to 3 L0 here.
+    assert rows["z_max"][0] <= 3 * 1.5 + 0.08 + 1e-9
+    with open(out / "convergence.csv") as f:
+        conv = list(csv.DictReader(f))
+    assert conv[0]["samples"] == "1000" and conv[-1]["samples"] == "20000"
+    assert float(conv[-1]["volume_m3"]) == rows["volume"][0]
+
+
+def test_bad_input_exits_1_naming_it(tmp_path):
+    res = run(tmp_path / "missing.toml", "--out", tmp_path / "o")
+    assert res.returncode == 1 and "missing.toml: no such file" in res.stderr
+    scenario = tmp_path / "free.toml"
+    text = (ROOT / "scenarios" / "spacer.toml").read_text()
+    scenario.write_text(text.replace("s_max_ratio = 3.0", ""))  # s_max infinite
+    res = run(scenario, "--samples", 100, "--out", tmp_path / "o")
+    assert res.returncode == 1 and "limits[1].s_max = inf" in res.stderr, res.stderr
+    assert not (tmp_path / "o").exists()

@@ -1,0 +1,128 @@
+"""Robot.workspace (batch/workspace.hpp): points and statuses equal the single calls,
+dexterity against NumPy's SVD of the batch Jacobian, cable travel against the cable
+lengths, the kept subsample, infinite limits refused, the progress callback and bar, and
+pyccr.plot's workspace figures with and without the compiled extension."""
+
+import io
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import pyccr
+from pyccr import plot
+from pyccr._progress import ProgressBar
+from test_plot import hidden_extension_env
+
+
+def limited_robot(**kw):
+    """The paper's robot with |beta| <= 1.2 rad and s in [0.8, 1.3] L0."""
+    L = [0.3, 0.5, 0.7]
+    limits = dict(beta_max=[1.2] * 3, s_min=[0.8 * x for x in L], s_max=[1.3 * x for x in L])
+    return pyccr.Robot(L, angles="relative", cables=pyccr.constant_disk_cables(3, 0.01), limits=limits, **kw)
+
+
+def test_points_statuses_and_configurations_equal_the_single_calls():
+    robot = limited_robot()
+    ws = robot.workspace(300, sampling="uniform", seed=4, configurations=True, chunk=64)
+    assert ws["points"].shape == (300, 3) and ws["status"].shape == (300,) and ws["q"].shape == (300, 9)
+    assert ws["samples"] == 300 and ws["stride"] == 1 and not ws["stopped"]
+    assert "sigma_min" not in ws and "travel" not in ws and "volume" not in ws
+    np.testing.assert_array_equal(ws["points"], robot.tip_positions(ws["q"]))
+    for q, s in zip(ws["q"][:20], ws["status"][:20]):
+        assert s == robot.forward(q).status
+    assert ws["status_counts"].sum() == 300
+    np.testing.assert_allclose(ws["lo"], ws["points"].min(axis=0))
+    np.testing.assert_allclose(ws["hi"], ws["points"].max(axis=0))
+    limits = robot.limits
+    arc = ws["q"][:, 1::3] / ws["q"][:, 0::3]  # s = beta / kappa
+    assert np.all(arc >= limits["s_min"] * (1 - 1e-12)) and np.all(arc <= limits["s_max"] * (1 + 1e-12))
+    assert np.all(np.abs(ws["q"][:, 1::3]) <= 1.2 * (1 + 1e-12))
+
+
+def test_dexterity_and_travel_against_numpy():
+    robot = limited_robot()
+    ws = robot.workspace(50, sampling="halton", dexterity=True, cables=True, configurations=True)
+    J = robot.tip_jacobian_batch(ws["q"])
+    L0 = np.repeat(robot.lengths, 3)
+    scale = np.where(np.arange(9) % 3 == 0, 1 / L0, 1.0)  # kappa per 1/L0: kappa L0 [rad]
+    sv = np.linalg.svd(J * scale, compute_uv=False)
+    np.testing.assert_allclose(ws["sigma_min"], sv[:, 2], rtol=1e-9)
+    np.testing.assert_allclose(ws["manipulability"], sv.prod(axis=1), rtol=1e-9)
+    travel = np.abs(robot.cable_lengths_batch(ws["q"])["delta"]).max(axis=1)
+    np.testing.assert_array_equal(ws["travel"], travel)
+
+
+def test_keep_takes_every_stride_th_sample():
+    robot = limited_robot()
+    full = robot.workspace(1000, sampling="grid")  # 9 parameters, 1000^(1/9): 2 per parameter, 512 samples
+    assert full["samples"] == 512
+    part = robot.workspace(1000, sampling="grid", keep=100, chunk=50)
+    assert part["stride"] == 6 and len(part["points"]) == 86
+    np.testing.assert_array_equal(part["points"], full["points"][::6])
+    assert len(robot.workspace(100, keep=0)["points"]) == 0
+
+
+def test_volume_and_its_convergence():
+    robot = limited_robot()
+    ws = robot.workspace(20000, voxel=0.05)
+    assert ws["voxels"] > 0 and ws["volume"] == pytest.approx(ws["voxels"] * 0.05**3)
+    conv = ws["convergence"]
+    assert conv[0, 0] == 1000 and conv[-1, 0] == 20000 and conv[-1, 1] == ws["volume"]
+    assert np.all(np.diff(conv[:, 1]) >= 0)
+    with pytest.raises(pyccr.CcrError, match="max_voxels = 10: more voxels"):
+        robot.workspace(20000, voxel=0.05, max_voxels=10)
+    with pytest.raises(pyccr.CcrError, match="voxel"):
+        robot.workspace(100, voxel=-1.0)
+
+
+def test_infinite_limits_are_refused_unless_a_box_is_given():
+    robot = pyccr.Robot([0.3, 0.4], chart="inextensible")
+    with pytest.raises(pyccr.CcrError, match=r"limits\[1\]\.beta_max = inf"):
+        robot.workspace(10)
+    ws = robot.workspace(10, box=[[1.0, 0.3, 0.3], [0.5, 0.4, 0.4]], configurations=True)
+    assert np.all(np.abs(ws["q"][:, 2]) <= 0.5)
+    with pytest.raises(pyccr.CcrError, match=r"box\[2\]\.beta_max"):
+        robot.workspace(10, box=[[1.0, 0.3, 0.3], [-0.5, 0.4, 0.4]])
+    with pytest.raises(pyccr.CcrError, match="sampling = 'sobol'"):
+        robot.workspace(10, sampling="sobol", box=[[1.0, 0.3, 0.3], [0.5, 0.4, 0.4]])
+
+
+def test_progress_callback_and_bar():
+    robot = limited_robot()
+    seen = []
+    robot.workspace(5000, chunk=1000, progress=lambda done, total: seen.append((done, total)))
+    assert seen == [(k, 5000) for k in range(1000, 6000, 1000)]
+    ws = robot.workspace(5000, chunk=1000, progress=lambda done, total: done < 2000)
+    assert ws["stopped"] and ws["samples"] == 2000
+    stream = io.StringIO()
+    bar = ProgressBar("workspace", width=10, stream=stream, every=0.0)
+    bar(5, 10)
+    bar(10, 10)
+    lines = stream.getvalue().splitlines()
+    assert lines[0].startswith("workspace [#####.....]  50 %  5 / 10")
+    assert lines[1].startswith("workspace [##########] 100 %  10 / 10")
+
+
+def test_plot_workspace_from_arrays_and_without_the_extension(tmp_path):
+    robot = limited_robot()
+    ws = robot.workspace(5000, cables=True)
+    written = plot.plot_workspace(ws, tmp_path / "a", heights=[0.5, 0.8])
+    names = sorted(p.name for p in written)
+    assert names == sorted(["workspace_xz.png", "workspace_xy.png", "workspace_3d.png", "workspace_xz_travel.png",
+                            "workspace_xy_travel.png"])
+    assert all(p.stat().st_size > 5000 for p in written)
+    idx = plot.workspace_slice(ws["points"], "xy", 0.5, 0.02)
+    assert len(idx) > 0 and np.all(np.abs(ws["points"][idx, 2] - 0.5) <= 0.01)
+    with pytest.raises(ValueError, match="plane = 'yz'"):
+        plot.workspace_slice(ws["points"], "yz", 0.5, 0.02)
+    np.savez(tmp_path / "ws.npz", points=ws["points"], status=ws["status"])
+    env = hidden_extension_env(tmp_path)
+    probe = ("import sys, pyccr.plot\n"
+             "assert 'pyccr._pyccr' not in sys.modules\n"
+             "print(len(pyccr.plot.plot_workspace(sys.argv[1], sys.argv[2])))\n")
+    res = subprocess.run([sys.executable, "-c", probe, str(tmp_path / "ws.npz"), str(tmp_path / "b")],
+                         capture_output=True, text=True, env=env, timeout=600)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.strip() == "3"  # x-z, x-y, 3D

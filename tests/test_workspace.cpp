@@ -1,0 +1,338 @@
+// Workspace analysis (ccr/batch/workspace.hpp): the samples lie within the model's limits
+// and are the (s, beta, theta) their unit points say, for every chart and both angle
+// conventions; the grid, the Halton points and the seeded uniform draws; infinite limits
+// refused naming the field; the voxel volume of one extensible section against the closed
+// form of its solid of revolution; the dexterity and the cable travel against central
+// differences and the single calls. One scalar (double), one size (Dynamic).
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+
+#include "ccr/batch/workspace.hpp"
+#include "ccr/ccr.hpp"
+#include "support/build_model.hpp"
+
+namespace {
+
+using ccr::Chart;
+using Model = ccr::Model<double, ccr::Dynamic>;
+const double kPi = 3.14159265358979323846;
+
+/// Sections of 0.3, 0.25, 0.35 m of the given kinds, three cables of 8 mm on each (so
+/// kappa < 125 1/m), |beta| <= 1.1 rad and s in [0.8, 1.3] L0.
+ccr::RobotSpec<double> limited(const std::vector<Chart>& kinds, ccr::AngleConvention angles) {
+  ccr::RobotSpec<double> spec;
+  const double lengths[] = {0.3, 0.25, 0.35};
+  for (std::size_t i = 0; i < kinds.size(); ++i) {
+    spec.lengths.push_back(lengths[i]);
+    spec.plane_angles.push_back(kinds[i] == Chart::planar || kinds[i] == Chart::planar_extensible ? 0.7 : 0.0);
+    for (int k = 0; k < 3; ++k) spec.cables.push_back({int(i) + 1, 0.008, 2.0 * kPi * k / 3.0 + 0.3 * double(i)});
+    ccr::SectionLimits<double> l;
+    l.beta_max = 1.1;
+    l.s_min = 0.8 * lengths[i];
+    l.s_max = 1.3 * lengths[i];
+    spec.limits.push_back(l);
+  }
+  spec.chart = kinds[0];
+  spec.section_charts = kinds;
+  spec.angles = angles;
+  return spec;
+}
+
+bool planar(Chart c) { return c == Chart::planar || c == Chart::planar_extensible; }
+
+ccr::WorkspaceOptions<double> options(ccr::Sampling method, long samples, double voxel, int threads) {
+  ccr::WorkspaceOptions<double> o;
+  o.sampling = method;
+  o.samples = samples;
+  o.voxel = voxel;
+  o.threads = threads;
+  return o;
+}
+
+/// The summary alone (every chunk accepted).
+ccr::WorkspaceSummary explore(const Model& model, const ccr::WorkspaceOptions<double>& o) {
+  return ccr::explore_workspace(model, o, [](const auto&) { return true; });
+}
+
+}  // namespace
+
+TEST_CASE("samples lie within the limits at the (s, beta, theta) of their unit points", "[workspace]") {
+  const std::vector<std::vector<Chart>> robots = {
+      {Chart::paper, Chart::inextensible, Chart::planar},
+      {Chart::exponential, Chart::exponential_extensible, Chart::planar_extensible}};
+  for (const auto& kinds : robots)
+    for (const auto angles : {ccr::AngleConvention::absolute, ccr::AngleConvention::relative}) {
+      if (angles == ccr::AngleConvention::relative && kinds[0] == Chart::exponential) continue;  // absolute only
+      const Model model = ccr_test::build<ccr::Dynamic>(limited(kinds, angles));
+      for (const auto method : {ccr::Sampling::uniform, ccr::Sampling::halton, ccr::Sampling::grid}) {
+        const ccr::ConfigurationSampler<double, ccr::Dynamic> sampler(model, method, 700, 5);
+        const int D = sampler.dimensions(), m = model.dof();
+        CHECK(D == 2 + 2 + 1 + (kinds[0] == Chart::paper ? 1 : 0) + (kinds[1] == Chart::exponential_extensible ? 1 : 0) +
+                       (kinds[2] == Chart::planar_extensible ? 1 : 0));
+        std::vector<double> Q(static_cast<std::size_t>(sampler.size() * m)), u(static_cast<std::size_t>(D));
+        sampler.configurations(0, sampler.size(), Q.data());
+        ccr::KinematicsData<double, ccr::Dynamic> kin(model);
+        for (long k = 0; k < sampler.size(); ++k) {
+          const Eigen::Map<const Eigen::VectorXd> q(Q.data() + k * m, m);
+          REQUIRE(ccr::forward_kinematics(model, kin, q) != ccr::Status::invalid_input);
+          sampler.unit_point(k, u.data());
+          int d = 0;
+          for (int i = 0; i < model.n; ++i) {
+            const ccr::SectionState<double>& st = kin.sections[i];
+            const double a = u[std::size_t(d++)], t = planar(kinds[std::size_t(i)]) ? 0.0 : u[std::size_t(d++)];
+            const double s = ccr::is_extensible(kinds[std::size_t(i)]) ? model.s_min[i] + u[std::size_t(d++)] * (model.s_max[i] - model.s_min[i])
+                                                                   : model.lengths[i];
+            const double hi = std::min(1.1, (1 - 1e-6) / 0.008 * s);
+            CHECK(st.s == Approx(s).epsilon(1e-12));
+            CHECK(st.s >= model.s_min[i] * (1 - 1e-12));
+            CHECK(st.s <= model.s_max[i] * (1 + 1e-12));
+            CHECK(st.beta <= hi * (1 + 1e-12));
+            if (planar(kinds[std::size_t(i)])) {  // signed bend along the fixed plane
+              const double bend = st.u * std::cos(0.7) + st.v * std::sin(0.7);
+              CHECK(bend == Approx((2 * a - 1) * hi).margin(1e-12));
+            } else {
+              CHECK(st.beta == Approx(a * hi).margin(1e-12));
+              const double theta = 2 * kPi * t - kPi;
+              CHECK(std::remainder(std::atan2(st.v, st.u) - theta, 2 * kPi) == Approx(0).margin(1e-9));
+            }
+          }
+        }
+      }
+    }
+}
+
+TEST_CASE("grid, Halton and uniform points", "[workspace]") {
+  const Model model = ccr_test::build<ccr::Dynamic>(limited({Chart::inextensible}, ccr::AngleConvention::absolute));
+  double u[2];
+  SECTION("a grid of floor(K^(1/D)) cell midpoints per parameter") {
+    const ccr::ConfigurationSampler<double, ccr::Dynamic> grid(model, ccr::Sampling::grid, 150);
+    REQUIRE(grid.size() == 144);  // 12 x 12
+    REQUIRE(grid.per_dimension() == 12);
+    grid.unit_point(0, u);
+    CHECK(u[0] == 0.5 / 12);
+    CHECK(u[1] == 0.5 / 12);
+    grid.unit_point(12 * 5 + 3, u);
+    CHECK(u[0] == 3.5 / 12);
+    CHECK(u[1] == 5.5 / 12);
+  }
+  SECTION("the Halton sequence in bases 2 and 3, from its second point; shifted by a seed") {
+    const ccr::ConfigurationSampler<double, ccr::Dynamic> halton(model, ccr::Sampling::halton, 10);
+    const double expected[][2] = {{0.5, 1.0 / 3}, {0.25, 2.0 / 3}, {0.75, 1.0 / 9}, {0.125, 4.0 / 9}};
+    for (int k = 0; k < 4; ++k) {
+      halton.unit_point(k, u);
+      CHECK(u[0] == Approx(expected[k][0]).epsilon(1e-15));
+      CHECK(u[1] == Approx(expected[k][1]).epsilon(1e-15));
+    }
+    const ccr::ConfigurationSampler<double, ccr::Dynamic> shifted(model, ccr::Sampling::halton, 10, 3);
+    double v[2];
+    shifted.unit_point(0, v);
+    halton.unit_point(1, u);
+    double w[2];
+    shifted.unit_point(1, w);
+    for (int d = 0; d < 2; ++d) {  // one shift for every point, modulo 1
+      CHECK(v[d] != Approx(expected[0][d]));
+      CHECK(std::remainder(w[d] - u[d] - (v[d] - expected[0][d]), 1.0) == Approx(0).margin(1e-12));
+    }
+  }
+  SECTION("uniform: reproducible from the seed, independent of the chunking, mean 1/2") {
+    const ccr::ConfigurationSampler<double, ccr::Dynamic> a(model, ccr::Sampling::uniform, 20000, 11),
+        b(model, ccr::Sampling::uniform, 20000, 12);
+    std::vector<double> all(20000 * 2), one(2);
+    a.configurations(0, 20000, all.data());
+    a.configurations(1234, 1, one.data());
+    CHECK(one[0] == all[2 * 1234]);
+    CHECK(one[1] == all[2 * 1234 + 1]);
+    b.configurations(1234, 1, one.data());
+    CHECK(one[0] != all[2 * 1234]);
+    double mean[2] = {0, 0};
+    for (long k = 0; k < 20000; ++k) {
+      a.unit_point(k, u);
+      for (int d = 0; d < 2; ++d) mean[d] += u[d] / 20000;
+    }
+    for (double x : mean) CHECK(std::abs(x - 0.5) < 5 * std::sqrt(1.0 / 12 / 20000));  // 5 standard errors
+  }
+}
+
+TEST_CASE("infinite limits are refused naming the field, unless a box is given", "[workspace]") {
+  ccr::RobotSpec<double> spec;
+  spec.lengths = {0.3, 0.4};
+  spec.chart = Chart::inextensible;
+  const Model free = ccr_test::build<ccr::Dynamic>(spec);  // no cables: no curvature limit either
+  auto message = [](auto&& make) -> std::string {
+    try {
+      make();
+    } catch (const ccr::Error& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  CHECK_THAT(message([&] { ccr::sampling_ranges(free); }), Catch::Contains("limits[1].beta_max = inf"));
+  const std::vector<ccr::SampleRange<double>> box = {{1.0, 0, 0}, {0.5, 0, 0}};
+  CHECK(ccr::sampling_ranges(free, box)[1].beta_max == 0.5);
+  CHECK_THAT(message([&] { ccr::sampling_ranges(free, {{1.0, 0, 0}, {-1.0, 0, 0}}); }),
+             Catch::Contains("box[2].beta_max = -1.000000: must be finite and > 0 rad"));
+  CHECK_THAT(message([&] { ccr::sampling_ranges(free, {{1.0, 0, 0}}); }), Catch::Contains("box: give one range per section (2)"));
+  spec.chart = Chart::exponential_extensible;
+  spec.limits = {{1.0}, {1.0}};
+  const Model stretchy = ccr_test::build<ccr::Dynamic>(spec);
+  CHECK_THAT(message([&] { ccr::sampling_ranges(stretchy); }), Catch::Contains("limits[1].s_max = inf"));
+  ccr::WorkspaceOptions<double> o;
+  o.box = {{1.0, 0.1, 0.3}, {1.0, 0.2, 0.5}};
+  o.samples = 100;
+  o.cables = true;
+  CHECK_THAT(message([&] { explore(stretchy, o); }),
+             Catch::Contains("cables: the model has no cables"));
+  o.cables = false;
+  o.voxel = 1e-4;
+  o.max_voxels = 50;
+  CHECK_THAT(message([&] { explore(stretchy, o); }),
+             Catch::Contains("max_voxels = 50: more voxels of 0.000100 m are occupied"));
+  o.voxel = -1;
+  CHECK_THAT(message([&] { explore(stretchy, o); }),
+             Catch::Contains("voxel = -1.000000: must be finite and > 0 m"));
+}
+
+TEST_CASE("the voxel volume of one extensible section against its solid of revolution", "[workspace]") {
+  // One section, arc length s in [s1, s2], bend beta in [0, B], any plane angle. Its tip
+  // p = (s / beta) ((1 - cos beta) cos theta, (1 - cos beta) sin theta, sin beta) lies at
+  // distance d = s sin(beta / 2) / (beta / 2) from the base, at polar angle phi = beta / 2
+  // from the z axis. So the reachable set is, in spherical coordinates (d, phi, psi),
+  // phi in [0, B / 2], d in [s1 sinc phi, s2 sinc phi], psi any, and its volume
+  //   V = 2 pi / 3 (s2^3 - s1^3) int_0^{B/2} sin(phi) sinc(phi)^3 d phi,
+  // the integral by Simpson's rule. The occupancy estimate counts every voxel a sample
+  // falls in: once the samples fill the set it exceeds V by the parts outside of the voxels
+  // cut by the surface, per unit of its area A on average h |n|_1 / 2 for a surface of
+  // normal n through a lattice of edge h, at most h sqrt(3) / 2; A by Pappus' rule on the three
+  // boundary curves of the (r, z) profile: the outer and inner arcs d = s sinc(phi) and
+  // the cone phi = B / 2.
+  const double s1 = 0.12, s2 = 0.2, B = 2.0;
+  auto simpson = [](auto&& f, double a, double b) {
+    const int n = 2000;
+    double sum = f(a) + f(b);
+    for (int j = 1; j < n; ++j) sum += (j % 2 ? 4 : 2) * f(a + (b - a) * j / n);
+    return sum * (b - a) / (3 * n);
+  };
+  auto sinc = [](double x) { return x == 0 ? 1.0 : std::sin(x) / x; };
+  const double V = 2 * kPi / 3 * (s2 * s2 * s2 - s1 * s1 * s1) *
+                   simpson([&](double phi) { return std::sin(phi) * std::pow(sinc(phi), 3); }, 0, B / 2);
+  auto arc_area = [&](double s) {  // 2 pi r dl along d(phi) = s sinc(phi)
+    return simpson(
+        [&](double phi) {
+          const double d = s * sinc(phi), dd = phi == 0 ? 0 : s * (std::cos(phi) / phi - std::sin(phi) / (phi * phi));
+          return 2 * kPi * d * std::sin(phi) * std::sqrt(d * d + dd * dd);
+        },
+        0, B / 2);
+  };
+  const double d1 = s1 * sinc(B / 2), d2 = s2 * sinc(B / 2);
+  const double A = arc_area(s1) + arc_area(s2) + kPi * std::sin(B / 2) * (d2 * d2 - d1 * d1);
+
+  ccr::RobotSpec<double> spec;
+  spec.lengths = {0.15};
+  spec.chart = Chart::exponential_extensible;
+  ccr::SectionLimits<double> l;
+  l.beta_max = B;
+  l.s_min = s1;
+  l.s_max = s2;
+  spec.limits = {l};
+  spec.base_position = Eigen::Vector3d(0.01, -0.02, 0.3);  // the lattice follows the base
+  const Model model = ccr_test::build<ccr::Dynamic>(spec);
+  const ccr::WorkspaceOptions<double> o = options(ccr::Sampling::halton, 1500000, 0.004, 2);
+  const ccr::WorkspaceSummary w = explore(model, o);
+  INFO("V = " << V << " m^3, estimate " << w.volume << " m^3, A = " << A << " m^2");
+  CHECK(w.samples == o.samples);
+  CHECK(w.status_counts[0] + w.status_counts[2] == o.samples);  // ok or near_singular (beta ~ 0)
+  CHECK(w.volume > V);  // the boundary voxels count whole
+  CHECK(w.volume < V + A * o.voxel * std::sqrt(3.0) / 2);
+  CHECK(std::abs(w.volume - V) < 0.1 * V);
+  CHECK(w.hi[2] == Approx(0.3 + s2).margin(1e-4));  // the straight tip at s2
+  // The estimate grows with the samples and ends at the volume.
+  REQUIRE(w.convergence.size() >= 10);
+  CHECK(w.convergence.front().first == 1000);
+  for (std::size_t j = 1; j < w.convergence.size(); ++j) CHECK(w.convergence[j].second >= w.convergence[j - 1].second);
+  CHECK(w.convergence.back().first == o.samples);
+  CHECK(w.convergence.back().second == w.volume);
+  CHECK(w.convergence.front().second < 0.5 * V);  // 1000 samples fill few of its 10^5 voxels
+}
+
+TEST_CASE("dexterity and cable travel against central differences and the single calls", "[workspace]") {
+  for (const auto& kinds : std::vector<std::vector<Chart>>{{Chart::paper, Chart::paper, Chart::paper},
+                                                           {Chart::exponential_extensible, Chart::inextensible, Chart::planar},
+                                                           {Chart::inextensible, Chart::planar_extensible},
+                                                           {Chart::planar, Chart::planar}}) {
+    const Model model = ccr_test::build<ccr::Dynamic>(limited(kinds, ccr::AngleConvention::absolute));
+    const int m = model.dof();
+    ccr::WorkspaceOptions<double> o;
+    o.sampling = ccr::Sampling::uniform;
+    o.samples = 40;
+    o.seed = 3;
+    o.dexterity = o.cables = o.configurations = true;
+    o.chunk = 16;  // several chunks
+    ccr::KinematicsData<double, ccr::Dynamic> kin(model), probe(model);
+    ccr::CableData<double, ccr::Dynamic> cables(model);
+    auto tip = [&](const Eigen::VectorXd& x) {
+      ccr::forward_kinematics(model, probe, x);
+      return Eigen::Vector3d(probe.op_tip);
+    };
+    long seen = 0;
+    ccr::explore_workspace(model, o, [&](const ccr::WorkspaceChunk<double>& c) {
+      for (long r = 0; r < c.count; ++r, ++seen) {
+        const Eigen::Map<const Eigen::VectorXd> q(c.configurations + r * m, m);
+        REQUIRE(c.begin + r == seen);
+        REQUIRE(ccr::forward_kinematics(model, kin, q) != ccr::Status::invalid_input);
+        for (int a = 0; a < 3; ++a) CHECK(c.positions[3 * r + a] == kin.op_tip[a]);
+        // J by central differences, each column per unit of its variable scaled to rad:
+        // arc lengths as s / L0, the paper's curvature as kappa L0.
+        Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, m);
+        for (int i = 0; i < model.n; ++i)
+          for (int v = model.offset(i); v < model.offset(i + 1); ++v) {
+            const int col = v - model.offset(i);
+            const Chart kind = kinds[std::size_t(i)];
+            const bool arc = (kind == Chart::exponential_extensible && col == 2) || (kind == Chart::planar_extensible && col == 1);
+            const double scale = arc ? model.lengths[i] : (kind == Chart::paper && col == 0 ? 1 / model.lengths[i] : 1.0);
+            const Eigen::VectorXd e = Eigen::VectorXd::Unit(m, v) * 1e-6 * std::max(1.0, std::abs(q[v]));
+            J.col(v) = (tip(q + e) - tip(q - e)) / (2 * e[v]) * scale;
+          }
+        const Eigen::Matrix3d JJt = J * J.transpose();
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(JJt);
+        if (m >= 3) {
+          CHECK(c.sigma_min[r] == Approx(std::sqrt(eig.eigenvalues()[0])).epsilon(1e-5));
+          CHECK(c.manipulability[r] == Approx(std::sqrt(JJt.determinant())).epsilon(1e-5));
+          CHECK(c.sigma_min[r] > 1e-3);  // none of these robots is singular at these samples
+        } else {  // two variables: sigma_min of J^T J, no volume of motions
+          const Eigen::MatrixXd JtJ = J.transpose() * J;
+          CHECK(c.sigma_min[r] == Approx(std::sqrt(JtJ.selfadjointView<Eigen::Lower>().eigenvalues().minCoeff())).epsilon(1e-5));
+          CHECK(c.manipulability[r] == 0);
+        }
+        ccr::cable_lengths(model, kin, cables);
+        CHECK(c.travel[r] == cables.delta.cwiseAbs().maxCoeff());
+      }
+      return true;
+    });
+    CHECK(seen == o.samples);
+  }
+}
+
+TEST_CASE("the summary does not depend on the chunking or the threads; the callback can stop", "[workspace]") {
+  const Model model = ccr_test::build<ccr::Dynamic>(limited({Chart::paper, Chart::paper, Chart::paper}, ccr::AngleConvention::relative));
+  ccr::WorkspaceOptions<double> o = options(ccr::Sampling::uniform, 5000, 0.02, 1);
+  const ccr::WorkspaceSummary a = explore(model, o);
+  o.chunk = 333;
+  o.threads = 2;
+  const ccr::WorkspaceSummary b = explore(model, o);
+  CHECK(a.voxels == b.voxels);
+  CHECK(a.volume == b.volume);
+  CHECK(a.convergence == b.convergence);
+  CHECK(a.status_counts == b.status_counts);
+  CHECK(a.lo == b.lo);
+  CHECK(a.hi == b.hi);
+  int calls = 0;
+  const ccr::WorkspaceSummary c = ccr::explore_workspace(model, o, [&](const auto&) { return ++calls < 2; });
+  CHECK(c.stopped);
+  CHECK(c.samples == 666);
+}
