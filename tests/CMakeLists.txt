@@ -9,8 +9,14 @@ include(Catch)
 # Settings shared by every test executable.
 add_library(ccr_test_options INTERFACE)
 target_link_libraries(ccr_test_options INTERFACE ccr::ccr)
+# CCR_NO_FORCED_INLINE (include/ccr/detail/config.hpp): the tests compile the kernels
+# without always_inline/flatten, in every build. On x86-64 (SSE2, no contraction) that
+# gives the same numbers as the shipped code, for a half to a third of the compile time
+# (docs/testing.md); the shipped, forced-inline code is what the benchmarks, ccr_sim,
+# pyccr (the python stage) and the firmware (checked against the host) run.
 target_compile_definitions(ccr_test_options INTERFACE
   EIGEN_RUNTIME_NO_MALLOC
+  CCR_NO_FORCED_INLINE
   CCR_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # "support/alloc_counter.hpp" and "alloc_counter.hpp" both resolve.
 target_include_directories(ccr_test_options INTERFACE
@@ -31,7 +37,7 @@ endif()
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   if(CCR_SANITIZE)
     get_target_property(CCR_CATCH_MAIN_OPTIONS ccr_catch_main COMPILE_OPTIONS)
-    list(REMOVE_ITEM CCR_CATCH_MAIN_OPTIONS ${CCR_SANITIZE_FLAGS})
+    list(REMOVE_ITEM CCR_CATCH_MAIN_OPTIONS ${CCR_SANITIZE_COMPILE_FLAGS})
     set_target_properties(ccr_catch_main PROPERTIES COMPILE_OPTIONS "${CCR_CATCH_MAIN_OPTIONS}")
   endif()
   target_compile_options(ccr_catch_main PRIVATE -O1 -g0)
@@ -129,7 +135,7 @@ set_tests_properties(chart_mask PROPERTIES TIMEOUT 900)
 find_program(CCR_NINJA_EXECUTABLE NAMES ninja ninja-build)
 mark_as_advanced(CCR_NINJA_EXECUTABLE)
 if(CCR_SANITIZE)
-  string(JOIN " " CCR_DOWNSTREAM_CXX_FLAGS ${CCR_SANITIZE_FLAGS})
+  string(JOIN " " CCR_DOWNSTREAM_CXX_FLAGS ${CCR_SANITIZE_COMPILE_FLAGS})
 else()
   set(CCR_DOWNSTREAM_CXX_FLAGS "")
 endif()
@@ -155,7 +161,7 @@ find_program(CCR_PYTHON3_EXECUTABLE NAMES python3 python REQUIRED)
 mark_as_advanced(CCR_PYTHON3_EXECUTABLE)
 set(CCR_SNIPPET_FLAGS -std=c++17 -O1)
 if(CCR_SANITIZE)
-  list(APPEND CCR_SNIPPET_FLAGS ${CCR_SANITIZE_FLAGS})
+  list(APPEND CCR_SNIPPET_FLAGS ${CCR_SANITIZE_COMPILE_FLAGS})
 endif()
 # Commas inside generator expressions must be spelled $<COMMA>.
 set(_json_sep "\"$<COMMA>\n    \"")

@@ -149,11 +149,16 @@ TEST_CASE("trajectory columns: DESIGN section 6 names and order", "[io][columns]
   CHECK(c.back() == "status");
   CHECK(ccr::io::csv_header(sc).rfind("t_s,xd_m,yd_m,zd_m,", 0) == 0);
 
-  // The direction and pose tasks add the orientation error after status.
+  // The direction and pose tasks add the orientation error after status, then the desired
+  // direction (direction task) or rotation (pose task).
   const Scenario d = ccr::io::load_scenario_file(scenario_path("direction_task.toml"));
   const std::vector<std::string> cd = ccr::io::trajectory_columns(d);
-  CHECK(cd[cd.size() - 2] == "status");
-  CHECK(cd.back() == "eo_rad");
+  CHECK(std::vector<std::string>(cd.end() - 5, cd.end()) ==
+        std::vector<std::string>{"status", "eo_rad", "dx_des", "dy_des", "dz_des"});
+  const Scenario p = ccr::io::load_scenario_file(scenario_path("direction_task.toml"), {"solver.task=pose"});
+  const std::vector<std::string> cp = ccr::io::trajectory_columns(p);
+  CHECK(std::vector<std::string>(cp.end() - 6, cp.end()) ==
+        std::vector<std::string>{"status", "eo_rad", "qw_des", "qx_des", "qy_des", "qz_des"});
 }
 
 TEST_CASE("the paper run: tracking floor, positive arc lengths, finite rows", "[io][run]") {
@@ -716,4 +721,30 @@ TEST_CASE("SHA-256: the FIPS 180-4 / NIST test vectors", "[io][sha256]") {
     CHECK(bytes.hex_digest() == sha256_hex(text));
   }
   CHECK(sha256_hex(std::string(56, 'a')) == "b35439a4ac6f0948b6d6f9e3c6af0f5f590ce20f1bde7090ef7970686ec6738a");
+}
+
+TEST_CASE("the step's caps as scenario keys: solver.active_set_passes, travel_sweeps, travel_halvings", "[io][scenario]") {
+  const Scenario sc = ccr::io::paper_scenario({"solver.active_set_passes=2", "solver.travel_sweeps=5",
+                                               "solver.travel_halvings=7", "limits.cable_travel=0.2"});
+  CHECK(sc.solver.active_set_passes == 2);
+  CHECK(sc.solver.travel_sweeps == 5);
+  CHECK(sc.solver.travel_halvings == 7);
+  CHECK(ccr::io::scenario_json(sc).find("\"travel_halvings\": 7") != std::string::npos);
+  // The solver's bounds follow them: 4 + 5 + 7 + 1 evaluations, 4 (1 + 2) solves.
+  ccr::Model<double, ccr::Dynamic> model;
+  REQUIRE(ccr::make_model(sc.robot, model).status == ccr::Status::ok);
+  const ccr::ClikSolver<double, ccr::Dynamic> solver(model, sc.solver);
+  CHECK(solver.max_evaluations_per_step() == 17);
+  CHECK(solver.max_solves_per_step() == 12);
+  // Defaults when absent.
+  const Scenario d = ccr::io::paper_scenario();
+  CHECK(d.solver.active_set_passes == 0);
+  CHECK(d.solver.travel_sweeps == 32);
+  CHECK(d.solver.travel_halvings == 30);
+  CHECK_THAT(error_of([] { ccr::io::paper_scenario({"solver.travel_sweeps=0"}); }),
+             Catch::Contains("solver.travel_sweeps: must be an integer in 1..1000000 (got 0)"));
+  CHECK_THAT(error_of([] { ccr::io::paper_scenario({"solver.active_set_passes=-1"}); }),
+             Catch::Contains("solver.active_set_passes: must be an integer in 0..1000000 (got -1)"));
+  CHECK_THAT(error_of([] { ccr::io::paper_scenario({"solver.travel_halvings=2.5"}); }),
+             Catch::Contains("solver.travel_halvings: must be an integer"));
 }

@@ -19,6 +19,10 @@ def expected_columns(robot, task="position"):
     names.append("status")
     if task != "position":
         names.append("eo_rad")
+    if task == "direction":
+        names += ["dx_des", "dy_des", "dz_des"]
+    if task == "pose":
+        names += ["qw_des", "qx_des", "qy_des", "qz_des"]
     return names
 
 
@@ -180,3 +184,15 @@ def test_paths():
     for path in (p, c, line, w, s):
         assert isinstance(path, pyccr.Path)
         assert repr(path).startswith(type(path).__name__ + "(")
+
+
+def test_step_caps_as_keywords(paper_robot):
+    solver = pyccr.Solver(paper_robot, active_set_passes=2, travel_sweeps=5, travel_halvings=7)
+    assert {k: solver.options[k] for k in ("active_set_passes", "travel_sweeps", "travel_halvings")} == {
+        "active_set_passes": 2, "travel_sweeps": 5, "travel_halvings": 7}
+    defaults = pyccr.Solver(paper_robot).options
+    assert (defaults["active_set_passes"], defaults["travel_sweeps"], defaults["travel_halvings"]) == (0, 32, 30)
+    with pytest.raises(pyccr.CcrError, match="solver.travel_sweeps: must be >= 1"):
+        pyccr.Solver(paper_robot, travel_sweeps=0)
+    with pytest.raises(pyccr.CcrError, match="active_set_passes: expected an integer"):
+        pyccr.Solver(paper_robot, active_set_passes=1.5)
