@@ -2,8 +2,9 @@
 // and are the (s, beta, theta) their unit points say, for every chart and both angle
 // conventions; the grid, the Halton points and the seeded uniform draws; infinite limits
 // refused naming the field; the voxel volume of one extensible section against the closed
-// form of its solid of revolution; the dexterity and the cable travel against central
-// differences and the single calls. One scalar (double), one size (Dynamic).
+// form of its solid of revolution; the dexterity (in the exponential charts' variables)
+// and the cable travel against central differences and the single calls. One scalar
+// (double), one size (Dynamic).
 
 #include <catch2/catch.hpp>
 
@@ -261,60 +262,82 @@ TEST_CASE("the voxel volume of one extensible section against its solid of revol
 }
 
 TEST_CASE("dexterity and cable travel against central differences and the single calls", "[workspace]") {
+  // The dexterity is that of dp/dxi, xi per section (u, v) = beta (cos theta, sin theta)
+  // [rad] and s / L0 when extensible (planar: the signed bend, s / L0): here by central
+  // differences of the same robot built in the exponential charts, at the xi read from the
+  // sampled configuration's forward kinematics.
   for (const auto& kinds : std::vector<std::vector<Chart>>{{Chart::paper, Chart::paper, Chart::paper},
                                                            {Chart::exponential_extensible, Chart::inextensible, Chart::planar},
                                                            {Chart::inextensible, Chart::planar_extensible},
                                                            {Chart::planar, Chart::planar}}) {
-    const Model model = ccr_test::build<ccr::Dynamic>(limited(kinds, ccr::AngleConvention::absolute));
-    const int m = model.dof();
-    ccr::WorkspaceOptions<double> o;
-    o.sampling = ccr::Sampling::uniform;
-    o.samples = 40;
-    o.seed = 3;
-    o.dexterity = o.cables = o.configurations = true;
-    o.chunk = 16;  // several chunks
-    ccr::KinematicsData<double, ccr::Dynamic> kin(model), probe(model);
-    ccr::CableData<double, ccr::Dynamic> cables(model);
-    auto tip = [&](const Eigen::VectorXd& x) {
-      ccr::forward_kinematics(model, probe, x);
-      return Eigen::Vector3d(probe.op_tip);
-    };
-    long seen = 0;
-    ccr::explore_workspace(model, o, [&](const ccr::WorkspaceChunk<double>& c) {
-      for (long r = 0; r < c.count; ++r, ++seen) {
-        const Eigen::Map<const Eigen::VectorXd> q(c.configurations + r * m, m);
-        REQUIRE(c.begin + r == seen);
-        REQUIRE(ccr::forward_kinematics(model, kin, q) != ccr::Status::invalid_input);
-        for (int a = 0; a < 3; ++a) CHECK(c.positions[3 * r + a] == kin.op_tip[a]);
-        // J by central differences, each column per unit of its variable scaled to rad:
-        // arc lengths as s / L0, the paper's curvature as kappa L0.
-        Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, m);
-        for (int i = 0; i < model.n; ++i)
-          for (int v = model.offset(i); v < model.offset(i + 1); ++v) {
-            const int col = v - model.offset(i);
-            const Chart kind = kinds[std::size_t(i)];
-            const bool arc = (kind == Chart::exponential_extensible && col == 2) || (kind == Chart::planar_extensible && col == 1);
-            const double scale = arc ? model.lengths[i] : (kind == Chart::paper && col == 0 ? 1 / model.lengths[i] : 1.0);
-            const Eigen::VectorXd e = Eigen::VectorXd::Unit(m, v) * 1e-6 * std::max(1.0, std::abs(q[v]));
-            J.col(v) = (tip(q + e) - tip(q - e)) / (2 * e[v]) * scale;
+    for (const auto angles : {ccr::AngleConvention::absolute, ccr::AngleConvention::relative}) {
+      if (angles == ccr::AngleConvention::relative && kinds[0] == Chart::exponential_extensible) continue;
+      const Model model = ccr_test::build<ccr::Dynamic>(limited(kinds, angles));
+      std::vector<Chart> exponential_kinds;
+      for (const Chart c : kinds)
+        exponential_kinds.push_back(c == Chart::paper ? Chart::exponential_extensible
+                                                      : c == Chart::inextensible ? Chart::exponential : c);
+      const Model twin = ccr_test::build<ccr::Dynamic>(limited(exponential_kinds, ccr::AngleConvention::absolute));
+      const int m = model.dof();
+      ccr::WorkspaceOptions<double> o;
+      o.sampling = ccr::Sampling::uniform;
+      o.samples = 40;
+      o.seed = 3;
+      o.dexterity = o.cables = o.configurations = true;
+      o.chunk = 16;  // several chunks
+      ccr::KinematicsData<double, ccr::Dynamic> kin(model), probe(twin);
+      ccr::CableData<double, ccr::Dynamic> cables(model);
+      auto tip = [&](const Eigen::VectorXd& x) {
+        ccr::forward_kinematics(twin, probe, x);
+        return Eigen::Vector3d(probe.op_tip);
+      };
+      long seen = 0;
+      ccr::explore_workspace(model, o, [&](const ccr::WorkspaceChunk<double>& c) {
+        for (long r = 0; r < c.count; ++r, ++seen) {
+          const Eigen::Map<const Eigen::VectorXd> q(c.configurations + r * m, m);
+          REQUIRE(c.begin + r == seen);
+          REQUIRE(ccr::forward_kinematics(model, kin, q) != ccr::Status::invalid_input);
+          for (int a = 0; a < 3; ++a) CHECK(c.positions[3 * r + a] == kin.op_tip[a]);
+          Eigen::VectorXd xi(m), scale = Eigen::VectorXd::Ones(m);
+          for (int i = 0; i < model.n; ++i) {
+            const ccr::SectionState<double>& st = kin.sections[i];
+            const int at = model.offset(i);
+            const Chart kind = exponential_kinds[std::size_t(i)];
+            if (kind == Chart::planar || kind == Chart::planar_extensible) {
+              xi[at] = st.u * std::cos(0.7) + st.v * std::sin(0.7);
+            } else {
+              xi[at] = st.u;
+              xi[at + 1] = st.v;
+            }
+            if (ccr::is_extensible(kind)) {
+              xi[model.offset(i + 1) - 1] = st.s;
+              scale[model.offset(i + 1) - 1] = model.lengths[i];
+            }
           }
-        const Eigen::Matrix3d JJt = J * J.transpose();
-        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(JJt);
-        if (m >= 3) {
-          CHECK(c.sigma_min[r] == Approx(std::sqrt(eig.eigenvalues()[0])).epsilon(1e-5));
-          CHECK(c.manipulability[r] == Approx(std::sqrt(JJt.determinant())).epsilon(1e-5));
-          CHECK(c.sigma_min[r] > 1e-3);  // none of these robots is singular at these samples
-        } else {  // two variables: sigma_min of J^T J, no volume of motions
-          const Eigen::MatrixXd JtJ = J.transpose() * J;
-          CHECK(c.sigma_min[r] == Approx(std::sqrt(JtJ.selfadjointView<Eigen::Lower>().eigenvalues().minCoeff())).epsilon(1e-5));
-          CHECK(c.manipulability[r] == 0);
+          CHECK((tip(xi) - kin.op_tip).norm() < 1e-12);  // the same shape
+          Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, m);
+          for (int v = 0; v < m; ++v) {
+            const Eigen::VectorXd e = Eigen::VectorXd::Unit(m, v) * 1e-6 * std::max(1.0, std::abs(xi[v]));
+            J.col(v) = (tip(xi + e) - tip(xi - e)) / (2 * e[v]) * scale[v];
+          }
+          const Eigen::Matrix3d JJt = J * J.transpose();
+          const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(JJt);
+          if (m >= 3) {
+            CHECK(c.sigma_min[r] == Approx(std::sqrt(eig.eigenvalues()[0])).epsilon(1e-5));
+            CHECK(c.manipulability[r] == Approx(std::sqrt(JJt.determinant())).epsilon(1e-5));
+            CHECK(c.sigma_min[r] > 1e-3);  // none of these robots is singular at these samples
+          } else {  // two variables: sigma_min of J^T J, no volume of motions
+            const Eigen::MatrixXd JtJ = J.transpose() * J;
+            CHECK(c.sigma_min[r] == Approx(std::sqrt(JtJ.selfadjointView<Eigen::Lower>().eigenvalues().minCoeff())).epsilon(1e-5));
+            CHECK(c.manipulability[r] == 0);
+          }
+          ccr::cable_lengths(model, kin, cables);
+          CHECK(c.travel[r] == cables.delta.cwiseAbs().maxCoeff());
         }
-        ccr::cable_lengths(model, kin, cables);
-        CHECK(c.travel[r] == cables.delta.cwiseAbs().maxCoeff());
-      }
-      return true;
-    });
-    CHECK(seen == o.samples);
+        return true;
+      });
+      CHECK(seen == o.samples);
+    }
   }
 }
 

@@ -42,15 +42,22 @@ def test_points_statuses_and_configurations_equal_the_single_calls():
 
 
 def test_dexterity_and_travel_against_numpy():
+    # The dexterity is taken in (u, v) = beta (cos theta, sin theta) [rad] and s / L0 per
+    # section: NumPy's SVD of the Jacobian of the same robot in the exponential_extensible
+    # chart, at the (u, v, s) of each sampled paper configuration (relative angles summed).
     robot = limited_robot()
     ws = robot.workspace(50, sampling="halton", dexterity=True, cables=True, configurations=True)
-    J = robot.tip_jacobian_batch(ws["q"])
-    L0 = np.repeat(robot.lengths, 3)
-    scale = np.where(np.arange(9) % 3 == 0, 1 / L0, 1.0)  # kappa per 1/L0: kappa L0 [rad]
-    sv = np.linalg.svd(J * scale, compute_uv=False)
+    Q = ws["q"]
+    kappa, beta, theta = Q[:, 0::3], Q[:, 1::3], np.cumsum(Q[:, 2::3], axis=1)
+    xi = np.empty_like(Q)
+    xi[:, 0::3], xi[:, 1::3], xi[:, 2::3] = beta * np.cos(theta), beta * np.sin(theta), beta / kappa
+    twin = pyccr.Robot(list(robot.lengths), chart="exponential_extensible", cables=pyccr.constant_disk_cables(3, 0.01))
+    np.testing.assert_allclose(twin.tip_positions(xi), ws["points"], atol=1e-12)
+    scale = np.where(np.arange(9) % 3 == 2, np.repeat(robot.lengths, 3), 1.0)  # s per L0
+    sv = np.linalg.svd(twin.tip_jacobian_batch(xi) * scale, compute_uv=False)
     np.testing.assert_allclose(ws["sigma_min"], sv[:, 2], rtol=1e-9)
     np.testing.assert_allclose(ws["manipulability"], sv.prod(axis=1), rtol=1e-9)
-    travel = np.abs(robot.cable_lengths_batch(ws["q"])["delta"]).max(axis=1)
+    travel = np.abs(robot.cable_lengths_batch(Q)["delta"]).max(axis=1)
     np.testing.assert_array_equal(ws["travel"], travel)
 
 

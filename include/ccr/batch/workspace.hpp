@@ -126,6 +126,48 @@ inline double radical_inverse(std::uint64_t k, int b) {
 
 }  // namespace detail
 
+namespace detail {
+
+/// The kind a section's dexterity is taken in: the exponential kind of its extensibility
+/// (paper -> exponential_extensible, inextensible -> exponential); the others as they are.
+template <typename K>
+struct DexterityKind {
+  using type = K;
+};
+template <>
+struct DexterityKind<SectionKind<Chart::paper>> {
+  using type = SectionKind<Chart::exponential_extensible>;
+};
+template <>
+struct DexterityKind<SectionKind<Chart::inextensible>> {
+  using type = SectionKind<Chart::exponential>;
+};
+
+}  // namespace detail
+
+/// The same robot (same shapes, cables, limits) with every paper section in the
+/// exponential_extensible chart and every inextensible one in the exponential chart,
+/// absolute angles: variables (u, v) = beta (cos theta, sin theta) [rad] (and s [m]),
+/// regular at straight, in which explore_workspace takes the dexterity. Throws ccr::Error
+/// when an exponential chart it needs is not compiled in (CCR_ENABLED_CHARTS).
+template <typename S, int N>
+Model<S, N> exponential_twin(const Model<S, N>& model) {
+  Model<S, N> twin = model;
+  for (int i = 0; i < model.n; ++i) {
+    Mixed::visit(model, i, [&](auto kind) {
+      using T = typename detail::DexterityKind<decltype(kind)>::type;
+      if (!chart_enabled(T::kChart))
+        throw Error(Status::invalid_input, std::string("dexterity: the ") + T::kName + " chart is not compiled in");
+      twin.charts[i] = T::kChart;
+    });
+  }
+  twin.chart = twin.charts[0];
+  twin.mixed = false;
+  for (int i = 1; i < model.n; ++i) twin.mixed = twin.mixed || twin.charts[i] != twin.chart;
+  twin.angles = AngleConvention::absolute;
+  return twin;
+}
+
 /// Configurations drawn within the model's limits (the file comment says how): sample k
 /// (0 <= k < size()) is a point u_k of the unit cube [0, 1)^D, D = dimensions(), mapped to
 /// a configuration in the model's charts. Sample k is the same whatever the chunking.
@@ -186,17 +228,19 @@ class ConfigurationSampler {
     }
   }
 
-  /// Configurations begin .. begin + count - 1 into Q (count x m, row-major).
-  void configurations(long begin, long count, S* Q) const {
+  /// Configurations begin .. begin + count - 1 into Q (count x m, row-major), and the same
+  /// shapes in the variables of exponential_twin(model) into twin (when not null).
+  void configurations(long begin, long count, S* Q, S* twin = nullptr) const {
     std::vector<double> u(static_cast<std::size_t>(dims_));
     for (long k = 0; k < count; ++k) {
       unit_point(begin + k, u.data());
-      configuration(u.data(), Q + k * model_->dof());
+      configuration(u.data(), Q + k * model_->dof(), twin ? twin + k * model_->dof() : nullptr);
     }
   }
 
-  /// The configuration (m values into q) of a point u of [0, 1)^D.
-  void configuration(const double* u, S* q) const {
+  /// The configuration (m values into q) of a point u of [0, 1)^D, and in the variables of
+  /// exponential_twin(model) into twin (when not null).
+  void configuration(const double* u, S* q, S* twin = nullptr) const {
     const Model<S, N>& model = *model_;
     const S pi = S(EIGEN_PI);
     S theta_prev = S(0);  // absolute plane angle of the previous section
@@ -212,8 +256,9 @@ class ConfigurationSampler {
         const S beta = K::kFixedPlane ? (S(2) * a - S(1)) * hi : a * hi;
         const S theta = K::kFixedPlane ? model.plane_angle[i] : S(2) * pi * t - pi;
         const bool relative = model.angles == AngleConvention::relative && K::kThetaColumn >= 0;
-        K::from_natural(s, beta * std::cos(theta), beta * std::sin(theta), relative ? theta - theta_prev : theta,
-                        q + model.offset(i));
+        const S bu = beta * std::cos(theta), bv = beta * std::sin(theta);
+        K::from_natural(s, bu, bv, relative ? theta - theta_prev : theta, q + model.offset(i));
+        if (twin) detail::DexterityKind<K>::type::from_natural(s, bu, bv, theta, twin + model.offset(i));
         theta_prev = theta;
       });
     }
@@ -314,8 +359,9 @@ class VoxelSet {
 
 /// Per variable of the model, the factor its Jacobian column is scaled by before the
 /// dexterity is taken, so that every column is in m per rad: 1 for a variable in rad, L0
-/// for one in m (the arc length, as s / L0), 1 / L0 for one in 1/m (the paper chart's
-/// kappa, as kappa L0).
+/// for one in m (the arc length, as s / L0), 1 / L0 for one in 1/m (kappa, as kappa L0).
+/// explore_workspace applies it to exponential_twin(model), whose only variables in m are
+/// the arc lengths.
 template <typename S, int N>
 std::vector<S> workspace_column_scale(const Model<S, N>& model) {
   std::vector<S> scale(std::size_t(model.dof()), S(1));
@@ -356,10 +402,13 @@ struct WorkspaceChunk {
   const S* configurations = nullptr;  ///< count x m, in the model's charts (options.configurations)
   const S* positions = nullptr;       ///< count x 3: tool point [m], world frame (NaN where invalid)
   const Status* status = nullptr;     ///< count: forward_kinematics' status (and cable_lengths' with cables)
-  /// count: the smallest of the min(3, m) singular values of the position Jacobian J_x_q,
-  /// its columns scaled by workspace_column_scale [m per rad] (options.dexterity)
+  /// count: the smallest of the min(3, m) singular values of the position Jacobian J_x_xi
+  /// in the variables xi of exponential_twin(model): per section (u, v) = beta (cos theta,
+  /// sin theta) [rad] and s / L0 when extensible (planar: its signed bend [rad], s / L0), so
+  /// the same for every chart of one robot and regular at straight [m per rad]
+  /// (options.dexterity)
   const S* sigma_min = nullptr;
-  /// count: Yoshikawa's manipulability sqrt(det(J J^T)) of the same scaled J, the product of
+  /// count: Yoshikawa's manipulability sqrt(det(J J^T)) of the same J_x_xi, the product of
   /// its three singular values (0 when m < 3) [m^3 per rad^3] (options.dexterity)
   const S* manipulability = nullptr;
   const S* travel = nullptr;          ///< count: max over cables of |Delta L| [m] (options.cables)
@@ -398,31 +447,41 @@ WorkspaceSummary explore_workspace(const Model<S, N>& model, const WorkspaceOpti
   std::vector<Status> status(static_cast<std::size_t>(chunk));
   BatchOutput<S> out;
   out.positions = P.data();
-  out.position_jacobians = options.dexterity ? J.data() : nullptr;
   out.cable_deltas = options.cables ? D.data() : nullptr;
   out.status = status.data();
   BatchEvaluator<S, N> evaluator(model, options.threads);
-  const std::vector<S> scale = workspace_column_scale(model);
+  // The dexterity: the Jacobian of the same shapes in the twin's regular variables.
+  std::unique_ptr<Model<S, N>> twin(options.dexterity ? new Model<S, N>(exponential_twin(model)) : nullptr);
+  std::unique_ptr<BatchEvaluator<S, N>> twin_evaluator(twin ? new BatchEvaluator<S, N>(*twin, options.threads) : nullptr);
+  std::vector<S> Qt(twin ? Q.size() : 0);
+  std::vector<Status> twin_status(twin ? status.size() : 0);
+  BatchOutput<S> twin_out;
+  twin_out.position_jacobians = J.data();
+  twin_out.status = twin_status.data();
+  const std::vector<S> scale = twin ? workspace_column_scale(*twin) : std::vector<S>();
   using Jac = Eigen::Matrix<S, 3, Eigen::Dynamic>;
   std::vector<Jac> scaled(std::size_t(evaluator.threads()), Jac(3, m));
   std::vector<Eigen::JacobiSVD<Jac>> svd(std::size_t(evaluator.threads()), Eigen::JacobiSVD<Jac>(3, m));
-  // Per row, on the thread that evaluated it: dexterity and travel.
-  auto finish = [&](long begin, long end, int worker) {
+  // Per row, on the thread that evaluated it (twin_evaluator): the dexterity.
+  auto dexterity = [&](long begin, long end, int worker) {
     Jac& A = scaled[std::size_t(worker)];
     for (long r = begin; r < end; ++r) {
-      const bool invalid = status[std::size_t(r)] == Status::invalid_input;
-      if (options.dexterity) {
-        S smin = std::numeric_limits<S>::quiet_NaN(), prod = smin;
-        if (!invalid) {
-          for (int a = 0; a < 3; ++a)
-            for (int c = 0; c < m; ++c) A(a, c) = J[std::size_t((r * 3 + a) * m + c)] * scale[std::size_t(c)];
-          const auto& sv = svd[std::size_t(worker)].compute(A).singularValues();
-          smin = sv[std::min(3, m) - 1];
-          prod = m < 3 ? S(0) : sv[0] * sv[1] * sv[2];
-        }
-        sigma[std::size_t(r)] = smin;
-        w[std::size_t(r)] = prod;
+      S smin = std::numeric_limits<S>::quiet_NaN(), prod = smin;
+      if (status[std::size_t(r)] != Status::invalid_input && twin_status[std::size_t(r)] != Status::invalid_input) {
+        for (int a = 0; a < 3; ++a)
+          for (int c = 0; c < m; ++c) A(a, c) = J[std::size_t((r * 3 + a) * m + c)] * scale[std::size_t(c)];
+        const auto& sv = svd[std::size_t(worker)].compute(A).singularValues();
+        smin = sv[std::min(3, m) - 1];
+        prod = m < 3 ? S(0) : sv[0] * sv[1] * sv[2];
       }
+      sigma[std::size_t(r)] = smin;
+      w[std::size_t(r)] = prod;
+    }
+  };
+  // Per row, on the thread that evaluated it (evaluator): the largest cable travel.
+  auto finish = [&](long begin, long end, int) {
+    for (long r = begin; r < end; ++r) {
+      const bool invalid = status[std::size_t(r)] == Status::invalid_input;
       if (options.cables) {
         S t = invalid ? std::numeric_limits<S>::quiet_NaN() : S(0);
         for (int j = 0; j < k && !invalid; ++j) t = std::max(t, std::abs(D[std::size_t(r * k + j)]));
@@ -437,8 +496,9 @@ WorkspaceSummary explore_workspace(const Model<S, N>& model, const WorkspaceOpti
   long next_checkpoint = 1000;
   for (long begin = 0; begin < sampler.size();) {
     const long count = std::min({chunk, sampler.size() - begin, voxels ? next_checkpoint - begin : chunk});
-    sampler.configurations(begin, count, Q.data());
+    sampler.configurations(begin, count, Q.data(), twin ? Qt.data() : nullptr);
     evaluator.evaluate(Q.data(), count, out, finish);
+    if (twin) twin_evaluator->evaluate(Qt.data(), count, twin_out, dexterity);
     for (long r = 0; r < count; ++r) {
       const Status s = status[std::size_t(r)];
       ++summary.status_counts[std::size_t(static_cast<int>(s))];
