@@ -4,7 +4,8 @@
 
 samples the robot's configurations within its limits (Robot.workspace: each section
 uniform in arc length, bending angle and plane angle; --beta-max bounds a bending range the
-scenario leaves infinite), streams them in chunks through the batch kernels into a voxel
+scenario leaves infinite, --stretch LO HI replaces its arc-length range by LO L0 .. HI L0),
+streams them in chunks through the batch kernels into a voxel
 grid (bounded memory for any --samples), and writes into DIR:
 
 - ``summary.csv``: one row per quantity (quantity, value, unit): samples, voxel edge,
@@ -33,9 +34,10 @@ import numpy as np
 _STATUS = ["ok", "limit_active", "near_singular", "unreachable", "invalid_input", "cap_reached"]
 
 
-def _box(robot, beta_max: Optional[float]):
-    """(n, 3) rows (beta_max, s_min, s_max) from the robot's limits with beta_max replaced, or None."""
-    if beta_max is None:
+def _box(robot, beta_max: Optional[float], stretch: Optional[Sequence[float]]):
+    """(n, 3) rows (beta_max, s_min, s_max) from the robot's limits with beta_max capped and
+    the arc-length range replaced by stretch (ratios of L0), or None when neither is given."""
+    if beta_max is None and stretch is None:
         return None
     limits = robot.limits
     lengths = np.asarray(robot.lengths, dtype=float)
@@ -44,7 +46,10 @@ def _box(robot, beta_max: Optional[float]):
     for i, L in enumerate(lengths):
         s_min = float(limits["s_min"][i]) if extensible[i] else L
         s_max = float(limits["s_max"][i]) if extensible[i] else L
-        rows.append((min(beta_max, float(limits["beta_max"][i])), s_min, s_max))
+        if stretch is not None and extensible[i]:
+            s_min, s_max = stretch[0] * L, stretch[1] * L
+        bend = float(limits["beta_max"][i])
+        rows.append((bend if beta_max is None else min(beta_max, bend), s_min, s_max))
     return np.array(rows)
 
 
@@ -106,6 +111,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     parser.add_argument("--max-voxels", type=int, default=1 << 24, help="occupied voxels allowed (default 2^24)")
     parser.add_argument("--beta-max", type=float, default=None,
                         help="bending range of every section [rad] where the scenario's is wider or infinite")
+    parser.add_argument("--stretch", type=float, nargs=2, default=None, metavar=("LO", "HI"),
+                        help="arc lengths of the extensible sections from LO L0 to HI L0 instead of the scenario's limits")
     parser.add_argument("--keep", type=int, default=200_000, help="samples kept for the figures (default 200,000)")
     parser.add_argument("--threads", type=int, default=None, help="threads (default: every core)")
     parser.add_argument("--heights", type=float, nargs="*", default=None, help="heights z of the x-y slices [m]")
@@ -120,7 +127,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         if not args.scenario.is_file():
             raise pyccr.CcrError(f"{args.scenario}: no such file")
         robot = pyccr.load_scenario(str(args.scenario)).robot
-        ws = robot.workspace(args.samples, sampling=args.sampling, seed=args.seed, box=_box(robot, args.beta_max),
+        ws = robot.workspace(args.samples, sampling=args.sampling, seed=args.seed, box=_box(robot, args.beta_max, args.stretch),
                              voxel=args.voxel, max_voxels=args.max_voxels, dexterity=True,
                              cables=robot.cable_count > 0, keep=args.keep, threads=args.threads,
                              progress=ProgressBar("workspace"))

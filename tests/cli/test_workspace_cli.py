@@ -39,11 +39,21 @@ def test_a_short_run_writes_summary_convergence_arrays_and_figures(tmp_path):
     assert rows["travel_p100"][0] == data["travel"].max() and rows["travel_p100"][1] == "m"
     assert rows["z_max"][0] >= data["points"][:, 2].max()
     # The spacers (0.05 + 0.03 m) make the straight robot 1.58 m at s = L0; s up to 3 L0 here.
-    assert rows["z_max"][0] <= 3 * 1.5 + 0.08 + 1e-9
+    assert 1.58 < rows["z_max"][0] <= 3 * 1.5 + 0.08 + 1e-9
     with open(out / "convergence.csv") as f:
         conv = list(csv.DictReader(f))
     assert conv[0]["samples"] == "1000" and conv[-1]["samples"] == "20000"
     assert float(conv[-1]["volume_m3"]) == rows["volume"][0]
+
+
+def test_stretch_fixes_the_arc_lengths(tmp_path):
+    res = run(ROOT / "scenarios" / "spacer.toml", "--samples", 5000, "--out", tmp_path, "--beta-max", 1.0,
+              "--stretch", 1, 1, "--no-figures")
+    assert res.returncode == 0, res.stderr
+    data = np.load(tmp_path / "workspace.npz")
+    reach = np.linalg.norm(data["points"], axis=1)
+    assert reach.max() <= 1.58 + 1e-12 and reach.max() > 1.4  # no longer than straight at L0
+    assert data["travel"].max() <= 0.01 * 3 * 1.0 + 1e-12  # r sum of the bends: at most 3 beta_max r
 
 
 def test_bad_input_exits_1_naming_it(tmp_path):

@@ -278,7 +278,8 @@ class ConfigurationSampler {
 
 /// The occupied voxels of a point set: cubes of edge `voxel` [m] on a lattice anchored at
 /// `origin` (world frame), kept as a hash set of their integer coordinates, so that memory
-/// grows with the occupied voxels only (at most about 32 bytes each while the table grows).
+/// grows with the occupied voxels only (16 to 32 bytes each, 48 for a moment while the
+/// table doubles: at most 0.8 GB at WorkspaceOptions' default cap of 2^24).
 class VoxelSet {
  public:
   /// Throws ccr::Error for a voxel edge that is not finite and > 0 or max_voxels < 1.
@@ -385,7 +386,7 @@ struct WorkspaceOptions {
   std::uint64_t seed = 0;                ///< uniform: the seed; halton: the shift (0: none)
   std::vector<SampleRange<S>> box;       ///< per section, or empty: the model's limits
   double voxel = 0;                      ///< voxel edge [m]; 0: no volume
-  long max_voxels = 1L << 24;            ///< occupied voxels allowed (memory: about 32 bytes each)
+  long max_voxels = 1L << 24;            ///< occupied voxels allowed (memory: 16 to 48 bytes each)
   bool dexterity = false;                ///< sigma_min and manipulability per sample
   bool cables = false;                   ///< the largest cable travel max_j |Delta L_j| per sample
   bool configurations = false;           ///< hand the configurations to the chunk callback
