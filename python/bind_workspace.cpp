@@ -155,8 +155,9 @@ sampling: 'halton' (low-discrepancy; seed shifts it), 'uniform' (seeded random) 
 infinite beta_max or s_max raises CcrError naming it) or (n, 3) rows (beta_max [rad], s_min [m],
 s_max [m]) per section. voxel [m]: the edge of the voxels whose occupancy estimates the
 reachable volume (at most max_voxels occupied, else CcrError). dexterity: sigma_min and
-manipulability of the position Jacobian with its arc-length columns per L0 and the paper
-chart's curvature per 1/L0 [m per rad, m^3 per rad^3]; cables: the largest |Delta L| [m].
+manipulability sqrt(det(J J^T)) of the position Jacobian in the exponential charts'
+variables, (u, v) = beta (cos theta, sin theta) [rad] and s / L0 per section, whatever the
+robot's chart [m per rad, m^3 per rad^3]; cables: the largest |Delta L| [m].
 
 Returns a dict: points (K, 3) [m, world], status (K,) int8 ()doc" PYCCR_STATUS_CODES R"doc(),
 q (K, m) when configurations, sigma_min / manipulability (K,), travel (K,) [m], for K kept
