@@ -103,6 +103,8 @@ def test_progress_callback_and_bar():
     assert seen == [(k, 5000) for k in range(1000, 6000, 1000)]
     ws = robot.workspace(5000, chunk=1000, progress=lambda done, total: done < 2000)
     assert ws["stopped"] and ws["samples"] == 2000
+    with pytest.raises(ZeroDivisionError):  # the callback's exception, raised after the GIL is back
+        robot.workspace(5000, chunk=1000, progress=lambda done, total: 1 / 0)
     stream = io.StringIO()
     bar = ProgressBar("workspace", width=10, stream=stream, every=0.0)
     bar(5, 10)
