@@ -225,11 +225,11 @@ spool_radius : None, float or array_like (k,)
     Runs then add the motor-angle columns phi{i}_{k}_rad = dL / spool_radius (positive:
     the cable wound in).
 dynamic : bool
-    Use the ccr::Dynamic instantiation even for n <= 4 (the same numbers, for tests).
+    Use the ccr::Dynamic instantiation even for n = 3 (the same numbers, for tests).
 
 Raises CcrError naming the field and the rule it broke (e.g. a length <= 0, two
-cables in one hole without shared_holes). Models with n <= 4 sections (and at most
-4 n cables) run on fixed-size C++ instantiations, larger ones on ccr::Dynamic.)doc";
+cables in one hole without shared_holes). Models with n = 3 sections (and at most
+12 cables) run on a fixed-size C++ instantiation, all others on ccr::Dynamic.)doc";
 
 }  // namespace
 
@@ -310,7 +310,7 @@ void bind_model(py::module_& m) {
       "replace",
       [](const Robot& self, py::kwargs changes) {
         ccr::RobotSpec<double> spec = self.spec();
-        bool dynamic = self.is_dynamic() && self.n() <= kMaxFixedSections;  // kept when it was forced
+        bool dynamic = self.is_dynamic() && self.n() == kFixedSections;  // kept when it was forced
         for (auto item : changes) {
           const std::string key = py::str(item.first).cast<std::string>();
           if (key != "dynamic" &&

@@ -1,5 +1,5 @@
 /// \file bind_solver.cpp
-/// clik.hpp: pyccr.Solver over ccr::ClikSolver<double, N, Task> (fixed N = 1..4 or
+/// clik.hpp: pyccr.Solver over ccr::ClikSolver<double, N, Task> (N = kFixedSections or
 /// Dynamic, three tasks), single evaluations and steps, the one-shot IK, and whole runs
 /// collected in C++ into preallocated NumPy columns.
 
@@ -15,17 +15,11 @@ namespace {
 template <int N, ccr::Task T>
 using Clik = ccr::ClikSolver<double, N, T>;
 
-template <int N>
-using CliksOf = std::variant<Clik<N, ccr::Task::position>, Clik<N, ccr::Task::direction>, Clik<N, ccr::Task::pose>>;
-
-/// Every solver pyccr can hold: (N = 1..4, Dynamic) x (position, direction, pose).
+/// Every solver pyccr can hold: (N = kFixedSections, Dynamic) x (position, direction, pose).
 using SolverVariant =
-    std::variant<Clik<1, ccr::Task::position>, Clik<1, ccr::Task::direction>, Clik<1, ccr::Task::pose>,
-                 Clik<2, ccr::Task::position>, Clik<2, ccr::Task::direction>, Clik<2, ccr::Task::pose>,
-                 Clik<3, ccr::Task::position>, Clik<3, ccr::Task::direction>, Clik<3, ccr::Task::pose>,
-                 Clik<4, ccr::Task::position>, Clik<4, ccr::Task::direction>, Clik<4, ccr::Task::pose>,
-                 Clik<ccr::Dynamic, ccr::Task::position>, Clik<ccr::Dynamic, ccr::Task::direction>,
-                 Clik<ccr::Dynamic, ccr::Task::pose>>;
+    std::variant<Clik<kFixedSections, ccr::Task::position>, Clik<kFixedSections, ccr::Task::direction>,
+                 Clik<kFixedSections, ccr::Task::pose>, Clik<ccr::Dynamic, ccr::Task::position>,
+                 Clik<ccr::Dynamic, ccr::Task::direction>, Clik<ccr::Dynamic, ccr::Task::pose>>;
 
 /// Result of Solver.solve_to.
 struct IkResultPy {

@@ -46,19 +46,9 @@ E enum_arg(py::handle obj, const std::string& what, const std::vector<std::pair<
 
 Robot::Robot(ccr::RobotSpec<double> spec, bool dynamic) {
   const int n = static_cast<int>(spec.lengths.size());
-  const bool fixed = !dynamic && n >= 1 && n <= kMaxFixedSections &&
+  const bool fixed = !dynamic && n == kFixedSections &&
                      static_cast<int>(spec.cables.size()) <= ccr::kMaxCablesPerSection * n;
-  ModelVariant model = ccr::Model<double, ccr::Dynamic>{};
-  if (!fixed) {
-    model = build<ccr::Dynamic>(spec);
-  } else {
-    switch (n) {
-      case 1: model = build<1>(spec); break;
-      case 2: model = build<2>(spec); break;
-      case 3: model = build<3>(spec); break;
-      default: model = build<4>(spec); break;
-    }
-  }
+  ModelVariant model = fixed ? build<kFixedSections>(spec) : build<ccr::Dynamic>(spec);
   data_ = std::make_shared<const RobotData>(RobotData{std::move(spec), std::move(model)});
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 /// \file common.hpp
 /// Shared by the bind_*.cpp files of pyccr: the Robot wrapper (a variant of the
-/// fixed-size models for 1..4 sections and the Dynamic one, dispatched by one
+/// fixed-size model for 3 sections and the Dynamic one, dispatched by one
 /// std::visit helper), input conversion with shape and value checks, output
 /// arrays, and the names of the trajectory columns.
 
@@ -25,8 +25,10 @@ namespace pyccr {
 
 namespace py = pybind11;
 
-/// Largest section count with a fixed-size instantiation; more sections use ccr::Dynamic.
-inline constexpr int kMaxFixedSections = 4;
+/// The section count with a fixed-size instantiation (the paper's robot, the common case);
+/// every other count uses ccr::Dynamic. One fixed size, not 1..4: each costs a copy of
+/// every kernel and solver in the extension (docs/python.md: build time against speed).
+inline constexpr int kFixedSections = 3;
 /// Bounds of pyccr's size arguments (each message states its bound): sections of a
 /// cable preset, disk gaps per section (as the scenario key cables.disk_gaps), backbone
 /// frames per section.
@@ -34,9 +36,8 @@ inline constexpr int kMaxSections = 10000;
 inline constexpr int kMaxDiskGaps = 1000000;
 inline constexpr int kMaxFramesPerSection = 100000;
 
-/// Every model pyccr can hold: fixed N = 1..4, then Dynamic.
-using ModelVariant = std::variant<ccr::Model<double, 1>, ccr::Model<double, 2>, ccr::Model<double, 3>,
-                                  ccr::Model<double, 4>, ccr::Model<double, ccr::Dynamic>>;
+/// Every model pyccr can hold: fixed N = kFixedSections, then Dynamic.
+using ModelVariant = std::variant<ccr::Model<double, kFixedSections>, ccr::Model<double, ccr::Dynamic>>;
 
 /// Raises pyccr.CcrError (ccr::Error is registered as it) with message.
 [[noreturn]] inline void fail(const std::string& message) {

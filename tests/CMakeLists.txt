@@ -93,9 +93,12 @@ endforeach()
 
 # ---------------------------------------------------------------------------
 # realtime_no_exceptions: the real-time path must build and run without
-# exceptions and RTTI, for float and for double. Plain main, no Catch2.
+# exceptions and RTTI, for float and for double. Plain main, no Catch2. Not in the
+# sanitizer build: what it adds is a build property (no exceptions, no RTTI, no double
+# promotion), the same there, while the calls it makes run sanitized in the Catch2
+# tests; its two units were a sixth of that build's compile time (docs/testing.md).
 set(CCR_REALTIME_SOURCE "${CMAKE_CURRENT_SOURCE_DIR}/realtime/no_exceptions.cpp")
-if(EXISTS "${CCR_REALTIME_SOURCE}")
+if(EXISTS "${CCR_REALTIME_SOURCE}" AND NOT CCR_SANITIZE)
   foreach(scalar IN ITEMS float double)
     set(tgt realtime_no_exceptions_${scalar})
     add_executable(${tgt} "${CCR_REALTIME_SOURCE}")
@@ -156,38 +159,38 @@ set_tests_properties(downstream_find_package PROPERTIES TIMEOUT 900)
 # ---------------------------------------------------------------------------
 # readme_snippets: every ```cpp block of README.md must compile against the
 # in-tree headers with the project's compiler and run successfully; a README
-# without one fails.
+# without one fails. Not in the sanitizer build: compiling the snippets there took
+# three minutes of a test run for calls the sanitized Catch2 tests make too.
 find_program(CCR_PYTHON3_EXECUTABLE NAMES python3 python REQUIRED)
 mark_as_advanced(CCR_PYTHON3_EXECUTABLE)
-set(CCR_SNIPPET_FLAGS -std=c++17 -O1)
-if(CCR_SANITIZE)
-  list(APPEND CCR_SNIPPET_FLAGS ${CCR_SANITIZE_COMPILE_FLAGS})
+if(NOT CCR_SANITIZE)
+  set(CCR_SNIPPET_FLAGS -std=c++17 -O1)
+  # Commas inside generator expressions must be spelled $<COMMA>.
+  set(_json_sep "\"$<COMMA>\n    \"")
+  string(REPLACE "," "$<COMMA>" CCR_SNIPPET_FLAGS_GENEX "${CCR_SNIPPET_FLAGS}")
+  set(CCR_SNIPPET_CONFIG "${CMAKE_CURRENT_BINARY_DIR}/readme/$<CONFIG>/snippet_config.json")
+  file(GENERATE OUTPUT "${CCR_SNIPPET_CONFIG}" CONTENT "{
+    \"cxx\": \"${CMAKE_CXX_COMPILER}\",
+    \"flags\": [
+      \"$<JOIN:${CCR_SNIPPET_FLAGS_GENEX},${_json_sep}>\"
+    ],
+    \"include_dirs\": [
+      \"$<JOIN:$<REMOVE_DUPLICATES:$<TARGET_PROPERTY:ccr,INTERFACE_INCLUDE_DIRECTORIES>>,${_json_sep}>\"
+    ],
+    \"system_include_dirs\": [
+      \"$<JOIN:$<REMOVE_DUPLICATES:$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>>,${_json_sep}>\"
+    ],
+    \"definitions\": [
+      \"$<JOIN:$<REMOVE_DUPLICATES:$<TARGET_PROPERTY:ccr,INTERFACE_COMPILE_DEFINITIONS>>,${_json_sep}>\"
+    ]
+  }
+  ")
+  add_test(NAME readme_snippets
+    COMMAND "${CCR_PYTHON3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/readme/extract_snippets.py"
+      "${PROJECT_SOURCE_DIR}/README.md" "${CMAKE_CURRENT_BINARY_DIR}/readme/snippets"
+      --config "${CCR_SNIPPET_CONFIG}")
+  set_tests_properties(readme_snippets PROPERTIES TIMEOUT 900)
 endif()
-# Commas inside generator expressions must be spelled $<COMMA>.
-set(_json_sep "\"$<COMMA>\n    \"")
-string(REPLACE "," "$<COMMA>" CCR_SNIPPET_FLAGS_GENEX "${CCR_SNIPPET_FLAGS}")
-set(CCR_SNIPPET_CONFIG "${CMAKE_CURRENT_BINARY_DIR}/readme/$<CONFIG>/snippet_config.json")
-file(GENERATE OUTPUT "${CCR_SNIPPET_CONFIG}" CONTENT "{
-  \"cxx\": \"${CMAKE_CXX_COMPILER}\",
-  \"flags\": [
-    \"$<JOIN:${CCR_SNIPPET_FLAGS_GENEX},${_json_sep}>\"
-  ],
-  \"include_dirs\": [
-    \"$<JOIN:$<REMOVE_DUPLICATES:$<TARGET_PROPERTY:ccr,INTERFACE_INCLUDE_DIRECTORIES>>,${_json_sep}>\"
-  ],
-  \"system_include_dirs\": [
-    \"$<JOIN:$<REMOVE_DUPLICATES:$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>>,${_json_sep}>\"
-  ],
-  \"definitions\": [
-    \"$<JOIN:$<REMOVE_DUPLICATES:$<TARGET_PROPERTY:ccr,INTERFACE_COMPILE_DEFINITIONS>>,${_json_sep}>\"
-  ]
-}
-")
-add_test(NAME readme_snippets
-  COMMAND "${CCR_PYTHON3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/readme/extract_snippets.py"
-    "${PROJECT_SOURCE_DIR}/README.md" "${CMAKE_CURRENT_BINARY_DIR}/readme/snippets"
-    --config "${CCR_SNIPPET_CONFIG}")
-set_tests_properties(readme_snippets PROPERTIES TIMEOUT 900)
 
 # ---------------------------------------------------------------------------
 # The scenario fuzzer (libFuzzer, clang only): tests/fuzz, OFF by default.

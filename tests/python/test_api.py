@@ -207,7 +207,7 @@ def test_replace_changes_the_given_fields_and_keeps_the_rest(paper_robot, q_pape
         np.testing.assert_array_equal(disc.limits[key], paper_robot.limits[key])
     np.testing.assert_array_equal(disc.lengths, paper_robot.lengths)
     assert disc.cable_lengths(q_paper).length[0] < paper_robot.cable_lengths(q_paper).length[0]  # chords
-    mounted = pyccr.Robot([0.3], base_position=[0.1, 0.2, 0.3], cables=[(1, 0.01, 0.0)])
+    mounted = pyccr.Robot([0.3, 0.2, 0.1], base_position=[0.1, 0.2, 0.3], cables=[(1, 0.01, 0.0)])
     moved = mounted.replace(chart="inextensible", base_rotation=None)
     np.testing.assert_array_equal(moved.base_position, [0.1, 0.2, 0.3])
     assert moved.replace(dynamic=True).is_dynamic and not moved.is_dynamic

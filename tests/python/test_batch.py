@@ -41,8 +41,14 @@ def test_batch_error_names_the_row(rng, paper_robot):
         paper_robot.cable_lengths_batch(Q)
 
 
-@pytest.mark.parametrize("n", [1, 2, 3, 4])
-def test_fixed_and_dynamic_agree(rng, n):
+@pytest.mark.parametrize("n", [1, 2, 4])
+def test_only_three_sections_are_fixed(n):
+    robot = pyccr.Robot(list(np.linspace(0.3, 0.6, n)))
+    assert robot.is_dynamic and "N=Dynamic" in repr(robot)
+
+
+def test_fixed_and_dynamic_agree(rng):
+    n = 3
     L = list(np.linspace(0.3, 0.6, n))
     kw = dict(angles="relative", cables=pyccr.constant_disk_cables(n, 0.01))
     fixed = pyccr.Robot(L, **kw)
