@@ -53,29 +53,28 @@ class ActiveSet {
       dense_axes_.col(dense_count_++) = a / norm;
       added = true;
     };
-    for (int i = 0; i < model.n; ++i) {
+    if (!accumulate)
+      for (int i = 0; i < model.n; ++i) sections_[i].count = 0;
+    for_each_section_limit(model, kin, [&](int i, S g, S scale, auto&& gradient) {
+      if (!(g <= S(1e-7) * scale)) return;
       const int d = model.section_dof(i), o = model.offset(i);
+      Vec3<S> a = gradient();
+      S rate_g = S(0);
+      for (int c = 0; c < d; ++c) rate_g += a[c] * qdot[o + c];
+      if (!(rate_g < S(0))) return;
+      if (accumulate) {
+        scratch_.setZero();
+        for (int c = 0; c < d; ++c) scratch_[o + c] = a[c];
+        add_dense(scratch_);
+        return;
+      }
       SectionAxes& basis = sections_[i];
-      if (!accumulate) basis.count = 0;
-      for_each_section_limit(model, kin, i, [&](S g, S scale, const Vec3<S>& grad_xi) {
-        if (!(g <= S(1e-7) * scale)) return;
-        Vec3<S> a = section_limit_gradient(model, kin.sections[i], i, grad_xi);
-        S rate_g = S(0);
-        for (int c = 0; c < d; ++c) rate_g += a[c] * qdot[o + c];
-        if (!(rate_g < S(0))) return;
-        if (accumulate) {
-          scratch_.setZero();
-          for (int c = 0; c < d; ++c) scratch_[o + c] = a[c];
-          add_dense(scratch_);
-          return;
-        }
-        for (int j = 0; j < basis.count; ++j) a -= basis.axes.col(j).dot(a) * basis.axes.col(j);
-        const S norm = a.norm();
-        if (!(norm > S(1e-12))) return;
-        basis.axes.col(basis.count++) = a / norm;
-        added = true;
-      });
-    }
+      for (int j = 0; j < basis.count; ++j) a -= basis.axes.col(j).dot(a) * basis.axes.col(j);
+      const S norm = a.norm();
+      if (!(norm > S(1e-12))) return;
+      basis.axes.col(basis.count++) = a / norm;
+      added = true;
+    });
     if (!travel_limited(model)) return added;
     // Cables at their travel that qdot pulls further: dg/dt = a . qdot < 0 with g = travel - |delta|.
     const CableVector<S, N>& rates = travel.rates(model, kin, cables, qdot);

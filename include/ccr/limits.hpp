@@ -47,38 +47,40 @@ bool project_to_limits(const Model<S, N>& model, Eigen::MatrixBase<Derived>& q) 
   return changed;
 }
 
-/// Calls visit(g, scale, grad_xi) for each finite limit g >= 0 of section i at kin, with
-/// grad_xi = dg/d(s, u, v) and scale the limit's size: the arc length in the extensible
-/// charts (g = s - s_min and s_max - s, scale L0), the bending angle (g = beta_max - |beta|,
-/// scale beta_max) and the curvature (g = kappa_lim - |kappa|, scale kappa_lim). The last
-/// two are skipped at beta = 0, where they are at their widest.
+/// Calls visit(i, g, scale, gradient) for each finite limit g >= 0 of each section i at kin,
+/// section after section (for_each_section: the kinds dispatched once for a robot of one
+/// kind), with scale the limit's size: the arc length in the extensible charts (g = s -
+/// s_min and s_max - s, scale L0), the bending angle (g = beta_max - |beta|, scale
+/// beta_max) and the curvature (g = kappa_lim - |kappa|, scale kappa_lim). The last two
+/// are skipped at beta = 0, where they are at their widest. gradient() returns a = dg/dq_i,
+/// the section's own model.section_dof(i) entries (the rest of the Vec3 and of dg/dq 0),
+/// computed only when called.
 template <typename S, int N, typename Visit>
-void for_each_section_limit(const Model<S, N>& model, const KinematicsData<S, N>& kin, int i, Visit&& visit) {
-  const SectionState<S>& st = kin.sections[i];
-  if (is_extensible(model.charts[i])) {
-    visit(st.s - model.s_min[i], model.lengths[i], Vec3<S>(S(1), S(0), S(0)));
-    if (std::isfinite(model.s_max[i])) visit(model.s_max[i] - st.s, model.lengths[i], Vec3<S>(S(-1), S(0), S(0)));
-  }
-  if (!(st.beta > S(0))) return;
-  const Vec3<S> dbeta(S(0), st.u / st.beta, st.v / st.beta);
-  if (std::isfinite(model.beta_max[i])) visit(model.beta_max[i] - st.beta, model.beta_max[i], Vec3<S>(-dbeta));
-  const S kappa_lim = curvature_limit(model, i);
-  if (std::isfinite(kappa_lim)) {
-    const S kappa = st.beta / st.s;  // d kappa = d beta / s - kappa ds / s
-    visit(kappa_lim - kappa, kappa_lim, Vec3<S>(Vec3<S>(kappa / st.s, S(0), S(0)) - dbeta / st.s));
-  }
-}
-
-/// Gradient a = dg/dq_i of a limit of section i from its gradient in natural coordinates
-/// (the section's own model.section_dof(i) values; the other entries of dg/dq are 0).
-template <typename S, int N>
-Vec3<S> section_limit_gradient(const Model<S, N>& model, const SectionState<S>& st, int i, const Vec3<S>& grad_xi) {
-  Vec3<S> a = Vec3<S>::Zero();
-  Mixed::visit(model, i, [&](auto kind) {
+void for_each_section_limit(const Model<S, N>& model, const KinematicsData<S, N>& kin, Visit&& visit) {
+  for_each_section(model, [&](int i, auto kind) {
     using K = decltype(kind);
-    for (int c = 0; c < K::kDof; ++c) a[c] = grad_xi.dot(K::natural_column(st, c));
+    const SectionState<S>& st = kin.sections[i];
+    // grad_xi = dg/d(s, u, v), mapped to the section's variables by its kind.
+    auto limit = [&](S g, S scale, const Vec3<S>& grad_xi) {
+      visit(i, g, scale, [&] {
+        Vec3<S> a = Vec3<S>::Zero();
+        for (int c = 0; c < K::kDof; ++c) a[c] = grad_xi.dot(K::natural_column(st, c));
+        return a;
+      });
+    };
+    if constexpr (K::kExtensible) {
+      limit(st.s - model.s_min[i], model.lengths[i], Vec3<S>(S(1), S(0), S(0)));
+      if (std::isfinite(model.s_max[i])) limit(model.s_max[i] - st.s, model.lengths[i], Vec3<S>(S(-1), S(0), S(0)));
+    }
+    if (!(st.beta > S(0))) return;
+    const Vec3<S> dbeta(S(0), st.u / st.beta, st.v / st.beta);
+    if (std::isfinite(model.beta_max[i])) limit(model.beta_max[i] - st.beta, model.beta_max[i], Vec3<S>(-dbeta));
+    const S kappa_lim = curvature_limit(model, i);
+    if (std::isfinite(kappa_lim)) {
+      const S kappa = st.beta / st.s;  // d kappa = d beta / s - kappa ds / s
+      limit(kappa_lim - kappa, kappa_lim, Vec3<S>(Vec3<S>(kappa / st.s, S(0), S(0)) - dbeta / st.s));
+    }
   });
-  return a;
 }
 
 /// True when the model has a finite cable travel and cables to keep within it.
@@ -110,8 +112,7 @@ S cable_excess(const Model<S, N>& model, const CableData<S, N>& cables) {
 template <typename S, int N, typename Visit>
 void for_each_limit_value(const Model<S, N>& model, const KinematicsData<S, N>& kin, const CableData<S, N>& cables,
                           Visit&& visit) {
-  for (int i = 0; i < model.n; ++i)
-    for_each_section_limit(model, kin, i, [&](S g, S scale, const Vec3<S>&) { visit(g, scale); });
+  for_each_section_limit(model, kin, [&](int, S g, S scale, auto&&) { visit(g, scale); });
   if (travel_limited(model))
     for_each_cable_limit(model, cables, [&](int, S g, S) { visit(g, model.cable_travel); });
 }

@@ -16,18 +16,16 @@ namespace ccr {
 template <typename S, int N>
 void add_limit_push(const Model<S, N>& model, const KinematicsData<S, N>& kin, const CableData<S, N>& cables,
                     CableTravel<S, N>& travel, S limit_margin, S gain, JointVector<S, N>& q0dot) {
-  for (int i = 0; i < model.n; ++i) {
+  for_each_section_limit(model, kin, [&](int i, S g, S scale, auto&& gradient) {
+    const S margin = limit_margin * scale;
+    if (!(g < margin)) return;
+    const Vec3<S> a = gradient();
+    const S a2 = a.squaredNorm();
+    if (!(a2 > S(0))) return;
+    const S push = gain * (margin - g) / a2;
     const int d = model.section_dof(i), o = model.offset(i);
-    for_each_section_limit(model, kin, i, [&](S g, S scale, const Vec3<S>& grad_xi) {
-      const S margin = limit_margin * scale;
-      if (!(g < margin)) return;
-      const Vec3<S> a = section_limit_gradient(model, kin.sections[i], i, grad_xi);
-      const S a2 = a.squaredNorm();
-      if (!(a2 > S(0))) return;
-      const S push = gain * (margin - g) / a2;
-      for (int c = 0; c < d; ++c) q0dot[o + c] += push * a[c];
-    });
-  }
+    for (int c = 0; c < d; ++c) q0dot[o + c] += push * a[c];
+  });
   if (!travel_limited(model)) return;
   const S margin = limit_margin * model.cable_travel;
   for_each_cable_limit(model, cables, [&](int j, S g, S sign) {
