@@ -4,6 +4,7 @@
 #include "ccr/io/output_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -46,6 +47,25 @@ int register_temporary(const std::string& path) {
 void unregister_temporary(int slot) {
   if (slot >= 0) g_state[slot].store(0);
 }
+
+/// SIGINT, SIGTERM and SIGHUP held back for its lifetime (delivered when it ends): a
+/// temporary is created and registered as one step, so that a signal never finds it on
+/// disk but not yet in the slots (it would be left behind).
+class SignalsHeld {
+ public:
+  SignalsHeld() {
+    sigset_t set;
+    sigemptyset(&set);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&set, sig);
+    pthread_sigmask(SIG_BLOCK, &set, &old_);
+  }
+  ~SignalsHeld() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
+  SignalsHeld(const SignalsHeld&) = delete;
+  SignalsHeld& operator=(const SignalsHeld&) = delete;
+
+ private:
+  sigset_t old_;
+};
 
 extern "C" void remove_temporaries_and_reraise(int sig) {
   for (int k = 0; k < kSlots; ++k)
@@ -115,18 +135,21 @@ OutputFile::OutputFile(std::string target, const std::vector<std::string>& input
     if (!fs::exists(folder, ec))
       throw OutputError(cannot + "the folder '" + folder.string() + "' does not exist");
     if (!fs::is_directory(folder, ec)) throw OutputError(cannot + "'" + folder.string() + "' is not a folder");
-    int fd = -1;
-    for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-      temp_ = (fs::path(final_).parent_path() / temporary_name()).string();
-      fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-      if (fd < 0 && errno != EEXIST) break;
+    int fd = -1, err = 0;
+    {
+      const SignalsHeld held;
+      for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+        temp_ = (fs::path(final_).parent_path() / temporary_name()).string();
+        fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+        if (fd < 0 && errno != EEXIST) break;
+      }
+      err = errno;
+      if (fd >= 0) slot_ = register_temporary(temp_);
     }
     if (fd < 0) {
-      const int err = errno;
       temp_.clear();
       throw OutputError(cannot + "cannot create a temporary file in its folder: " + std::strerror(err));
     }
-    slot_ = register_temporary(temp_);
     file_ = ::fdopen(fd, "wb");
     if (!file_) {
       const int err = errno;
