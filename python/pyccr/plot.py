@@ -49,6 +49,7 @@ import re
 import secrets
 import stat
 import sys
+import tempfile
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence, Tuple
 
@@ -346,7 +347,7 @@ def _time_plot(plt, out: Path, name: str, t, series: Sequence[Tuple[np.ndarray, 
     ax.legend()
     fig.tight_layout()
     path = out / name
-    fig.savefig(path, dpi=120)
+    _save_figure(fig, path, dpi=120)
     plt.close(fig)
     return path
 
@@ -373,7 +374,7 @@ def plot_run(csv_path, out_dir, sidecar_path=None, instants: int = 5, frames_fil
     ax.legend()
     fig.tight_layout()
     written.append(out / "fig06_desired_path.png")
-    fig.savefig(written[-1], dpi=120)
+    _save_figure(fig, written[-1], dpi=120)
     plt.close(fig)
 
     written.append(_time_plot(plt, out, "fig07_desired_velocity.png", t,
@@ -406,7 +407,7 @@ def plot_run(csv_path, out_dir, sidecar_path=None, instants: int = 5, frames_fil
             a.legend()
         fig.tight_layout()
         written.append(out / f"fig{number:02d}_cables_section{i}.png")
-        fig.savefig(written[-1], dpi=120)
+        _save_figure(fig, written[-1], dpi=120)
         plt.close(fig)
 
     written.append(_time_plot(plt, out, "arc_lengths.png", t, [(run[f"s{i}_m"], f"s{i}") for i in sections],
@@ -428,7 +429,7 @@ def plot_run(csv_path, out_dir, sidecar_path=None, instants: int = 5, frames_fil
         ax.legend(fontsize=7, loc="upper left")
         fig.tight_layout()
         written.append(out / "robot_3d.png")
-        fig.savefig(written[-1], dpi=120)
+        _save_figure(fig, written[-1], dpi=120)
         plt.close(fig)
     return written
 
@@ -494,7 +495,10 @@ def animate_run(csv_path, gif_path, sidecar_path=None, frames_file=None, fps: fl
         return [bb_line, tip_line, *disk_lines, *cable_lines]
 
     gif_path = Path(gif_path)
-    FuncAnimation(fig, update, frames=len(g)).save(gif_path, writer=PillowWriter(fps=fps), dpi=80)
+    with tempfile.TemporaryDirectory() as scratch:  # PillowWriter writes to a path; then replaced as the PNGs
+        frames_gif = Path(scratch) / "robot.gif"
+        FuncAnimation(fig, update, frames=len(g)).save(frames_gif, writer=PillowWriter(fps=fps), dpi=80)
+        _write_replacing(gif_path, frames_gif.read_bytes())
     plt.close(fig)
     return gif_path
 
@@ -524,6 +528,14 @@ def _write_replacing(path: Path, data: bytes) -> None:
     except BaseException:
         temp.unlink(missing_ok=True)
         raise
+
+
+def _save_figure(fig, path: Path, **options) -> None:
+    """fig as PNG into path by _write_replacing: a figure that fails to render leaves the
+    old file, and a FIFO, device or folder of that name is refused, not written into."""
+    data = io.BytesIO()
+    fig.savefig(data, format="png", **options)
+    _write_replacing(path, data.getvalue())
 
 
 def save_run(csv_path, run: Dict[str, np.ndarray], robot, frame_count: int = 60) -> Tuple[Path, Path, Path]:
@@ -656,7 +668,7 @@ def plot_workspace(source, out_dir, *, heights: Optional[Sequence[float]] = None
         ax.set(xlabel="x [m]", ylabel="z [m]", aspect="equal",
                title=f"x-z slice |y - {y:g}| <= {thickness / 2:.3g} m ({len(idx):,} tips)")
         path = out / f"{prefix}_xz{suffix}.png"
-        fig.savefig(path, dpi=120, bbox_inches="tight")
+        _save_figure(fig, path, dpi=120, bbox_inches="tight")
         plt.close(fig)
         written.append(path)
         fig, axes = plt.subplots(1, len(heights), figsize=(4.5 * len(heights), 4.2), squeeze=False)
@@ -668,7 +680,7 @@ def plot_workspace(source, out_dir, *, heights: Optional[Sequence[float]] = None
             if key and len(idx):
                 fig.colorbar(art, ax=ax, label=_WORKSPACE_VALUES[key] if ax is axes[0][-1] else None)
         path = out / f"{prefix}_xy{suffix}.png"
-        fig.savefig(path, dpi=120, bbox_inches="tight")
+        _save_figure(fig, path, dpi=120, bbox_inches="tight")
         plt.close(fig)
         written.append(path)
 
@@ -683,7 +695,7 @@ def plot_workspace(source, out_dir, *, heights: Optional[Sequence[float]] = None
     _equal_3d(ax, sub)
     ax.set(xlabel="x [m]", ylabel="y [m]", zlabel="z [m]", title=f"reachable tips ({len(sub):,} of {len(points):,})")
     path = out / f"{prefix}_3d.png"
-    fig.savefig(path, dpi=120, bbox_inches="tight")
+    _save_figure(fig, path, dpi=120, bbox_inches="tight")
     plt.close(fig)
     written.append(path)
     return written
@@ -706,8 +718,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     try:
         written = plot_run(args.csv, args.out, args.sidecar, args.instants, args.frames)
         gif = animate_run(args.csv, args.out / "robot.gif", args.sidecar, args.frames) if args.animate else None
-    except (KeyError, ValueError) as e:
+    except (KeyError, ValueError, CcrError) as e:
         print(f"pyccr.plot: {args.csv}: {e}", file=sys.stderr)
+        return 1
+    except OSError as e:  # the output folder or a file in it
+        print(f"pyccr.plot: --out {args.out}: {e}", file=sys.stderr)
         return 1
     for path in written + ([gif] if gif else []):
         print(path)

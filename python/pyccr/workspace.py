@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import io
 import sys
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence
@@ -74,28 +75,30 @@ def summary_rows(ws: Dict[str, np.ndarray]) -> List[tuple]:
 
 
 def write_outputs(ws: Dict[str, np.ndarray], out: Path) -> List[Path]:
-    """summary.csv, convergence.csv and workspace.npz into out; returns their paths."""
+    """summary.csv, convergence.csv and workspace.npz into out; returns their paths. Each
+    file is written whole through a temporary and renamed over the old one (an interrupted
+    run leaves the old file); a FIFO, device or folder of one of these names is refused."""
+    from pyccr.plot import _write_replacing
+
     out.mkdir(parents=True, exist_ok=True)
     written = []
-    path = out / "summary.csv"
-    with open(path, "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["quantity", "value", "unit"])
-        for name, value, unit in summary_rows(ws):
-            w.writerow([name, repr(float(value)) if isinstance(value, float) else value, unit])
-    written.append(path)
+
+    def csv_file(name: str, rows) -> None:
+        text = io.StringIO(newline="")
+        csv.writer(text).writerows(rows)
+        written.append(out / name)
+        _write_replacing(written[-1], text.getvalue().encode("utf-8"))
+
+    csv_file("summary.csv", [["quantity", "value", "unit"]] +
+             [[name, repr(float(value)) if isinstance(value, float) else value, unit]
+              for name, value, unit in summary_rows(ws)])
     if "convergence" in ws:
-        path = out / "convergence.csv"
-        with open(path, "w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(["samples", "volume_m3"])
-            for n, v in ws["convergence"]:
-                w.writerow([int(n), repr(float(v))])
-        written.append(path)
-    path = out / "workspace.npz"
+        csv_file("convergence.csv", [["samples", "volume_m3"]] + [[int(n), repr(float(v))] for n, v in ws["convergence"]])
     arrays = {k: ws[k] for k in ("points", "status", "sigma_min", "manipulability", "travel") if k in ws}
-    np.savez_compressed(path, **arrays)
-    written.append(path)
+    data = io.BytesIO()
+    np.savez_compressed(data, **arrays)
+    written.append(out / "workspace.npz")
+    _write_replacing(written[-1], data.getvalue())
     return written
 
 
@@ -134,9 +137,13 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except pyccr.CcrError as e:
         print(f"pyccr.workspace: {args.scenario}: {e}", file=sys.stderr)
         return 1
-    written = write_outputs(ws, args.out)
-    if not args.no_figures:
-        written += plot.plot_workspace(ws, args.out, heights=args.heights)
+    try:
+        written = write_outputs(ws, args.out)
+        if not args.no_figures:
+            written += plot.plot_workspace(ws, args.out, heights=args.heights)
+    except (OSError, pyccr.CcrError) as e:
+        print(f"pyccr.workspace: --out {args.out}: {e}", file=sys.stderr)
+        return 1
     for path in written:
         print(path)
     return 0

@@ -65,3 +65,31 @@ def test_bad_input_exits_1_naming_it(tmp_path):
     res = run(scenario, "--samples", 100, "--out", tmp_path / "o")
     assert res.returncode == 1 and "limits[1].s_max = inf" in res.stderr, res.stderr
     assert not (tmp_path / "o").exists()
+
+
+def test_outputs_replace_only_regular_files(tmp_path):
+    """--out a file, or an output name taken by a FIFO or a folder: exit 1 with one message,
+    nothing written into them, no temporary left; a regular file of that name is replaced."""
+    scenario = ROOT / "scenarios" / "spacer.toml"
+    args = ("--samples", 2000, "--beta-max", 1.0, "--voxel", 0.1, "--no-figures")
+    not_a_folder = tmp_path / "taken"
+    not_a_folder.write_text("mine\n")
+    res = run(scenario, *args, "--out", not_a_folder)
+    assert res.returncode == 1 and "--out" in res.stderr and "Traceback" not in res.stderr, res.stderr
+    assert not_a_folder.read_text() == "mine\n"
+    out = tmp_path / "out"
+    out.mkdir()
+    os.mkfifo(out / "summary.csv")  # a reader would block on it: never opened for writing
+    res = run(scenario, *args, "--out", out)
+    assert res.returncode == 1 and "summary.csv" in res.stderr and "not a regular file" in res.stderr, res.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["summary.csv"]
+    os.unlink(out / "summary.csv")
+    (out / "workspace.npz").mkdir()
+    res = run(scenario, *args, "--out", out)
+    assert res.returncode == 1 and "workspace.npz" in res.stderr and "Traceback" not in res.stderr, res.stderr
+    (out / "workspace.npz").rmdir()
+    (out / "summary.csv").write_text("old\n")
+    res = run(scenario, *args, "--out", out)
+    assert res.returncode == 0, res.stderr
+    assert (out / "summary.csv").read_text().startswith("quantity,value,unit")
+    assert not [p for p in out.iterdir() if p.name.startswith(".ccr-")]

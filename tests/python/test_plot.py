@@ -112,3 +112,26 @@ def test_animate_without_frames_fails(tmp_path, paper_robot, q_paper):
     res = subprocess.run([sys.executable, "-m", "pyccr.plot", str(csv), "--out", str(tmp_path / "f"), "--animate"],
                          capture_output=True, text=True, timeout=600)
     assert res.returncode == 1 and "robot.gif skipped" in res.stderr
+
+
+def test_plot_replaces_only_regular_files(tmp_path, paper_robot, q_paper):
+    """A figure's name taken by a FIFO, or --out a file: exit 1 with one message, nothing
+    written into them; an old figure (a regular file) is replaced whole."""
+    run = pyccr.Solver(paper_robot, dt=1e-2).run(pyccr.PaperPath(), q_paper, 0.0, 0.3)
+    csv, _, _ = plot.save_run(tmp_path / "run.csv", run, paper_robot, frame_count=3)
+    taken = tmp_path / "taken"
+    taken.write_text("mine\n")
+    res = subprocess.run([sys.executable, "-m", "pyccr.plot", str(csv), "--out", str(taken)], capture_output=True,
+                         text=True, timeout=600, env=dict(os.environ, MPLBACKEND="Agg"))
+    assert res.returncode == 1 and "--out" in res.stderr and "Traceback" not in res.stderr, res.stderr
+    assert taken.read_text() == "mine\n"
+    out = tmp_path / "figures"
+    out.mkdir()
+    os.mkfifo(out / "fig08_curvatures.png")
+    res = subprocess.run([sys.executable, "-m", "pyccr.plot", str(csv), "--out", str(out)], capture_output=True,
+                         text=True, timeout=600, env=dict(os.environ, MPLBACKEND="Agg"))
+    assert res.returncode == 1 and "fig08_curvatures.png" in res.stderr and "not a regular file" in res.stderr
+    os.unlink(out / "fig08_curvatures.png")
+    (out / "fig08_curvatures.png").write_bytes(b"old")
+    check_pngs(run_plot(csv, out), out)
+    assert not [p for p in out.iterdir() if p.name.startswith(".ccr-")]
