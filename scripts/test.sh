@@ -35,11 +35,10 @@ on_exit() {
 trap on_exit EXIT
 
 # Time budget of each stage [s] on the CI machine class (2 cores), from cold
-# build trees; the reasons and the measurements are in docs/testing.md. With the
-# cross stages (firmware, aarch64) the budgets sum to 1,410 s, over the 20 minutes
-# of DESIGN section 7 (docs/testing.md says what is to be cut). Over budget is
-# reported, not failed (timings never fail).
-declare -A STAGE_BUDGET=([deps]=120 [release]=240 [asan]=480 [python]=150 [extra]=150 [firmware]=90 [aarch64]=180)
+# build trees; they sum to the 20 minutes of DESIGN section 7, and the reasons and
+# the measurements are in docs/testing.md. Over budget is reported, not failed
+# (timings never fail).
+declare -A STAGE_BUDGET=([deps]=90 [release]=300 [asan]=380 [python]=130 [extra]=120 [firmware]=40 [aarch64]=140)
 CCR_TOTAL_BUDGET=1200
 
 # stage <name> <command...>: runs the command, prints its duration beside its budget.
