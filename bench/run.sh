@@ -86,6 +86,18 @@ if need valgrind valgrind; then
     echo "$c $base $nat" >>"$TMP/instr.txt"
   done
   echo
+  echo "batch cases, instructions per configuration (one thread; calls of 4096 configurations, K = 2, 6):"
+  printf '%-15s %16s %16s\n' case "baseline x86-64" native
+  for c in batch_fk loop_fk batch_fk_jac loop_fk_jac; do
+    row=""
+    for bin in "$BENCH" "$NATIVE_CG"; do
+      a=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null "$bin" --case "$c" --sections 3 --threads 1 --iters 2 2>&1 | awk '/Collected/ {print $4}')
+      b=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null "$bin" --case "$c" --sections 3 --threads 1 --iters 6 2>&1 | awk '/Collected/ {print $4}')
+      row="$row $(((b - a) / (4 * 4096)))"
+    done
+    printf '%-15s %16s %16s\n' "$c" $row
+  done
+  echo
   echo "clik_step instructions per step against n (baseline x86-64; fixed N up to 8, Dynamic above; K = 200, 600):"
   K1=200 K2=600
   for n in 1 2 3 4 8 16 32; do

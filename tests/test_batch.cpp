@@ -2,7 +2,8 @@
 // made of: forward kinematics, tip Jacobians and cable lengths of K configurations, every
 // chart, a mixed robot with spacers, a tool offset and a base transform; bad configurations
 // (NaN, s <= 0, kappa = 0) get the single call's status and leave their neighbours alone;
-// K not a multiple of the packet width; 1, 2 and 3 threads. And the lanes' sincos against
+// K not a multiple of the packet width; 1, 2 and 3 threads; any subset of the outputs (the
+// tip frame alone takes a path that keeps less of the chain), fixed and Dynamic sizes. And the lanes' sincos against
 // the scalar one.
 
 #include <catch2/catch.hpp>
@@ -160,6 +161,94 @@ TEST_CASE("batch kernels equal the single calls for every chart and a mixed robo
       batch.evaluate(Q.data(), K, o.view());
       INFO("case " << c << ", " << ccr::to_string(cable_model));
       for (long k = 0; k < K; ++k) check_row(model, Q.data() + k * model.dof(), o, k, length_scale(model));
+    }
+  }
+}
+
+namespace {
+
+/// Evaluates Q on a model of N sections built from spec with only the outputs `pick` keeps
+/// of a full view (the kernels keep less of the chain when no Jacobian is asked for), and
+/// checks each kept output against `all`, the full evaluation on the Dynamic model, within
+/// 1e-15 of the length scale (the paths differ only in what they store, so by round-off
+/// only where the compiler contracts them differently).
+template <int N, typename Pick>
+void check_subset(const ccr::RobotSpec<double>& spec, const std::vector<double>& Q, long K, Outputs& all,
+                  double scale, Pick&& pick) {
+  const ccr::Model<double, N> model = ccr_test::build<N>(spec);
+  Outputs o(ccr_test::build<ccr::Dynamic>(spec), K);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::vector<double>* v : {&o.positions, &o.rotations, &o.J_x, &o.J_w, &o.lengths, &o.deltas, &o.bends})
+    std::fill(v->begin(), v->end(), nan);  // what is not asked for stays NaN
+  ccr::BatchOutput<double> out = o.view();
+  pick(out);
+  ccr::BatchEvaluator<double, N>(model, 1).evaluate(Q.data(), K, out);
+  auto near = [&](const std::vector<double>& got, const std::vector<double>& want, const double* asked, double tol) {
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      INFO("entry " << i);
+      if (!asked) {
+        REQUIRE(std::isnan(got[i]));
+      } else if (std::isnan(want[i])) {
+        REQUIRE(std::isnan(got[i]));
+      } else {
+        REQUIRE(std::abs(got[i] - want[i]) <= tol * std::max(1.0, std::abs(want[i])));
+      }
+    }
+  };
+  const double tol = 1e-15 * scale;
+  near(o.positions, all.positions, out.positions, tol);
+  near(o.rotations, all.rotations, out.rotations, 1e-15);
+  near(o.J_x, all.J_x, out.position_jacobians, tol);
+  near(o.J_w, all.J_w, out.orientation_jacobians, 1e-15);
+  near(o.lengths, all.lengths, out.cable_lengths, tol);
+  near(o.deltas, all.deltas, out.cable_deltas, tol);
+  near(o.bends, all.bends, out.cable_deltas_bend, tol);
+  if (out.status) {
+    CHECK(o.status == all.status);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("any subset of the outputs equals the full evaluation, fixed and Dynamic sizes", "[batch]") {
+  using ccr::AngleConvention;
+  struct Case {
+    std::vector<Chart> kinds;
+    AngleConvention angles;
+    bool spacers, tool;
+  };
+  const std::vector<Case> cases = {
+      {{Chart::paper, Chart::paper, Chart::paper}, AngleConvention::absolute, false, false},  // the fixture's kind
+      {{Chart::paper, Chart::paper, Chart::paper}, AngleConvention::relative, true, true},
+      {{Chart::inextensible, Chart::inextensible, Chart::inextensible}, AngleConvention::relative, false, true},
+      {{Chart::exponential, Chart::exponential, Chart::exponential}, AngleConvention::absolute, true, false},
+      {{Chart::planar_extensible, Chart::planar_extensible, Chart::planar_extensible}, AngleConvention::absolute, false, true},
+      {{Chart::paper, Chart::exponential_extensible, Chart::planar}, AngleConvention::absolute, true, true},
+  };
+  std::mt19937 rng = ccr_test::make_rng("batch", "output subsets", 19);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    const ccr::RobotSpec<double> spec = robot(cases[c].kinds, cases[c].angles, cases[c].spacers, cases[c].tool);
+    const Model model = ccr_test::build<ccr::Dynamic>(spec);
+    const long K = 37;
+    std::vector<double> Q = configurations(model, K, rng);
+    Q[std::size_t(5 * model.dof())] = nan;  // one invalid row: NaN in every output asked for
+    Outputs all(model, K);
+    ccr::BatchEvaluator<double, ccr::Dynamic>(model, 1).evaluate(Q.data(), K, all.view());
+    for (long k = 0; k < K; ++k) check_row(model, Q.data() + k * model.dof(), all, k, length_scale(model));
+    const double scale = length_scale(model);
+    using Out = ccr::BatchOutput<double>;
+    const std::vector<std::pair<const char*, void (*)(Out&)>> subsets = {
+        {"tip frame", [](Out& o) { o.position_jacobians = o.orientation_jacobians = nullptr; o.cable_lengths = o.cable_deltas = o.cable_deltas_bend = nullptr; }},
+        {"tip position alone", [](Out& o) { o = Out{o.positions}; }},
+        {"tip and cables", [](Out& o) { o.position_jacobians = o.orientation_jacobians = nullptr; }},
+        {"position Jacobian alone", [](Out& o) { Out p; p.position_jacobians = o.position_jacobians; o = p; }},
+        {"orientation Jacobian and status", [](Out& o) { Out p; p.orientation_jacobians = o.orientation_jacobians; p.status = o.status; o = p; }},
+    };
+    for (const auto& subset : subsets) {
+      INFO("case " << c << ", " << subset.first);
+      check_subset<ccr::Dynamic>(spec, Q, K, all, scale, subset.second);
+      check_subset<3>(spec, Q, K, all, scale, subset.second);
     }
   }
 }

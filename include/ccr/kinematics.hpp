@@ -86,48 +86,57 @@ CCR_ALWAYS_INLINE void store_frame(const Vec4<S>& b0, const Vec4<S>& b1, const V
   p = base.template head<3>();
 }
 
+/// What the chain writes of each section besides the tool frame: its end frame (oRs, ops)
+/// and the vectors its Jacobian columns are made of (geometry), or nothing (tip: what the
+/// batch forward kinematics needs when no Jacobian is asked for).
+enum class ChainKeep { all, tip };
+
 /// Chains section i of kind K (st evaluated) onto its start frame, columns b0, b1, b2 at
 /// `base` (world, padded): the end frame Rb Rz(theta) Ry(bend) Rz(-theta) is taken as a
 /// rotation of Rb's columns in the bending plane (e = Rb Rz(theta) e_x is the bending
-/// direction, a = Rb Rz(theta) e_y the bending axis), the chord is s (g bend e + f b2). Writes
-/// data.oRs[i], data.ops[i] and data.geometry[i] (K::keep), and leaves the end frame in
-/// b0, b1, b2, base.
-template <typename K, typename S, int N>
+/// direction, a = Rb Rz(theta) e_y the bending axis), the chord is s (g bend e + f b2). With
+/// ChainKeep::all, writes data.oRs[i], data.ops[i] and data.geometry[i] (K::keep); leaves the
+/// end frame in b0, b1, b2, base.
+template <typename K, ChainKeep Keep, typename S, int N>
 CCR_ALWAYS_INLINE void chain_section(const SectionState<S>& st, int i, Vec4<S>& b0, Vec4<S>& b1, Vec4<S>& b2,
                                      Vec4<S>& base, KinematicsData<S, N>& data) {
   const S ct = st.cos_t, sn = st.sin_t;
   const S g_bend = st.fn.g * st.bend;
   const S sin_b = st.fn.f * st.bend, one_minus_cos = g_bend * st.bend;  // 1 - cos(bend), no cancellation
   const Vec4<S> e = ct * b0 + sn * b1;
-  const Vec4<S> a = ct * b1 - sn * b0;
   // The end frame as the start frame plus what the bend changes (exact to round-off relative
   // to the change, so near straight too): with d = (1 - cos) e + sin b2, the bending plane's
   // columns lose d in the direction e, and z gains sin e - (1 - cos) z.
   const Vec4<S> d = one_minus_cos * e + sin_b * b2;
   const Vec4<S> z_end = b2 + (sin_b * e - one_minus_cos * b2);
-  SectionGeometry<S>& geo = data.geometry[i];
-  geo.chord = (st.s * g_bend) * e + (st.s * st.fn.f) * b2;
-  K::keep(st, e, a, b0, b1, b2, z_end, geo);
-  base += geo.chord;
-  geo.end = base;
+  const Vec4<S> chord = (st.s * g_bend) * e + (st.s * st.fn.f) * b2;
+  base += chord;
+  if constexpr (Keep == ChainKeep::all) {
+    SectionGeometry<S>& geo = data.geometry[i];
+    geo.chord = chord;
+    const Vec4<S> a = ct * b1 - sn * b0;  // the bending axis
+    K::keep(st, e, a, b0, b1, b2, z_end, geo);
+    geo.end = base;
+  }
   b0 -= ct * d;
   b1 -= sn * d;
   b2 = z_end;
-  store_frame(b0, b1, b2, base, data.oRs[i], data.ops[i]);
+  if constexpr (Keep == ChainKeep::all) store_frame(b0, b1, b2, base, data.oRs[i], data.ops[i]);
 }
 
 /// forward_kinematics for a layout L (Uniform<C> or Mixed, layout.hpp) and, for fixed N,
 /// a compile-time section count. T, the scalar of q and data, is the model's S, or lanes
 /// of it (batch/batch.hpp): then every lane is one configuration, with its own status.
-template <typename L, typename S, int N, typename T, typename Derived>
+/// Two passes: every section's own state (data.sections: its sines, arc functions and
+/// checks, which depend on its variables alone), then the chain of frames. The sections'
+/// work is independent, so the processor overlaps it, and the frame, which the chain carries
+/// from section to section, is not spilled around it (docs/benchmarks.md).
+template <typename L, ChainKeep Keep = ChainKeep::all, typename S, int N, typename T, typename Derived>
 CCR_FLATTEN StatusOf<T> forward_kinematics_in(const Model<S, N>& model, KinematicsData<T, N>& data,
                                               const Eigen::MatrixBase<Derived>& q) {
   const int n = N == Dynamic ? model.n : N;
   StatusOf<T> status = Status::ok;
   AngleChain<T> angles{model.angles == AngleConvention::relative};
-  // The start frame of the current section (columns, position), padded.
-  Vec4<T> b0 = pad<T>(model.base_rotation.col(0)), b1 = pad<T>(model.base_rotation.col(1)),
-          b2 = pad<T>(model.base_rotation.col(2)), base = pad<T>(model.base_position);
   for (int i = 0; i < n; ++i) {
     bool valid = true;
     L::visit(model, i, [&](auto kind) {
@@ -136,23 +145,31 @@ CCR_FLATTEN StatusOf<T> forward_kinematics_in(const Model<S, N>& model, Kinemati
       T q_i[K::kDof];
       for (int c = 0; c < K::kDof; ++c) q_i[c] = q(offset + c);
       const T theta = angles.template next<K>(q_i, T(model.plane_angle[i]));
-      SectionState<T>& st = data.sections[i];
-      const StatusOf<T> si = K::calc(q_i, theta, T(model.lengths[i]), st);
+      const StatusOf<T> si = K::calc(q_i, theta, T(model.lengths[i]), data.sections[i]);
       valid = !all_invalid(si);
       status = worst(status, si);
-      if (valid) chain_section<K>(st, i, b0, b1, b2, base, data);
     });
     if (!valid) return Status::invalid_input;
+  }
+  // The start frame of the current section (columns, position), padded.
+  Vec4<T> b0 = pad<T>(model.base_rotation.col(0)), b1 = pad<T>(model.base_rotation.col(1)),
+          b2 = pad<T>(model.base_rotation.col(2)), base = pad<T>(model.base_position);
+  for (int i = 0; i < n; ++i) {
+    L::visit(model, i, [&](auto kind) { chain_section<decltype(kind), Keep>(data.sections[i], i, b0, b1, b2, base, data); });
     if (model.has_spacers) base += T(model.spacer_after[i]) * b2;  // straight along the end tangent
   }
+  // From the registers, not by copying what was just stored: a copy of a matrix written
+  // column by column as 2 + 1 values reads across those stores, which stalls. (No spacer
+  // follows the last section, so base is its end.)
   if (model.tool_is_trivial) {
-    // From the registers, not by copying what was just stored: a copy of a matrix written
-    // column by column as 2 + 1 values reads across those stores, which stalls.
     store_frame(b0, b1, b2, base, data.oR_tip, data.op_tip);
   } else {
-    data.oR_tip.noalias() = data.oRs[n - 1] * model.tool_rotation.template cast<T>();
-    data.op_tip = data.ops[n - 1];
-    data.op_tip.noalias() += data.oRs[n - 1] * model.tool_offset.template cast<T>();
+    Mat3<T> R_end;
+    Vec3<T> p_end;
+    store_frame(b0, b1, b2, base, R_end, p_end);
+    data.oR_tip.noalias() = R_end * model.tool_rotation.template cast<T>();
+    data.op_tip = p_end;
+    data.op_tip.noalias() += R_end * model.tool_offset.template cast<T>();
   }
   return status;
 }

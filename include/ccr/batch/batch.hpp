@@ -83,10 +83,14 @@ CCR_FLATTEN void evaluate_range(const Model<S, N>& model, BatchData<S, N, W>& da
       P& qc = data.q[c];
       for (int l = 0; l < W; ++l) qc[l] = Q[(k0 + std::min(l, lanes - 1)) * m + c];
     }
-    StatusOf<P> status = forward_kinematics_in<L>(model, data.kin, data.q);
-    data.kin.status = status;
-    if (out.wants_jacobians())
+    StatusOf<P> status = Status::ok;
+    if (out.wants_jacobians()) {
+      status = forward_kinematics_in<L>(model, data.kin, data.q);
       tip_jacobians_in<L>(model, data.kin, data.J_x, out.orientation_jacobians ? &data.J_w : nullptr);
+    } else {
+      status = forward_kinematics_in<L, ChainKeep::tip>(model, data.kin, data.q);  // the tip frame alone
+    }
+    data.kin.status = status;
     if (out.wants_cables()) status = worst(status, cable_lengths_in(model, data.kin, data.cables));
     for (int l = 0; l < lanes; ++l) {
       const long k = k0 + l;

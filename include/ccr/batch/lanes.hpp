@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
+#include <utility>
 
 #include <Eigen/Core>
 
@@ -273,36 +274,102 @@ CCR_ALWAYS_INLINE Lanes<T, W> xor_bits(const Lanes<T, W>& a, const typename Lane
 #endif
 }  // namespace detail
 
+namespace detail {
+#if defined(CCR_LANES_NATIVE)
+/// x in every lane, as a constant expression.
+template <typename T, int W, int... I>
+constexpr typename LaneStorage<T, W>::Values splat(T x, std::integer_sequence<int, I...>) {
+  return typename LaneStorage<T, W>::Values{((void)I, x)...};
+}
+template <typename T, int W>
+constexpr typename LaneStorage<T, W>::Values splat(T x) {
+  return splat<T, W>(x, std::make_integer_sequence<int, W>{});
+}
+
+/// The constants of sincos on lanes, each in every lane (sincos_constants).
+template <int W>
+struct SincosLaneConstants {
+  using V = typename LaneStorage<double, W>::Values;
+  V two_over_pi, round, pio2_1, pio2_2, pio2_3, pio2_3t, s1, s2, s3, s4, s5, s6, c1, c2, c3, c4, c5, c6, half, one;
+};
+template <int W>
+inline constexpr SincosLaneConstants<W> kSincosLaneConstants = [] {
+  using namespace sincos_constants;
+  return SincosLaneConstants<W>{splat<double, W>(kTwoOverPi), splat<double, W>(kRound), splat<double, W>(kPio2_1),
+                                splat<double, W>(kPio2_2),    splat<double, W>(kPio2_3), splat<double, W>(kPio2_3t),
+                                splat<double, W>(S1),         splat<double, W>(S2),      splat<double, W>(S3),
+                                splat<double, W>(S4),         splat<double, W>(S5),      splat<double, W>(S6),
+                                splat<double, W>(C1),         splat<double, W>(C2),      splat<double, W>(C3),
+                                splat<double, W>(C4),         splat<double, W>(C5),      splat<double, W>(C6),
+                                splat<double, W>(0.5),        splat<double, W>(1.0)};
+}();
+
+/// The table above, through a pointer the compiler cannot see into: each constant is then
+/// read where it is used (an operand of the arithmetic), not built from a scalar by a shuffle
+/// (SSE2 has no broadcast load), kept, and spilled for want of registers, which GCC does
+/// with a known constant (docs/benchmarks.md, the batch kernels).
+template <int W>
+CCR_ALWAYS_INLINE const SincosLaneConstants<W>& sincos_lane_constants() {
+  const SincosLaneConstants<W>* table = &kSincosLaneConstants<W>;
+  __asm__("" : "+r"(table));
+  return *table;
+}
+#endif
+}  // namespace detail
+
 /// sin and cos of every lane. double: the kernel of detail/sincos.hpp on all lanes at once
 /// (every lane reduced by pi/2, which is exact where |x| <= pi/4, where n = 0; the quadrant
 /// chosen per lane by selects), lanes beyond its range by the library; other T: lane by lane.
 template <typename T, int W>
 CCR_ALWAYS_INLINE void sincos(const Lanes<T, W>& x, Lanes<T, W>& s, Lanes<T, W>& c) {
   if constexpr (std::is_same<T, double>::value) {
-    using namespace detail::sincos_constants;
     using L = Lanes<double, W>;
+#if defined(CCR_LANES_NATIVE)
+    const detail::SincosLaneConstants<W>& table = detail::sincos_lane_constants<W>();
+    const auto k = [](const typename detail::LaneStorage<double, W>::Values& v) {
+      L r;
+      r.v = v;
+      return r;
+    };
+#define CCR_SINCOS_CONSTANT(lanes_name, name) k(table.lanes_name)
+#else
+#define CCR_SINCOS_CONSTANT(lanes_name, name) L(detail::sincos_constants::name)
+#endif
+    const L kTwoOverPi = CCR_SINCOS_CONSTANT(two_over_pi, kTwoOverPi), kRound = CCR_SINCOS_CONSTANT(round, kRound);
+    const L kPio2_1 = CCR_SINCOS_CONSTANT(pio2_1, kPio2_1), kPio2_2 = CCR_SINCOS_CONSTANT(pio2_2, kPio2_2),
+            kPio2_3 = CCR_SINCOS_CONSTANT(pio2_3, kPio2_3), kPio2_3t = CCR_SINCOS_CONSTANT(pio2_3t, kPio2_3t);
+    const L S1 = CCR_SINCOS_CONSTANT(s1, S1), S2 = CCR_SINCOS_CONSTANT(s2, S2), S3 = CCR_SINCOS_CONSTANT(s3, S3),
+            S4 = CCR_SINCOS_CONSTANT(s4, S4), S5 = CCR_SINCOS_CONSTANT(s5, S5), S6 = CCR_SINCOS_CONSTANT(s6, S6);
+    const L C1 = CCR_SINCOS_CONSTANT(c1, C1), C2 = CCR_SINCOS_CONSTANT(c2, C2), C3 = CCR_SINCOS_CONSTANT(c3, C3),
+            C4 = CCR_SINCOS_CONSTANT(c4, C4), C5 = CCR_SINCOS_CONSTANT(c5, C5), C6 = CCR_SINCOS_CONSTANT(c6, C6);
+#if defined(CCR_LANES_NATIVE)
+    const L half = k(table.half), one = k(table.one);
+#else
+    const L half(0.5), one(1.0);
+#endif
+#undef CCR_SINCOS_CONSTANT
     // n = round(x 2/pi) by the 1.5 * 2^52 trick; the low bits of the rounded sum are n mod 4.
-    const L shifted = x * kTwoOverPi + L(kRound);
-    const L n = shifted - L(kRound);
+    const L shifted = x * kTwoOverPi + kRound;
+    const L n = shifted - kRound;
     const L r = (((x - n * kPio2_1) - n * kPio2_2) - n * kPio2_3) - n * kPio2_3t;
     const L z = r * r;
     const L ps = S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6))));
     const L pc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
-    const L hz = 0.5 * z;
-    const L w = 1.0 - hz;
-    const L ks = r + r * z * ps, kc = w + (((1.0 - w) - hz) + z * pc);
+    const L hz = half * z;
+    const L w = one - hz;
+    const L ks = r + r * z * ps, kc = w + (((one - w) - hz) + z * pc);
     // Quadrant q: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s) for q = 0, 1, 2, 3: swapped
     // where q is odd (a mask of all bits: 0 - (q & 1)), signs flipped by q's bits moved to
     // the sign bit (sin by bit 1; cos by bit 0 XOR bit 1, i.e. bit 1 of q + 1).
 #if defined(CCR_LANES_NATIVE)
     using Bits = typename detail::LaneStorage<double, W>::Masks;
     const Bits q = detail::lane_bits(shifted);
-    const Bits one = q - q + 1;
+    const Bits bit0 = q - q + 1, bit1 = bit0 + bit0;
     LaneMask<double, W> odd;
-    odd.m = (q - q) - (q & one);
+    odd.m = (q - q) - (q & bit0);
     const L sin_q = select(odd, kc, ks), cos_q = select(odd, ks, kc);
-    s = detail::xor_bits(sin_q, (q & (one + one)) << 62);
-    c = detail::xor_bits(cos_q, ((q + one) & (one + one)) << 62);
+    s = detail::xor_bits(sin_q, (q & bit1) << 62);
+    c = detail::xor_bits(cos_q, ((q + bit0) & bit1) << 62);
 #else
     const auto q = detail::lane_bits(shifted);
     for (int i = 0; i < W; ++i) {
@@ -312,7 +379,7 @@ CCR_ALWAYS_INLINE void sincos(const Lanes<T, W>& x, Lanes<T, W>& s, Lanes<T, W>&
       c[i] = ((q[i] + 1) & 2) ? -cos_q : cos_q;
     }
 #endif
-    const LaneMask<double, W> beyond = !(abs(x) <= kLimit);
+    const LaneMask<double, W> beyond = !(abs(x) <= detail::sincos_constants::kLimit);
     if (any_lane(beyond))
       for (int i = 0; i < W; ++i)
         if (beyond[i]) {
