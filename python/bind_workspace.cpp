@@ -62,10 +62,14 @@ void bind_workspace(py::module_& m) {
         } else if (!PyCallable_Check(progress.ptr())) {
           fail("progress: must be None, a bool or a callable(done, total)");
         }
-        // The size of the sampled set (a grid rounds down), so that the kept rows can be allocated.
+        // The size of the sampled set (a grid rounds down), so that the kept rows can be
+        // allocated, and the ranges it samples.
+        std::vector<ccr::SampleRange<double>> ranges;
         const long total = self.visit([&](const auto& model) {
-          return ccr::ConfigurationSampler<double, sections_of<decltype(model)>>(model, o.sampling, o.samples, o.seed, o.box)
-              .size();
+          const ccr::ConfigurationSampler<double, sections_of<decltype(model)>> sampler(model, o.sampling, o.samples,
+                                                                                         o.seed, o.box);
+          ranges = sampler.ranges();
+          return sampler.size();
         });
         const long keep = keep_obj.is_none() ? std::min(total, 1000000L) : std::min(total, long_arg(keep_obj, "keep", 0));
         const long stride = keep == 0 ? total + 1 : (total + keep - 1) / keep;  // keep sample k when k % stride == 0
@@ -119,6 +123,13 @@ void bind_workspace(py::module_& m) {
           d["manipulability"] = w;
         }
         if (cables) d["travel"] = travel;
+        py::array_t<double> box = new_array({static_cast<py::ssize_t>(ranges.size()), py::ssize_t(3)});
+        for (std::size_t i = 0; i < ranges.size(); ++i) {
+          box.mutable_data()[3 * i] = ranges[i].beta_max;
+          box.mutable_data()[3 * i + 1] = ranges[i].s_min;
+          box.mutable_data()[3 * i + 2] = ranges[i].s_max;
+        }
+        d["box"] = box;
         d["samples"] = summary.samples;
         d["stopped"] = summary.stopped;
         d["stride"] = stride;
@@ -162,7 +173,9 @@ robot's chart [m per rad, m^3 per rad^3]; cables: the largest |Delta L| [m].
 Returns a dict: points (K, 3) [m, world], status (K,) int8 ()doc" PYCCR_STATUS_CODES R"doc(),
 q (K, m) when configurations, sigma_min / manipulability (K,), travel (K,) [m], for K kept
 samples (every stride-th, keep of them; default min(samples, 10^6)); samples (evaluated),
-status_counts (6,), lo / hi (bounding box [m]), stopped; with voxel: voxels, volume [m^3] and
+status_counts (6,), lo / hi (bounding box [m]), box (n, 3): the rows (beta_max [rad], s_min [m],
+s_max [m]) sampled (the given box, or the limits with beta_max capped by the curvature limit
+kappa_lim s_max), stopped; with voxel: voxels, volume [m^3] and
 convergence (rows: samples so far, volume). progress: True (a text bar on stderr) or a
 callable(done, total) returning False to stop.)doc");
 }

@@ -240,7 +240,7 @@ class Robot:
         chunk: int = 1 << 16,
         threads: Optional[int] = None,
         progress: Any = None,  # True, or callable(done, total) -> Optional[bool]
-    ) -> Dict[str, Any]: ...  # points (K, 3), status (K,), q, sigma_min, manipulability, travel; volume, convergence
+    ) -> Dict[str, Any]: ...  # points (K, 3), status (K,), q, sigma_min, manipulability, travel; box (n, 3) sampled; volume, convergence
 
 def paper_robot(dynamic: bool = False) -> Robot: ...
 def paper_cables(sections: int, radius: float) -> F64: ...

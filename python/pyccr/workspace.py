@@ -8,16 +8,17 @@ scenario leaves infinite, --stretch LO HI replaces its arc-length range by LO L0
 streams them in chunks through the batch kernels into a voxel
 grid (bounded memory for any --samples), and writes into DIR:
 
-- ``summary.csv``: one row per quantity (quantity, value, unit): samples, voxel edge,
-  occupied voxels, volume, bounding box, status counts, percentiles of sigma_min,
-  manipulability and cable travel;
+- ``summary.csv``: one row per quantity (quantity, value, unit): samples, the ranges
+  sampled per section (beta_max, s_min, s_max), voxel edge, occupied voxels, volume,
+  bounding box, status counts, percentiles of sigma_min, manipulability and cable travel;
 - ``convergence.csv``: the volume estimate as samples grow (samples, volume_m3);
 - ``workspace.npz``: the kept samples (points, status, sigma_min, manipulability, travel),
   which ``pyccr.plot.plot_workspace`` draws without the compiled extension;
 - the figures of ``pyccr.plot.plot_workspace``: x-z and x-y slices, coloured by each value,
   and a 3D view.
 
-A progress line goes to stderr. Bad input: one message naming the file, option or field,
+A progress line goes to stderr, and a note when a section's bending range is infinite in the
+scenario (then sampled up to its curvature limit, kappa_lim s_max). Bad input: one message naming the file, option or field,
 exit status 1.
 """
 
@@ -54,11 +55,28 @@ def _box(robot, beta_max: Optional[float], stretch: Optional[Sequence[float]]):
     return np.array(rows)
 
 
+def curvature_bound_note(robot, ws: Dict[str, np.ndarray], beta_max: Optional[float]) -> Optional[str]:
+    """A note naming the sections whose bending range the scenario leaves infinite, so that
+    it was sampled up to the curvature limit (kappa_lim s_max, often several turns), or None."""
+    if beta_max is not None:
+        return None
+    limits = np.asarray(robot.limits["beta_max"], dtype=float)
+    rows = [(i, float(ws["box"][i][0])) for i in range(len(limits)) if not np.isfinite(limits[i])]
+    if not rows:
+        return None
+    ranges = ", ".join(f"section {i + 1} up to {b:.3g} rad ({np.degrees(b):.0f} deg)" for i, b in rows)
+    return (f"note: limits.beta_max is infinite, so the bending was sampled up to the curvature limit "
+            f"kappa_lim s_max: {ranges}; --beta-max RAD bounds it")
+
+
 def summary_rows(ws: Dict[str, np.ndarray]) -> List[tuple]:
     """(quantity, value, unit) rows of a Robot.workspace result."""
     rows = [("samples", ws["samples"], "1")]
     if "volume" in ws:
         rows += [("voxel", ws["voxel"], "m"), ("voxels", ws["voxels"], "1"), ("volume", ws["volume"], "m^3")]
+    for i, (beta_max, s_min, s_max) in enumerate(ws.get("box", ())):
+        rows += [(f"section{i + 1}_beta_max", beta_max, "rad"), (f"section{i + 1}_s_min", s_min, "m"),
+                 (f"section{i + 1}_s_max", s_max, "m")]
     for axis, lo, hi in zip("xyz", ws["lo"], ws["hi"]):
         rows += [(f"{axis}_min", lo, "m"), (f"{axis}_max", hi, "m")]
     for name, count in zip(_STATUS, ws["status_counts"]):
@@ -137,6 +155,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except pyccr.CcrError as e:
         print(f"pyccr.workspace: {args.scenario}: {e}", file=sys.stderr)
         return 1
+    note = curvature_bound_note(robot, ws, args.beta_max)
+    if note:
+        print(f"pyccr.workspace: {args.scenario}: {note}", file=sys.stderr)
     try:
         written = write_outputs(ws, args.out)
         if not args.no_figures:

@@ -46,6 +46,28 @@ def test_a_short_run_writes_summary_convergence_arrays_and_figures(tmp_path):
     assert float(conv[-1]["volume_m3"]) == rows["volume"][0]
 
 
+def test_an_infinite_bending_range_is_noted_and_reported(tmp_path):
+    # spacer.toml gives no beta_max: the bending is sampled up to the curvature limit
+    # r kappa < 1 at s_max = 3 L0 with r = 0.01 m, i.e. 90, 150 and 210 rad.
+    res = run(ROOT / "scenarios" / "spacer.toml", "--samples", 300, "--out", tmp_path, "--no-figures")
+    assert res.returncode == 0, res.stderr
+    assert ("note: limits.beta_max is infinite, so the bending was sampled up to the curvature limit kappa_lim "
+            "s_max: section 1 up to 90 rad (5157 deg), section 2 up to 150 rad (8594 deg), section 3 up to 210 rad "
+            "(12032 deg); --beta-max RAD bounds it") in res.stderr
+    with open(tmp_path / "summary.csv") as f:
+        rows = {r["quantity"]: (float(r["value"]), r["unit"]) for r in csv.DictReader(f)}
+    for i, (L, beta) in enumerate([(0.3, 90.0), (0.5, 150.0), (0.7, 210.0)], start=1):
+        assert rows[f"section{i}_beta_max"] == (pytest.approx(beta, rel=2e-6), "rad")
+        assert rows[f"section{i}_s_min"] == (pytest.approx(0.2 * L, rel=1e-15), "m")
+        assert rows[f"section{i}_s_max"] == (pytest.approx(3.0 * L, rel=1e-15), "m")
+    # Bounded by --beta-max: no note, and the bound is what was sampled.
+    res = run(ROOT / "scenarios" / "spacer.toml", "--samples", 300, "--out", tmp_path, "--no-figures", "--beta-max", 1.5)
+    assert res.returncode == 0 and "note:" not in res.stderr, res.stderr
+    with open(tmp_path / "summary.csv") as f:
+        rows = {r["quantity"]: float(r["value"]) for r in csv.DictReader(f)}
+    assert [rows[f"section{i}_beta_max"] for i in (1, 2, 3)] == [1.5, 1.5, 1.5]
+
+
 def test_stretch_fixes_the_arc_lengths(tmp_path):
     res = run(ROOT / "scenarios" / "spacer.toml", "--samples", 5000, "--out", tmp_path, "--beta-max", 1.0,
               "--stretch", 1, 1, "--no-figures")

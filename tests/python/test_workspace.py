@@ -84,6 +84,21 @@ def test_volume_and_its_convergence():
         robot.workspace(100, voxel=-1.0)
 
 
+def test_box_reports_the_ranges_sampled():
+    robot = limited_robot()
+    ws = robot.workspace(50, configurations=True)
+    L = np.array([0.3, 0.5, 0.7])
+    # beta_max 1.2 rad is below the curvature limit (1 - 1e-6) / 0.01 m * s_max.
+    np.testing.assert_array_equal(ws["box"], np.column_stack([[1.2] * 3, 0.8 * L, 1.3 * L]))
+    given = [[1.0, 0.3, 0.35], [0.5, 0.45, 0.5], [0.25, 0.7, 0.75]]
+    np.testing.assert_array_equal(robot.workspace(10, box=given)["box"], given)
+    # No beta_max: the bending range is the curvature limit at the longest arc, 0.9999990 s_max / r.
+    open_robot = pyccr.Robot(L.tolist(), angles="relative", cables=pyccr.constant_disk_cables(3, 0.01),
+                             limits=dict(s_min=(0.8 * L).tolist(), s_max=(1.3 * L).tolist()))
+    box = open_robot.workspace(10)["box"]
+    np.testing.assert_allclose(box[:, 0], (1 - 1e-6) * 1.3 * L / 0.01, rtol=1e-15)
+
+
 def test_infinite_limits_are_refused_unless_a_box_is_given():
     robot = pyccr.Robot([0.3, 0.4], chart="inextensible")
     with pytest.raises(pyccr.CcrError, match=r"limits\[1\]\.beta_max = inf"):
