@@ -2,14 +2,17 @@
 // made of: forward kinematics, tip Jacobians and cable lengths of K configurations, every
 // chart, a mixed robot with spacers, a tool offset and a base transform; bad configurations
 // (NaN, s <= 0, kappa = 0) get the single call's status and leave their neighbours alone;
-// K not a multiple of the packet width; 1, 2 and 3 threads; any subset of the outputs (the
+// K not a multiple of the packet width; 1, 2 and 3 threads, of an evaluator's own pool or of one
+// shared pool (each chunk once, on the threads asked for); any subset of the outputs (the
 // tip frame alone takes a path that keeps less of the chain), fixed and Dynamic sizes. And the lanes' sincos against
 // the scalar one.
 
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <thread>
 #include <random>
 #include <vector>
 
@@ -298,6 +301,67 @@ TEST_CASE("batch results do not depend on the thread count", "[batch]") {
     CHECK(many.J_x == one.J_x);
     CHECK(many.lengths == one.lengths);
   }
+}
+
+TEST_CASE("a shared pool runs each chunk once on at most the threads asked for", "[batch][threads]") {
+  ccr::ThreadPool pool(3);
+  REQUIRE(pool.size() == 3);
+  for (const int limit : {1, 2, 3, 0, 7}) {
+    const long chunks = 200;
+    std::vector<std::atomic<int>> runs(chunks);
+    std::vector<int> worker_of(chunks, -1);
+    pool.run(
+        chunks,
+        [&](long c, int worker) {
+          runs[std::size_t(c)].fetch_add(1);
+          worker_of[std::size_t(c)] = worker;
+        },
+        limit);
+    const int allowed = limit <= 0 || limit > 3 ? 3 : limit;
+    INFO("limit " << limit);
+    for (long c = 0; c < chunks; ++c) {
+      REQUIRE(runs[std::size_t(c)].load() == 1);
+      REQUIRE(worker_of[std::size_t(c)] >= 0);
+      REQUIRE(worker_of[std::size_t(c)] < allowed);
+    }
+  }
+  // Two evaluators of different robots on the one pool, one after the other, with the
+  // results of evaluators of their own.
+  const Model a = ccr_test::build<ccr::Dynamic>(
+      robot({Chart::paper, Chart::inextensible, Chart::exponential}, ccr::AngleConvention::absolute, true, true));
+  const Model b = ccr_test::build<ccr::Dynamic>(
+      robot({Chart::planar, Chart::paper}, ccr::AngleConvention::relative, false, false));
+  std::mt19937 rng = ccr_test::make_rng("batch", "shared pool", 20);
+  for (const Model* model : {&a, &b}) {
+    const long K = 777;
+    const std::vector<double> Q = configurations(*model, K, rng);
+    Outputs own(*model, K), shared(*model, K);
+    ccr::BatchEvaluator<double, ccr::Dynamic>(*model, 1).evaluate(Q.data(), K, own.view());
+    ccr::BatchEvaluator<double, ccr::Dynamic> on_pool(*model, pool, 2);
+    CHECK(on_pool.threads() == 2);
+    on_pool.evaluate(Q.data(), K, shared.view());
+    CHECK(shared.status == own.status);
+    CHECK(shared.positions == own.positions);
+    CHECK(shared.J_w == own.J_w);
+    CHECK(shared.deltas == own.deltas);
+  }
+  CHECK(ccr::BatchEvaluator<double, ccr::Dynamic>(a, pool, 0).threads() == 3);
+  CHECK(ccr::BatchEvaluator<double, ccr::Dynamic>(a, pool, 9).threads() == 3);
+}
+
+TEST_CASE("a batch takes a further thread only for enough work of its own", "[batch][threads]") {
+  using E = ccr::BatchEvaluator<double, 3>;
+  const long per_thread = E::kChunk * E::kChunksPerThread;  // configurations that pay for a thread
+  CHECK(E::useful_threads(0, 4) == 1);
+  CHECK(E::useful_threads(1, 4) == 1);
+  CHECK(E::useful_threads(2 * per_thread - E::kChunk, 4) == 1);  // 15 chunks
+  CHECK(E::useful_threads(2 * per_thread - 1, 4) == 2);          // 16, the last partial
+  CHECK(E::useful_threads(2 * per_thread, 4) == 2);
+  CHECK(E::useful_threads(3 * per_thread, 4) == 3);
+  CHECK(E::useful_threads(100 * per_thread, 4) == 4);
+  CHECK(E::useful_threads(100 * per_thread, 1) == 1);
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  CHECK(E::useful_threads(1000 * per_thread, 0) == std::min(cores, 1000));
 }
 
 TEST_CASE("the lanes' sincos equals the scalar sincos lane by lane", "[batch][sincos]") {

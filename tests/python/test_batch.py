@@ -85,7 +85,8 @@ def test_many_cables_fall_back_to_dynamic():
 
 
 def test_batch_threads_give_the_same_results(rng, paper_robot):
-    Q = np.array([random_paper_q(rng, 3, [0.3, 0.5, 0.7]) for _ in range(1001)])  # several chunks, a partial packet
+    # 26 chunks of 64, a partial packet: enough work for 3 threads (8 chunks each).
+    Q = np.array([random_paper_q(rng, 3, [0.3, 0.5, 0.7]) for _ in range(1601)])
     one = paper_robot.tip_positions(Q, threads=1)
     for k in (0, 500, 1000):
         np.testing.assert_array_equal(one[k], paper_robot.tip_position(Q[k]))

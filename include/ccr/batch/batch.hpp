@@ -15,6 +15,8 @@
 #include <algorithm>
 #include <cstddef>
 #include <limits>
+#include <memory>
+#include <thread>
 #include <vector>
 
 #include "ccr/batch/lanes.hpp"
@@ -69,6 +71,22 @@ void scatter_lane(const M& m, int lane, typename M::Scalar::Scalar* out) {
     for (Eigen::Index c = 0; c < m.cols(); ++c) out[r * m.cols() + c] = m(r, c)[lane];
 }
 
+/// Every row of configuration k in out (those it names) NaN: an invalid configuration's.
+template <typename S>
+void fill_invalid_row(const BatchOutput<S>& out, long k, int m, int cables) {
+  const S nan = std::numeric_limits<S>::quiet_NaN();
+  auto fill = [&](S* rows, long width) {
+    if (rows) std::fill(rows + width * k, rows + width * (k + 1), nan);
+  };
+  fill(out.positions, 3);
+  fill(out.rotations, 9);
+  fill(out.position_jacobians, 3L * m);
+  fill(out.orientation_jacobians, 3L * m);
+  fill(out.cable_lengths, cables);
+  fill(out.cable_deltas, cables);
+  fill(out.cable_deltas_bend, cables);
+}
+
 /// Configurations [begin, end) of Q (K x m, row-major) in packets of W, for the layout L.
 /// The lanes of a last, partial packet repeat its last configuration and are not written.
 template <typename L, typename S, int N, int W>
@@ -76,12 +94,14 @@ CCR_FLATTEN void evaluate_range(const Model<S, N>& model, BatchData<S, N, W>& da
                                 long end, const BatchOutput<S>& out) {
   using P = Lanes<S, W>;
   const int m = model.dof(), cables = model.cable_count;
-  const S nan = std::numeric_limits<S>::quiet_NaN();
   for (long k0 = begin; k0 < end; k0 += W) {
     const int lanes = static_cast<int>(std::min<long>(W, end - k0));
-    for (int c = 0; c < m; ++c) {
-      P& qc = data.q[c];
-      for (int l = 0; l < W; ++l) qc[l] = Q[(k0 + std::min(l, lanes - 1)) * m + c];
+    if (lanes == W) {
+      for (int c = 0; c < m; ++c)
+        for (int l = 0; l < W; ++l) data.q[c][l] = Q[(k0 + l) * m + c];
+    } else {
+      for (int c = 0; c < m; ++c)
+        for (int l = 0; l < W; ++l) data.q[c][l] = Q[(k0 + std::min(l, lanes - 1)) * m + c];
     }
     StatusOf<P> status = Status::ok;
     if (out.wants_jacobians()) {
@@ -92,50 +112,72 @@ CCR_FLATTEN void evaluate_range(const Model<S, N>& model, BatchData<S, N, W>& da
     }
     data.kin.status = status;
     if (out.wants_cables()) status = worst(status, cable_lengths_in(model, data.kin, data.cables));
+    // Every lane's values as computed, then the rows of invalid lanes overwritten with NaN.
+    bool any_invalid = false;
     for (int l = 0; l < lanes; ++l) {
       const long k = k0 + l;
-      const bool invalid = status[l] == Status::invalid_input;
+      any_invalid = any_invalid || status[l] == Status::invalid_input;
       if (out.status) out.status[k] = status[l];
       if (out.positions)
-        for (int a = 0; a < 3; ++a) out.positions[3 * k + a] = invalid ? nan : data.kin.op_tip[a][l];
+        for (int a = 0; a < 3; ++a) out.positions[3 * k + a] = data.kin.op_tip[a][l];
       if (out.rotations)
         for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c) out.rotations[9 * k + 3 * r + c] = invalid ? nan : data.kin.oR_tip(r, c)[l];
+          for (int c = 0; c < 3; ++c) out.rotations[9 * k + 3 * r + c] = data.kin.oR_tip(r, c)[l];
       if (out.position_jacobians) scatter_lane(data.J_x, l, out.position_jacobians + 3 * m * k);
       if (out.orientation_jacobians) scatter_lane(data.J_w, l, out.orientation_jacobians + 3 * m * k);
       for (int j = 0; j < cables; ++j) {
-        if (out.cable_lengths) out.cable_lengths[cables * k + j] = invalid ? nan : data.cables.length[j][l];
-        if (out.cable_deltas) out.cable_deltas[cables * k + j] = invalid ? nan : data.cables.delta[j][l];
-        if (out.cable_deltas_bend) out.cable_deltas_bend[cables * k + j] = invalid ? nan : data.cables.delta_bend[j][l];
-      }
-      if (invalid) {
-        for (S* J : {out.position_jacobians, out.orientation_jacobians})
-          if (J) std::fill(J + 3 * m * k, J + 3 * m * (k + 1), nan);
+        if (out.cable_lengths) out.cable_lengths[cables * k + j] = data.cables.length[j][l];
+        if (out.cable_deltas) out.cable_deltas[cables * k + j] = data.cables.delta[j][l];
+        if (out.cable_deltas_bend) out.cable_deltas_bend[cables * k + j] = data.cables.delta_bend[j][l];
       }
     }
+    if (any_invalid)
+      for (int l = 0; l < lanes; ++l)
+        if (status[l] == Status::invalid_input) fill_invalid_row(out, k0 + l, m, cables);
   }
 }
 
 }  // namespace detail
 
-/// Evaluates many configurations of one model in packets of W, over the threads of a pool.
-/// Built once (set-up: it allocates a workspace per thread and starts the threads); then
-/// each evaluate() allocates nothing. One evaluator serves one caller at a time.
+/// Evaluates many configurations of one model in packets of W, over the threads of a pool
+/// (its own, or one the caller shares between evaluators). Built once (set-up: it allocates
+/// a workspace per thread, and starts the threads of a pool of its own); then each
+/// evaluate() allocates nothing. One evaluator serves one caller at a time, and so does a
+/// shared pool.
 template <typename S, int N, int W = kBatchLanes>
 class BatchEvaluator {
  public:
   /// Configurations per chunk of work handed to a thread (a multiple of W).
   static constexpr long kChunk = 32 * W;
+  /// Chunks of work below which a further thread does not pay for its wake-up: a thread
+  /// joins a call only for at least this many chunks of its own (512 configurations with
+  /// SSE2, some 20-40 us of forward kinematics).
+  static constexpr long kChunksPerThread = 8;
 
-  /// For model (which must outlive the evaluator), on `threads` threads in total (the
-  /// caller's included; 0: std::thread::hardware_concurrency()).
-  explicit BatchEvaluator(const Model<S, N>& model, int threads = 0) : model_(&model), pool_(threads) {
-    data_.reserve(static_cast<std::size_t>(pool_.size()));
-    for (int t = 0; t < pool_.size(); ++t) data_.emplace_back(model);
+  /// The threads worth using for K configurations with at most `threads` (0: every core):
+  /// no more than give each kChunksPerThread chunks, and at least 1.
+  static int useful_threads(long K, int threads = 0) {
+    const int most = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const long chunks = (K + kChunk - 1) / kChunk;
+    return static_cast<int>(std::max(1L, std::min<long>(most, chunks / kChunksPerThread)));
+  }
+
+  /// For model (which must outlive the evaluator), on a pool of its own of `threads` threads
+  /// in total (the caller's included; 0: std::thread::hardware_concurrency()).
+  explicit BatchEvaluator(const Model<S, N>& model, int threads = 0)
+      : model_(&model), owned_(new ThreadPool(threads)), pool_(owned_.get()), threads_(pool_->size()) {
+    allocate();
+  }
+
+  /// For model, on at most `threads` threads of `pool` (0: all of them; the caller's thread
+  /// is one), which must outlive the evaluator and run no other job during its evaluate().
+  BatchEvaluator(const Model<S, N>& model, ThreadPool& pool, int threads)
+      : model_(&model), pool_(&pool), threads_(threads <= 0 ? pool.size() : std::min(threads, pool.size())) {
+    allocate();
   }
 
   /// Threads in use, the caller's included.
-  int threads() const { return pool_.size(); }
+  int threads() const { return threads_; }
 
   /// Evaluates the K configurations of Q (K x m, row-major, in the model's charts and angle
   /// convention) into out (BatchOutput: what it names, nothing else). Never throws; a
@@ -154,18 +196,28 @@ class BatchEvaluator {
     const long chunks = (K + kChunk - 1) / kChunk;
     dispatch_layout(*model_, 0, [&](auto layout) {
       using L = decltype(layout);
-      pool_.run(chunks, [&](long chunk, int worker) {
-        const long begin = chunk * kChunk, end = std::min(K, begin + kChunk);
-        detail::evaluate_range<L>(*model_, data_[static_cast<std::size_t>(worker)], Q, begin, end, out);
-        finish(begin, end, worker);
-      });
+      pool_->run(
+          chunks,
+          [&](long chunk, int worker) {
+            const long begin = chunk * kChunk, end = std::min(K, begin + kChunk);
+            detail::evaluate_range<L>(*model_, data_[static_cast<std::size_t>(worker)], Q, begin, end, out);
+            finish(begin, end, worker);
+          },
+          threads_);
       return 0;
     });
   }
 
  private:
+  void allocate() {
+    data_.reserve(static_cast<std::size_t>(threads_));
+    for (int t = 0; t < threads_; ++t) data_.emplace_back(*model_);
+  }
+
   const Model<S, N>* model_;
-  ThreadPool pool_;
+  std::unique_ptr<ThreadPool> owned_;  ///< the pool, when the evaluator has its own
+  ThreadPool* pool_;
+  int threads_;
   std::vector<BatchData<S, N, W>> data_;
 };
 

@@ -2,22 +2,33 @@
 /// \file batch/parallel.hpp
 /// A small pool of std::threads for the batch kernels (batch/batch.hpp): the caller's
 /// thread and threads - 1 workers take chunks of one job from a shared counter until none
-/// is left. Set-up code only (it allocates and starts threads); not for bare-metal targets,
-/// which is why ccr.hpp does not include it.
+/// is left. Between jobs, and while the caller waits for the last chunks, a thread spins for
+/// up to kSpin before it sleeps: back-to-back calls then find the workers awake (a sleeping
+/// vCPU takes tens of microseconds to wake, a tenth of a 4096-configuration call). Set-up
+/// code only (it allocates and starts threads); not for bare-metal targets, which is why
+/// ccr.hpp does not include it.
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
 #include <type_traits>
 #include <vector>
 
+#if defined(__x86_64__) || defined(__i386__) || defined(_M_X64)
+#include <immintrin.h>
+#endif
+
 namespace ccr {
 
 /// A fixed set of threads that run one job at a time, split into chunks.
 class ThreadPool {
  public:
+  /// How long a thread polls for the next job, or the caller for the end of one, before it sleeps.
+  static constexpr std::chrono::microseconds kSpin{50};
+
   /// threads in total, the calling thread included; 0 means std::thread::hardware_concurrency().
   explicit ThreadPool(int threads = 0) {
     if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -37,12 +48,15 @@ class ThreadPool {
   /// Threads in total (the caller included).
   int size() const { return static_cast<int>(workers_.size()) + 1; }
 
-  /// Calls task(chunk, worker) once for every chunk in [0, chunks), spread over the threads
-  /// (worker in [0, size()), 0 the calling thread; no two calls with the same worker run at
-  /// once); returns when every call has returned. task must not throw.
+  /// Calls task(chunk, worker) once for every chunk in [0, chunks), spread over the first
+  /// `threads` threads (0 or more than size(): all of them; worker in [0, threads), 0 the
+  /// calling thread; no two calls with the same worker run at once); returns when every call
+  /// has returned. task must not throw. One job at a time: run is not to be called from two
+  /// threads at once.
   template <typename Task>
-  void run(long chunks, Task&& task) {
-    if (workers_.empty() || chunks <= 1) {
+  void run(long chunks, Task&& task, int threads = 0) {
+    const int limit = threads <= 0 ? size() : std::min(threads, size());
+    if (limit == 1 || chunks <= 1) {
       for (long c = 0; c < chunks; ++c) task(c, 0);
       return;
     }
@@ -52,13 +66,15 @@ class ThreadPool {
       call_ = [](void* ctx, long chunk, int worker) { (*static_cast<F*>(ctx))(chunk, worker); };
       context_ = const_cast<void*>(static_cast<const void*>(&task));
       chunks_ = chunks;
+      limit_ = limit;
       next_.store(0);
       busy_ = static_cast<int>(workers_.size());
       ++generation_;
     }
     wake_.notify_all();
     drain(0);
-    std::unique_lock<std::mutex> lock(mutex_);
+    spin_while([this] { return busy_.load(std::memory_order_relaxed) != 0; });
+    std::unique_lock<std::mutex> lock(mutex_);  // orders the workers' writes before the return
     done_.wait(lock, [this] { return busy_ == 0; });
   }
 
@@ -66,16 +82,28 @@ class ThreadPool {
   void drain(int worker) {
     for (long c = next_.fetch_add(1); c < chunks_; c = next_.fetch_add(1)) call_(context_, c, worker);
   }
+  /// Polls busy() for up to kSpin (a pause between polls).
+  template <typename Busy>
+  static void spin_while(Busy&& busy) {
+    const auto until = std::chrono::steady_clock::now() + kSpin;
+    for (int k = 1; busy(); ++k) {
+#if defined(__x86_64__) || defined(__i386__) || defined(_M_X64)
+      _mm_pause();
+#endif
+      if (k % 16 == 0 && std::chrono::steady_clock::now() >= until) return;
+    }
+  }
   void work(int worker) {
     long seen = 0;
     for (;;) {
+      spin_while([&] { return generation_.load(std::memory_order_relaxed) == seen && !stop_.load(std::memory_order_relaxed); });
       {
         std::unique_lock<std::mutex> lock(mutex_);
         wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
         if (stop_) return;
         seen = generation_;
       }
-      drain(worker);
+      if (worker < limit_) drain(worker);  // limit_ is set before generation_ and read after it, under the lock
       std::lock_guard<std::mutex> lock(mutex_);
       if (--busy_ == 0) done_.notify_one();
     }
@@ -87,10 +115,12 @@ class ThreadPool {
   void (*call_)(void*, long, int) = nullptr;
   void* context_ = nullptr;
   long chunks_ = 0;
+  int limit_ = 0;
   std::atomic<long> next_{0};
-  int busy_ = 0;
-  long generation_ = 0;
-  bool stop_ = false;
+  // Written under mutex_; atomic so that the spins may poll them without it.
+  std::atomic<int> busy_{0};
+  std::atomic<long> generation_{0};
+  std::atomic<bool> stop_{false};
 };
 
 }  // namespace ccr
