@@ -1,5 +1,9 @@
 """Batch calls equal per-call results; fixed-size and Dynamic instantiations agree."""
 
+import os
+import signal
+import time
+
 import numpy as np
 import pytest
 
@@ -102,3 +106,31 @@ def test_batch_threads_give_the_same_results(rng, paper_robot):
 def test_batch_threads_must_be_a_positive_int(paper_robot, bad):
     with pytest.raises(pyccr.CcrError, match="threads"):
         paper_robot.tip_positions(np.zeros((0, 9)), threads=bad)
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="needs os.fork")
+def test_batch_threads_work_in_a_forked_child(rng, paper_robot):
+    # The parent's pool of threads does not survive fork(); the child gets a pool of its own.
+    Q = np.array([random_paper_q(rng, 3, [0.3, 0.5, 0.7]) for _ in range(2048)])
+    want = paper_robot.tip_positions(Q, threads=2)  # starts the parent's pool
+    read, write = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child: a two-thread batch, then its verdict through the pipe
+        try:
+            same = np.array_equal(paper_robot.tip_positions(Q, threads=2), want)
+            os.write(write, b"1" if same else b"0")
+        finally:
+            os._exit(0)
+    os.close(write)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        done, _ = os.waitpid(pid, os.WNOHANG)
+        if done:
+            break
+        time.sleep(0.05)
+    else:
+        os.kill(pid, signal.SIGKILL)
+        os.waitpid(pid, 0)
+        pytest.fail("the forked child's batch call hung")
+    assert os.read(read, 1) == b"1"
+    os.close(read)
