@@ -155,7 +155,9 @@ CCR_FLATTEN StatusOf<T> forward_kinematics_in(const Model<S, N>& model, Kinemati
   Vec4<T> b0 = pad<T>(model.base_rotation.col(0)), b1 = pad<T>(model.base_rotation.col(1)),
           b2 = pad<T>(model.base_rotation.col(2)), base = pad<T>(model.base_position);
   for (int i = 0; i < n; ++i) {
-    L::visit(model, i, [&](auto kind) { chain_section<decltype(kind), Keep>(data.sections[i], i, b0, b1, b2, base, data); });
+    L::visit(model, i, [&](auto kind) {
+      chain_section<decltype(kind), Keep>(data.sections[i], i, b0, b1, b2, base, data);
+    });
     if (model.has_spacers) base += T(model.spacer_after[i]) * b2;  // straight along the end tangent
   }
   // From the registers, not by copying what was just stored: a copy of a matrix written

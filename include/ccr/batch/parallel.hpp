@@ -96,7 +96,9 @@ class ThreadPool {
   void work(int worker) {
     long seen = 0;
     for (;;) {
-      spin_while([&] { return generation_.load(std::memory_order_relaxed) == seen && !stop_.load(std::memory_order_relaxed); });
+      spin_while([&] {
+        return generation_.load(std::memory_order_relaxed) == seen && !stop_.load(std::memory_order_relaxed);
+      });
       {
         std::unique_lock<std::mutex> lock(mutex_);
         wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
