@@ -450,10 +450,11 @@ WorkspaceSummary explore_workspace(const Model<S, N>& model, const WorkspaceOpti
   out.positions = P.data();
   out.cable_deltas = options.cables ? D.data() : nullptr;
   out.status = status.data();
-  BatchEvaluator<S, N> evaluator(model, options.threads);
+  ThreadPool pool(options.threads);  // one set of threads for both evaluators, which run one after the other
+  BatchEvaluator<S, N> evaluator(model, pool, 0);
   // The dexterity: the Jacobian of the same shapes in the twin's regular variables.
   std::unique_ptr<Model<S, N>> twin(options.dexterity ? new Model<S, N>(exponential_twin(model)) : nullptr);
-  std::unique_ptr<BatchEvaluator<S, N>> twin_evaluator(twin ? new BatchEvaluator<S, N>(*twin, options.threads) : nullptr);
+  std::unique_ptr<BatchEvaluator<S, N>> twin_evaluator(twin ? new BatchEvaluator<S, N>(*twin, pool, 0) : nullptr);
   std::vector<S> Qt(twin ? Q.size() : 0);
   std::vector<Status> twin_status(twin ? status.size() : 0);
   BatchOutput<S> twin_out;
