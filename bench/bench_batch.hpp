@@ -2,7 +2,7 @@
 /// \file bench_batch.hpp
 /// ccr_bench's batch cases, per configuration: batch_fk and batch_fk_jac (ccr::BatchEvaluator,
 /// batch/batch.hpp: tip position and rotation, and the tip position Jacobian, on
-/// cfg.threads threads) beside loop_fk and loop_fk_jac, the one-at-a-time loop of
+/// cfg.threads threads, in the kernels' variant cfg.isa) beside loop_fk and loop_fk_jac, the one-at-a-time loop of
 /// forward_kinematics (and tip_position_jacobian) writing the same outputs into the same
 /// caller-owned buffers. Each call evaluates kBatchSize configurations (the fixture's 64,
 /// repeated); timings and instruction counts are divided by it.
@@ -42,7 +42,10 @@ bool run_batch_case(const std::string& name, const Fixture<S, N>& fx, const Conf
   outputs.rotations = rotations.data();
   outputs.position_jacobians = jac ? J.data() : nullptr;
   outputs.status = status.data();
-  ccr::BatchEvaluator<S, N> evaluator(m, batch ? std::max(1, cfg.threads) : 1);
+  const ccr::BatchIsa isa = cfg.isa == "baseline" ? ccr::BatchIsa::baseline
+                           : cfg.isa == "avx2"   ? ccr::BatchIsa::avx2
+                                                 : ccr::BatchIsa::automatic;
+  ccr::BatchEvaluator<S, N> evaluator(m, batch ? std::max(1, cfg.threads) : 1, isa);
   ccr::KinematicsData<S, N> kin(m);
   using RowMajor = Eigen::Matrix<S, 3, Eigen::Dynamic, Eigen::RowMajor>;
   auto call = [&](long) {

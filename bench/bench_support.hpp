@@ -28,6 +28,8 @@ struct Config {
   std::string format = "table";
   int samples = 2000;
   int threads = 0;        // batch cases: threads (0: 1 and 2)
+  std::string isa;        // batch cases: automatic, baseline or avx2 (empty: automatic, and baseline
+                          // where it differs)
 };
 
 struct Result {

@@ -20,7 +20,9 @@
 ///
 /// Options: --case {fk, fk_jac, cables, clik_step, clik_step_paper, clik_step_limits,
 /// clik_step_travel, baseline_step, clik_run, batch_fk, batch_fk_jac, loop_fk, loop_fk_jac},
-/// --sections N, --threads T (batch cases; default: 1 and 2),
+/// --sections N, --threads T (batch cases; default: 1 and 2), --isa {automatic, baseline,
+/// avx2} (batch cases: the kernels' variant, batch/isa.hpp; default: automatic, and baseline
+/// beside it where the two differ),
 /// --scalar {double, float}, --size {fixed, dynamic}, --chart {paper, inextensible,
 /// exponential}, --iters K, --format {table, csv, json}, --samples S (timed batches).
 
@@ -28,6 +30,8 @@
 #include <cstdlib>
 #include <string>
 #include <vector>
+
+#include <ccr/batch/isa.hpp>
 
 #include "bench_support.hpp"
 
@@ -103,7 +107,7 @@ int usage(const char* message) {
   std::fprintf(stderr,
                "ccr_bench: %s\nusage: ccr_bench [--case fk|fk_jac|cables|clik_step|clik_step_paper|clik_step_limits|\n"
                "                         clik_step_travel|baseline_step|clik_run|batch_fk|batch_fk_jac|loop_fk|\n"
-               "                         loop_fk_jac] [--sections N] [--threads T]\n"
+               "                         loop_fk_jac] [--sections N] [--threads T] [--isa automatic|baseline|avx2]\n"
                "                 [--scalar double|float] [--size fixed|dynamic] [--chart paper|inextensible|exponential]\n"
                "                 [--iters K] [--format table|csv|json] [--samples S]\n",
                message);
@@ -131,6 +135,11 @@ int main(int argc, char** argv) {
     else if (key == "--format") cfg.format = value;
     else if (key == "--samples") cfg.samples = std::max(10, std::atoi(value.c_str()));
     else if (key == "--threads") cfg.threads = std::max(1, std::atoi(value.c_str()));
+    else if (key == "--isa") {
+      if (value != "automatic" && value != "baseline" && value != "avx2")
+        return usage(("--isa takes automatic, baseline or avx2, not " + value).c_str());
+      cfg.isa = value;
+    }
     else return usage(("unknown option " + key).c_str());
   }
   const std::vector<std::string> cases = {"fk",         "fk_jac",           "cables",        "clik_step",
@@ -167,14 +176,20 @@ int main(int argc, char** argv) {
           for (const std::string& size : pick(sizes, cfg.size)) {
             const bool batch = name.rfind("batch_", 0) == 0;
             if ((batch || name.rfind("loop_", 0) == 0) && n != 3) continue;  // the batch cases: n = 3 only
-            for (const int threads : batch && cfg.threads == 0 ? std::vector<int>{1, 2} : std::vector<int>{cfg.threads}) {
-              Config c = cfg;
-              c.threads = threads;
-              Result r;
-              if (!dispatch(name, n, scalar, size, chart, c, r)) continue;
-              if (batch) r.case_name += "/t" + std::to_string(threads);
-              results.push_back(r);
-            }
+            // The batch cases in the variant a user gets (automatic) and, where the build has
+            // an AVX2 variant for this processor, in the build's own (suffix /sse2) beside it.
+            std::vector<std::string> isas{cfg.isa};
+            if (batch && cfg.isa.empty() && ccr::batch_avx2_available()) isas = {"automatic", "baseline"};
+            for (const int threads : batch && cfg.threads == 0 ? std::vector<int>{1, 2} : std::vector<int>{cfg.threads})
+              for (const std::string& isa : isas) {
+                Config c = cfg;
+                c.threads = threads;
+                c.isa = isa;
+                Result r;
+                if (!dispatch(name, n, scalar, size, chart, c, r)) continue;
+                if (batch) r.case_name += "/t" + std::to_string(threads) + (isa == "baseline" ? "/sse2" : "");
+                results.push_back(r);
+              }
           }
   print(results, cfg.format);
   return 0;

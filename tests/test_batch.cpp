@@ -4,13 +4,15 @@
 // (NaN, s <= 0, kappa = 0) get the single call's status and leave their neighbours alone;
 // K not a multiple of the packet width; 1, 2 and 3 threads, of an evaluator's own pool or of one
 // shared pool (each chunk once, on the threads asked for); any subset of the outputs (the
-// tip frame alone takes a path that keeps less of the chain), fixed and Dynamic sizes. And the lanes' sincos against
-// the scalar one.
+// tip frame alone takes a path that keeps less of the chain), fixed and Dynamic sizes; each in
+// the build's own variant and the AVX2 one, which gives the same bits. And the lanes' sincos
+// against the scalar one.
 
 #include <catch2/catch.hpp>
 
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <thread>
 #include <random>
@@ -125,6 +127,10 @@ void check_row(const Model& model, const double* q, const Outputs& o, long k, do
   }
 }
 
+/// The kernels' variants to test: the build's own and the AVX2 one (which is the build's
+/// own again where this build or processor has no AVX2 variant: batch/isa.hpp).
+const ccr::BatchIsa kIsas[] = {ccr::BatchIsa::baseline, ccr::BatchIsa::avx2};
+
 /// The robot's length scale [m]: its longest reach, every section at 1.4 L0, the spacers and the tool.
 double length_scale(const Model& model) {
   return 1.4 * model.lengths.sum() + model.spacer_after.sum() + model.tool_offset.norm();
@@ -159,11 +165,13 @@ TEST_CASE("batch kernels equal the single calls for every chart and a mixed robo
       const Model model = ccr_test::build<ccr::Dynamic>(spec);
       const long K = 41;  // not a multiple of any packet width
       const std::vector<double> Q = configurations(model, K, rng);
-      Outputs o(model, K);
-      ccr::BatchEvaluator<double, ccr::Dynamic> batch(model, 1);
-      batch.evaluate(Q.data(), K, o.view());
-      INFO("case " << c << ", " << ccr::to_string(cable_model));
-      for (long k = 0; k < K; ++k) check_row(model, Q.data() + k * model.dof(), o, k, length_scale(model));
+      for (const ccr::BatchIsa isa : kIsas) {
+        Outputs o(model, K);
+        ccr::BatchEvaluator<double, ccr::Dynamic> batch(model, 1, isa);
+        batch.evaluate(Q.data(), K, o.view());
+        INFO("case " << c << ", " << ccr::to_string(cable_model) << ", " << ccr::to_string(batch.isa()));
+        for (long k = 0; k < K; ++k) check_row(model, Q.data() + k * model.dof(), o, k, length_scale(model));
+      }
     }
   }
 }
@@ -177,7 +185,7 @@ namespace {
 /// only where the compiler contracts them differently).
 template <int N, typename Pick>
 void check_subset(const ccr::RobotSpec<double>& spec, const std::vector<double>& Q, long K, Outputs& all,
-                  double scale, Pick&& pick) {
+                  double scale, ccr::BatchIsa isa, Pick&& pick) {
   const ccr::Model<double, N> model = ccr_test::build<N>(spec);
   Outputs o(ccr_test::build<ccr::Dynamic>(spec), K);
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -185,7 +193,7 @@ void check_subset(const ccr::RobotSpec<double>& spec, const std::vector<double>&
     std::fill(v->begin(), v->end(), nan);  // what is not asked for stays NaN
   ccr::BatchOutput<double> out = o.view();
   pick(out);
-  ccr::BatchEvaluator<double, N>(model, 1).evaluate(Q.data(), K, out);
+  ccr::BatchEvaluator<double, N>(model, 1, isa).evaluate(Q.data(), K, out);
   auto near = [&](const std::vector<double>& got, const std::vector<double>& want, const double* asked, double tol) {
     for (std::size_t i = 0; i < got.size(); ++i) {
       INFO("entry " << i);
@@ -248,11 +256,12 @@ TEST_CASE("any subset of the outputs equals the full evaluation, fixed and Dynam
         {"position Jacobian alone", [](Out& o) { Out p; p.position_jacobians = o.position_jacobians; o = p; }},
         {"orientation Jacobian and status", [](Out& o) { Out p; p.orientation_jacobians = o.orientation_jacobians; p.status = o.status; o = p; }},
     };
-    for (const auto& subset : subsets) {
-      INFO("case " << c << ", " << subset.first);
-      check_subset<ccr::Dynamic>(spec, Q, K, all, scale, subset.second);
-      check_subset<3>(spec, Q, K, all, scale, subset.second);
-    }
+    for (const auto& subset : subsets)
+      for (const ccr::BatchIsa isa : kIsas) {
+        INFO("case " << c << ", " << subset.first << ", " << ccr::to_string(isa));
+        check_subset<ccr::Dynamic>(spec, Q, K, all, scale, isa, subset.second);
+        check_subset<3>(spec, Q, K, all, scale, isa, subset.second);
+      }
   }
 }
 
@@ -270,15 +279,80 @@ TEST_CASE("a bad configuration gets the single call's status and leaves its neig
       {1, {0, nan}},   {2, {0, 0.0}},  {4, {1, -0.5}}, {5, {5, -0.1}}, {6, {7, 0.0}},
       {9, {3, inf}},   {10, {6, nan}}, {11, {2, inf}}, {15, {4, -inf}}, {22, {0, -1.0}}};
   for (const auto& b : bad) Q[static_cast<std::size_t>(b.first * m + b.second.first)] = b.second.second;
-  Outputs o(model, K);
-  ccr::BatchEvaluator<double, ccr::Dynamic> batch(model, 1);
-  batch.evaluate(Q.data(), K, o.view());
-  long invalid = 0;
-  for (long k = 0; k < K; ++k) {
-    check_row(model, Q.data() + k * m, o, k, length_scale(model));
-    invalid += o.status[k] == ccr::Status::invalid_input ? 1 : 0;
+  for (const ccr::BatchIsa isa : kIsas) {  // packets of 2 and of 4
+    Outputs o(model, K);
+    ccr::BatchEvaluator<double, ccr::Dynamic> batch(model, 1, isa);
+    batch.evaluate(Q.data(), K, o.view());
+    INFO(ccr::to_string(batch.isa()) << ", " << batch.lanes() << " lanes");
+    long invalid = 0;
+    for (long k = 0; k < K; ++k) {
+      check_row(model, Q.data() + k * m, o, k, length_scale(model));
+      invalid += o.status[k] == ccr::Status::invalid_input ? 1 : 0;
+    }
+    CHECK(invalid == static_cast<long>(bad.size()));  // each edit above leaves its chart
   }
-  CHECK(invalid == static_cast<long>(bad.size()));  // each edit above leaves its chart
+}
+
+namespace {
+
+/// The bits of every output of a and b equal (NaN rows included).
+void require_identical(const Outputs& a, const Outputs& b) {
+  const auto same = [](const std::vector<double>& x, const std::vector<double>& y) {
+    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(double)) == 0;
+  };
+  CHECK(a.status == b.status);
+  CHECK(same(a.positions, b.positions));
+  CHECK(same(a.rotations, b.rotations));
+  CHECK(same(a.J_x, b.J_x));
+  CHECK(same(a.J_w, b.J_w));
+  CHECK(same(a.lengths, b.lengths));
+  CHECK(same(a.deltas, b.deltas));
+  CHECK(same(a.bends, b.bends));
+}
+
+/// Q evaluated by the AVX2 variant and by the baseline one on a model of N sections.
+template <int N>
+void compare_variants(const ccr::RobotSpec<double>& spec, const std::vector<double>& Q, long K) {
+  const ccr::Model<double, N> model = ccr_test::build<N>(spec);
+  const Model dynamic = ccr_test::build<ccr::Dynamic>(spec);
+  Outputs wide(dynamic, K), base(dynamic, K);
+  ccr::BatchEvaluator<double, N> avx2(model, 2, ccr::BatchIsa::avx2), baseline(model, 2, ccr::BatchIsa::baseline);
+  REQUIRE(avx2.isa() == ccr::BatchIsa::avx2);
+  CHECK(avx2.lanes() == 4);
+  CHECK(baseline.isa() == ccr::BatchIsa::baseline);
+  CHECK(baseline.lanes() == ccr::kBatchLanes);
+  avx2.evaluate(Q.data(), K, wide.view());
+  baseline.evaluate(Q.data(), K, base.view());
+  require_identical(wide, base);
+}
+
+}  // namespace
+
+TEST_CASE("the AVX2 variant of a baseline build gives the baseline's results bit for bit", "[batch][isa]") {
+  CHECK(ccr::resolve_batch_isa(ccr::BatchIsa::baseline) == ccr::BatchIsa::baseline);
+  CHECK(ccr::resolve_batch_isa(ccr::BatchIsa::automatic) == ccr::resolve_batch_isa(ccr::BatchIsa::avx2));
+  if (!ccr::batch_avx2_available()) {
+    CHECK(ccr::resolve_batch_isa(ccr::BatchIsa::avx2) == ccr::BatchIsa::baseline);
+    WARN("no AVX2 variant in this build or no AVX2 on this processor: the comparison does not run");
+    return;
+  }
+  CHECK(ccr::resolve_batch_isa(ccr::BatchIsa::automatic) == ccr::BatchIsa::avx2);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::mt19937 rng = ccr_test::make_rng("batch", "variants", 21);
+  for (const auto& kinds : std::vector<std::vector<Chart>>{{Chart::paper, Chart::paper, Chart::paper},
+                                                           {Chart::exponential, Chart::exponential, Chart::exponential},
+                                                           {Chart::inextensible, Chart::planar, Chart::paper}}) {
+    const bool exponential = kinds[0] == Chart::exponential;  // (defined in absolute angles only)
+    const ccr::RobotSpec<double> spec =
+        robot(kinds, exponential ? ccr::AngleConvention::absolute : ccr::AngleConvention::relative, true, true);
+    const Model model = ccr_test::build<ccr::Dynamic>(spec);
+    const long K = 1031;  // many chunks, then a partial packet of either width
+    std::vector<double> Q = configurations(model, K, rng);
+    for (const long bad : {3L, 514L, 1030L}) Q[std::size_t(bad * model.dof() + 1)] = nan;
+    INFO(ccr::to_string(kinds[0]) << " ...");
+    compare_variants<ccr::Dynamic>(spec, Q, K);
+    compare_variants<3>(spec, Q, K);
+  }
 }
 
 TEST_CASE("batch results do not depend on the thread count", "[batch]") {

@@ -4,7 +4,9 @@
 /// the per-step kernels of kinematics.hpp and cables.hpp run unchanged with a packet of W
 /// configurations as their scalar (ccr::Lanes, batch/lanes.hpp: structure of arrays, one
 /// configuration per lane), packet after packet, over the threads of a ThreadPool
-/// (batch/parallel.hpp). Not included by ccr.hpp (it starts threads).
+/// (batch/parallel.hpp), in the widest variant the processor runs (batch/isa.hpp: AVX2
+/// where a baseline x86-64 build runs on a processor that has it). Not included by ccr.hpp
+/// (it starts threads).
 ///
 /// Results equal the single-configuration calls (forward_kinematics, tip_jacobians,
 /// cable_lengths) to round-off: the operations are the same, lane by lane, except where
@@ -19,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "ccr/batch/isa.hpp"
 #include "ccr/batch/lanes.hpp"
 #include "ccr/batch/parallel.hpp"
 #include "ccr/cables.hpp"
@@ -137,21 +140,35 @@ CCR_FLATTEN void evaluate_range(const Model<S, N>& model, BatchData<S, N, W>& da
   }
 }
 
+#if defined(CCR_BATCH_AVX2_VARIANT)
+/// evaluate_range on packets of four, compiled for AVX2 (everything it calls is inlined
+/// into it, so compiled so too); called only where batch_avx2_available().
+template <typename L, typename S, int N>
+__attribute__((target("avx2"))) CCR_FLATTEN void evaluate_range_avx2(const Model<S, N>& model,
+                                                                      BatchData<S, N, 4>& data, const S* Q,
+                                                                      long begin, long end,
+                                                                      const BatchOutput<S>& out) {
+  evaluate_range<L>(model, data, Q, begin, end, out);
+}
+#endif
+
 }  // namespace detail
 
 /// Evaluates many configurations of one model in packets of W, over the threads of a pool
-/// (its own, or one the caller shares between evaluators). Built once (set-up: it allocates
-/// a workspace per thread, and starts the threads of a pool of its own); then each
-/// evaluate() allocates nothing. One evaluator serves one caller at a time, and so does a
-/// shared pool.
+/// (its own, or one the caller shares between evaluators), in the variant of the kernels
+/// chosen at construction (batch/isa.hpp; by default the widest the processor runs, whose
+/// packets are then of 4). Built once (set-up: it allocates a workspace per thread, and
+/// starts the threads of a pool of its own); then each evaluate() allocates nothing. One
+/// evaluator serves one caller at a time, and so does a shared pool.
 template <typename S, int N, int W = kBatchLanes>
 class BatchEvaluator {
  public:
-  /// Configurations per chunk of work handed to a thread (a multiple of W).
-  static constexpr long kChunk = 32 * W;
+  /// Configurations per chunk of work handed to a thread (a multiple of every packet width).
+  static constexpr long kChunk = 64;
+  static_assert(kChunk % W == 0 && kChunk % 4 == 0, "a chunk holds whole packets");
   /// Chunks of work below which a further thread does not pay for its wake-up: a thread
-  /// joins a call only for at least this many chunks of its own (512 configurations with
-  /// SSE2, some 20-40 us of forward kinematics).
+  /// joins a call only for at least this many chunks of its own (512 configurations, some
+  /// 10-40 us of forward kinematics).
   static constexpr long kChunksPerThread = 8;
 
   /// The threads worth using for K configurations with at most `threads` (0: every core):
@@ -163,21 +180,26 @@ class BatchEvaluator {
   }
 
   /// For model (which must outlive the evaluator), on a pool of its own of `threads` threads
-  /// in total (the caller's included; 0: std::thread::hardware_concurrency()).
-  explicit BatchEvaluator(const Model<S, N>& model, int threads = 0)
+  /// in total (the caller's included; 0: std::thread::hardware_concurrency()), with the
+  /// kernels' variant `isa` (resolve_batch_isa).
+  explicit BatchEvaluator(const Model<S, N>& model, int threads = 0, BatchIsa isa = BatchIsa::automatic)
       : model_(&model), owned_(new ThreadPool(threads)), pool_(owned_.get()), threads_(pool_->size()) {
-    allocate();
+    allocate(isa);
   }
 
   /// For model, on at most `threads` threads of `pool` (0: all of them; the caller's thread
   /// is one), which must outlive the evaluator and run no other job during its evaluate().
-  BatchEvaluator(const Model<S, N>& model, ThreadPool& pool, int threads)
+  BatchEvaluator(const Model<S, N>& model, ThreadPool& pool, int threads, BatchIsa isa = BatchIsa::automatic)
       : model_(&model), pool_(&pool), threads_(threads <= 0 ? pool.size() : std::min(threads, pool.size())) {
-    allocate();
+    allocate(isa);
   }
 
   /// Threads in use, the caller's included.
   int threads() const { return threads_; }
+  /// The variant of the kernels in use (baseline or avx2).
+  BatchIsa isa() const { return isa_; }
+  /// Configurations per packet in that variant.
+  int lanes() const { return isa_ == BatchIsa::avx2 ? 4 : W; }
 
   /// Evaluates the K configurations of Q (K x m, row-major, in the model's charts and angle
   /// convention) into out (BatchOutput: what it names, nothing else). Never throws; a
@@ -193,32 +215,63 @@ class BatchEvaluator {
   /// dexterity). finish must not throw.
   template <typename Finish>
   void evaluate(const S* Q, long K, const BatchOutput<S>& out, Finish&& finish) {
-    const long chunks = (K + kChunk - 1) / kChunk;
     dispatch_layout(*model_, 0, [&](auto layout) {
       using L = decltype(layout);
-      pool_->run(
-          chunks,
-          [&](long chunk, int worker) {
-            const long begin = chunk * kChunk, end = std::min(K, begin + kChunk);
-            detail::evaluate_range<L>(*model_, data_[static_cast<std::size_t>(worker)], Q, begin, end, out);
-            finish(begin, end, worker);
-          },
-          threads_);
+#if defined(CCR_BATCH_AVX2_VARIANT)
+      if (isa_ == BatchIsa::avx2) {
+        run(Q, K, out, finish, wide_, [](auto&&... a) { detail::evaluate_range_avx2<L>(a...); });
+        return 0;
+      }
+#endif
+      run(Q, K, out, finish, data_, [](auto&&... a) { detail::evaluate_range<L>(a...); });
       return 0;
     });
   }
 
  private:
-  void allocate() {
-    data_.reserve(static_cast<std::size_t>(threads_));
-    for (int t = 0; t < threads_; ++t) data_.emplace_back(*model_);
+#if defined(CCR_BATCH_AVX2_VARIANT)
+  static constexpr bool kHasWide = W == kBatchLanes;  // the dispatch replaces the build's own width only
+#endif
+
+  void allocate(BatchIsa isa) {
+    const auto n = static_cast<std::size_t>(threads_);
+#if defined(CCR_BATCH_AVX2_VARIANT)
+    isa_ = kHasWide ? resolve_batch_isa(isa) : BatchIsa::baseline;
+    if (isa_ == BatchIsa::avx2) {
+      wide_.reserve(n);
+      for (std::size_t t = 0; t < n; ++t) wide_.emplace_back(*model_);
+      return;
+    }
+#else
+    static_cast<void>(isa);
+#endif
+    data_.reserve(n);
+    for (std::size_t t = 0; t < n; ++t) data_.emplace_back(*model_);
+  }
+
+  /// The chunks of K over the pool, each evaluated by kernel(model, workspace, Q, begin, end, out).
+  template <typename Finish, typename Data, typename Kernel>
+  void run(const S* Q, long K, const BatchOutput<S>& out, Finish& finish, std::vector<Data>& data, Kernel kernel) {
+    const long chunks = (K + kChunk - 1) / kChunk;
+    pool_->run(
+        chunks,
+        [&](long chunk, int worker) {
+          const long begin = chunk * kChunk, end = std::min(K, begin + kChunk);
+          kernel(*model_, data[static_cast<std::size_t>(worker)], Q, begin, end, out);
+          finish(begin, end, worker);
+        },
+        threads_);
   }
 
   const Model<S, N>* model_;
   std::unique_ptr<ThreadPool> owned_;  ///< the pool, when the evaluator has its own
   ThreadPool* pool_;
   int threads_;
-  std::vector<BatchData<S, N, W>> data_;
+  BatchIsa isa_ = BatchIsa::baseline;
+  std::vector<BatchData<S, N, W>> data_;  ///< a workspace per thread (baseline variant)
+#if defined(CCR_BATCH_AVX2_VARIANT)
+  std::vector<BatchData<S, N, 4>> wide_;  ///< or, for the AVX2 variant, one of packets of 4
+#endif
 };
 
 }  // namespace ccr

@@ -12,6 +12,7 @@
 /// lane's value or status.
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
@@ -24,10 +25,21 @@
 #include "ccr/detail/sincos.hpp"
 #include "ccr/status.hpp"
 
+// A baseline build's AVX2 variant (batch/isa.hpp) has packets of 32 bytes, which GCC and Clang warn
+// are passed differently with and without AVX wherever a function returns one. Every
+// function here is inlined into the kernel that uses it (the kernels are flattened), so no
+// call passes a packet from code of one variant to code of the other.
+#if defined(__GNUC__)  // (GCC and Clang)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
 namespace ccr {
 
-/// Lanes per packet of the batch kernels: as many doubles as one SIMD register holds (2
-/// with SSE2, the x86-64 baseline; 4 with AVX): wider packets than the registers only spill.
+/// Lanes per packet of the batch kernels in the build's own flags: as many doubles as one
+/// SIMD register holds (2 with SSE2, the x86-64 baseline; 4 with AVX): wider packets than
+/// the registers only spill. (A baseline x86-64 build also has a variant of 4 lanes for
+/// AVX2, chosen at run time: batch/isa.hpp.)
 #if defined(__AVX__)
 inline constexpr int kBatchLanes = 4;
 #else
@@ -43,20 +55,32 @@ inline constexpr int kBatchLanes = 2;
 #endif
 
 namespace detail {
+/// The alignment of a packet of `bytes`: its size, at most what Eigen's heap allocations
+/// guarantee in this build (EIGEN_MAX_ALIGN_BYTES: 16 with SSE2, 32 with AVX), so that a
+/// packet in a Dynamic-size Eigen matrix is as aligned as its type says. A packet of 4
+/// doubles in a baseline build (the AVX2 variant, batch/isa.hpp) is so aligned to 16 in
+/// the code of both variants: the two see one layout, and the AVX2 code accesses it with
+/// unaligned loads and stores.
+constexpr std::size_t lane_alignment(std::size_t bytes, std::size_t natural) {
+  const std::size_t cap = EIGEN_MAX_ALIGN_BYTES > natural ? EIGEN_MAX_ALIGN_BYTES : natural;
+  return bytes < cap ? bytes : cap;
+}
+
 /// The storage of W lanes of T and of their masks (integers of T's width).
 template <typename T, int W>
 struct LaneStorage {
   using Bits = std::conditional_t<sizeof(T) == 8, std::int64_t, std::int32_t>;
+  static constexpr std::size_t kAlign = lane_alignment(sizeof(T) * W, alignof(T));
 #if defined(CCR_LANES_NATIVE)
-  typedef T Values __attribute__((vector_size(sizeof(T) * W)));
-  typedef Bits Masks __attribute__((vector_size(sizeof(T) * W)));
+  typedef T Values __attribute__((vector_size(sizeof(T) * W), aligned(kAlign)));
+  typedef Bits Masks __attribute__((vector_size(sizeof(T) * W), aligned(kAlign)));
 #else
-  struct alignas(sizeof(T) * W) Values {
+  struct alignas(kAlign) Values {
     T e[W];
     T& operator[](int i) { return e[i]; }
     const T& operator[](int i) const { return e[i]; }
   };
-  struct alignas(sizeof(T) * W) Masks {
+  struct alignas(kAlign) Masks {
     Bits e[W];
     Bits& operator[](int i) { return e[i]; }
     const Bits& operator[](int i) const { return e[i]; }
@@ -482,3 +506,7 @@ struct NumTraits<ccr::Lanes<T, W>> : NumTraits<T> {
 };
 
 }  // namespace Eigen
+
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
