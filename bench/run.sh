@@ -86,16 +86,19 @@ if need valgrind valgrind; then
     echo "$c $base $nat" >>"$TMP/instr.txt"
   done
   echo
-  echo "batch cases, instructions per configuration (one thread; calls of 4096 configurations, K = 2, 6):"
-  printf '%-15s %16s %16s\n' case "baseline x86-64" native
+  echo "batch cases, instructions per configuration (one thread; calls of 4096 configurations, K = 2, 6;"
+  echo "the baseline build in the kernels' variant it runs here, then in its own SSE2 one: batch/isa.hpp):"
+  printf '%-15s %22s %16s %16s\n' case "baseline x86-64 (auto)" "baseline, SSE2" native
   for c in batch_fk loop_fk batch_fk_jac loop_fk_jac; do
     row=""
-    for bin in "$BENCH" "$NATIVE_CG"; do
-      a=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null "$bin" --case "$c" --sections 3 --threads 1 --iters 2 2>&1 | awk '/Collected/ {print $4}')
-      b=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null "$bin" --case "$c" --sections 3 --threads 1 --iters 6 2>&1 | awk '/Collected/ {print $4}')
+    for run in "$BENCH --isa automatic" "$BENCH --isa baseline" "$NATIVE_CG --isa automatic"; do
+      # shellcheck disable=SC2086  # $run is a command and its option
+      a=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null $run --case "$c" --sections 3 --threads 1 --iters 2 2>&1 | awk '/Collected/ {print $4}')
+      # shellcheck disable=SC2086
+      b=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null $run --case "$c" --sections 3 --threads 1 --iters 6 2>&1 | awk '/Collected/ {print $4}')
       row="$row $(((b - a) / (4 * 4096)))"
     done
-    printf '%-15s %16s %16s\n' "$c" $row
+    printf '%-15s %22s %16s %16s\n' "$c" $row
   done
   echo
   echo "clik_step instructions per step against n (baseline x86-64; fixed N up to 8, Dynamic above; K = 200, 600):"
@@ -174,6 +177,20 @@ for r in rows["baseline"]:
     cols += [n[c] for c in ("mean_ns", "p50_ns", "p99_ns", "max_ns")] if n else ["-"] * 4
     counts = f"  {r['max_evaluations']}/{r['max_solves']} of {r['bound_evaluations']}/{r['bound_solves']}" if int(r.get("bound_evaluations", 0) or 0) > 0 else ""
     print(f"{r['case']:<16} {r['sections']:>3} {r['size']:<8}" + "".join(f"{c:>15}" for c in cols) + counts)
+# The batch goals (DESIGN section 7, issue 16): two threads, 4096 configurations per call.
+def row(v, case):
+    return next((r for r in rows[v] if r["case"] == case and r["sections"] == "3" and r["size"] == "fixed"), None)
+loop = {c: float(row("baseline", c)["p50_ns"]) for c in ("loop_fk", "loop_fk_jac") if row("baseline", c)}
+print()
+for case, loop_case, goal in (("batch_fk", "loop_fk", 30), ("batch_fk_jac", "loop_fk_jac", 60)):
+    parts = []
+    for v, name, label in (("baseline", f"{case}/t2", "baseline build"), ("baseline", f"{case}/t2/sse2", "its SSE2 variant"),
+                           ("native", f"{case}/t2", "-march=native")):
+        r = row(v, name)
+        if r:
+            ratio = f", {float(r['p50_ns']) / loop[loop_case]:.2f} of the loop" if loop_case in loop else ""
+            parts.append(f"{label} {float(r['mean_ns']):.1f} mean / {float(r['p50_ns']):.1f} p50 ns{ratio}")
+    print(f"{case} on 2 threads (goal {goal} ns per configuration): " + "; ".join(parts))
 # Linear in n: ns per section of clik_step (Dynamic: every n).
 print("\nclik_step median per section [ns / n], baseline x86-64:", ", ".join(
     f"n={r['sections']} {r['size']}: {float(r['p50_ns']) / int(r['sections']):.0f}"
