@@ -23,6 +23,7 @@ endif()
 # together (docs/testing.md).
 python_add_library(_pyccr MODULE WITH_SOABI
   bind_solver.cpp
+  batch_calls.cpp
   module.cpp
   common.cpp
   bind_model.cpp
@@ -33,7 +34,7 @@ python_add_library(_pyccr MODULE WITH_SOABI
   bind_frames.cpp
   bind_workspace.cpp)
 target_link_libraries(_pyccr PRIVATE ccr::ccr pybind11::headers)
-# pybind11, Eigen and the core, parsed once for the nine units instead of once each
+# pybind11, Eigen and the core, parsed once for the ten units instead of once each
 # (docs/testing.md: the python stage's time).
 target_precompile_headers(_pyccr PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/common.hpp")
 target_compile_definitions(_pyccr PRIVATE PYCCR_VERSION="${PROJECT_VERSION}")
