@@ -18,6 +18,13 @@ target_compile_definitions(ccr_test_options INTERFACE
   EIGEN_RUNTIME_NO_MALLOC
   CCR_NO_FORCED_INLINE
   CCR_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The batch kernels' AVX2 variant (include/ccr/batch/isa.hpp) is flattened even with
+# CCR_NO_FORCED_INLINE, and so compiled, instrumented, it took the sanitizer build's
+# test_batch and test_workspace 5 minutes instead of 2.4 (two cores): the sanitizer build
+# tests the build's own variant only (the release build compares the two bit for bit).
+if(CCR_SANITIZE)
+  target_compile_definitions(ccr_test_options INTERFACE CCR_BATCH_NO_DISPATCH)
+endif()
 # "support/alloc_counter.hpp" and "alloc_counter.hpp" both resolve.
 target_include_directories(ccr_test_options INTERFACE
   "${CMAKE_CURRENT_SOURCE_DIR}"
@@ -190,6 +197,30 @@ if(NOT CCR_SANITIZE)
       "${PROJECT_SOURCE_DIR}/README.md" "${CMAKE_CURRENT_BINARY_DIR}/readme/snippets"
       --config "${CCR_SNIPPET_CONFIG}")
   set_tests_properties(readme_snippets PROPERTIES TIMEOUT 900)
+endif()
+
+# ---------------------------------------------------------------------------
+# batch_avx2_calls: where the batch kernels have an AVX2 variant (include/ccr/batch/isa.hpp;
+# x86 with GCC or Clang, no -mavx in the flags), no call is left in it to code that may be
+# compiled without AVX2 (tests/isa/avx2_calls.py), checked in test_batch (the variant is
+# flattened in every build, CCR_NO_FORCED_INLINE or not, so as pyccr and the benchmarks
+# compile it). Needs objdump; not in the sanitizer build (its checks are calls).
+include(CheckCXXSourceCompiles)
+get_target_property(_ccr_eigen_includes Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+set(CMAKE_REQUIRED_INCLUDES "${PROJECT_SOURCE_DIR}/include" ${_ccr_eigen_includes})
+check_cxx_source_compiles("#include <ccr/batch/isa.hpp>
+#if !defined(CCR_BATCH_AVX2_VARIANT)
+#error no AVX2 variant
+#endif
+int main() { return 0; }" CCR_HAS_BATCH_AVX2_VARIANT)
+unset(CMAKE_REQUIRED_INCLUDES)
+find_program(CCR_OBJDUMP_EXECUTABLE NAMES objdump)
+mark_as_advanced(CCR_OBJDUMP_EXECUTABLE)
+if(CCR_HAS_BATCH_AVX2_VARIANT AND CCR_OBJDUMP_EXECUTABLE AND NOT CCR_SANITIZE AND TARGET test_batch)
+  add_test(NAME batch_avx2_calls
+    COMMAND "${CCR_PYTHON3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/isa/avx2_calls.py" "$<TARGET_FILE:test_batch>"
+      --objdump "${CCR_OBJDUMP_EXECUTABLE}")
+  set_tests_properties(batch_avx2_calls PROPERTIES TIMEOUT 300)
 endif()
 
 # ---------------------------------------------------------------------------

@@ -141,10 +141,13 @@ CCR_FLATTEN void evaluate_range(const Model<S, N>& model, BatchData<S, N, W>& da
 }
 
 #if defined(CCR_BATCH_AVX2_VARIANT)
-/// evaluate_range on packets of four, compiled for AVX2 (everything it calls is inlined
-/// into it, so compiled so too); called only where batch_avx2_available().
+/// evaluate_range on packets of four, compiled for AVX2; called only where
+/// batch_avx2_available(). Flattened whatever CCR_NO_FORCED_INLINE says: what it calls is
+/// compiled for AVX2 only where it is inlined into it, and a call from it that passed a
+/// packet by value to code compiled without AVX2 would pass it the wrong way
+/// (tests/isa/avx2_calls.py checks that no such call is left).
 template <typename L, typename S, int N>
-__attribute__((target("avx2"))) CCR_FLATTEN void evaluate_range_avx2(const Model<S, N>& model,
+__attribute__((target("avx2"), flatten)) void evaluate_range_avx2(const Model<S, N>& model,
                                                                       BatchData<S, N, 4>& data, const S* Q,
                                                                       long begin, long end,
                                                                       const BatchOutput<S>& out) {
