@@ -2,10 +2,11 @@
 /// \file bench_batch.hpp
 /// ccr_bench's batch cases, per configuration: batch_fk and batch_fk_jac (ccr::BatchEvaluator,
 /// batch/batch.hpp: tip position and rotation, and the tip position Jacobian, on
-/// cfg.threads threads, in the kernels' variant cfg.isa) beside loop_fk and loop_fk_jac, the one-at-a-time loop of
-/// forward_kinematics (and tip_position_jacobian) writing the same outputs into the same
-/// caller-owned buffers. Each call evaluates kBatchSize configurations (the fixture's 64,
-/// repeated); timings and instruction counts are divided by it.
+/// cfg.threads threads, in the kernels' variant cfg.isa) beside loop_fk and loop_fk_jac,
+/// the one-at-a-time loop of forward_kinematics (and tip_position_jacobian) writing the same
+/// outputs into the same caller-owned buffers. Each call evaluates kBatchSize
+/// configurations (the fixture's 64, repeated); timings and instruction counts are divided
+/// by it.
 
 #include <ccr/batch/batch.hpp>
 

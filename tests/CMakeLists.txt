@@ -206,8 +206,7 @@ endif()
 # flattened in every build, CCR_NO_FORCED_INLINE or not, so as pyccr and the benchmarks
 # compile it). Needs objdump; not in the sanitizer build (its checks are calls).
 include(CheckCXXSourceCompiles)
-get_target_property(_ccr_eigen_includes Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
-set(CMAKE_REQUIRED_INCLUDES "${PROJECT_SOURCE_DIR}/include" ${_ccr_eigen_includes})
+set(CMAKE_REQUIRED_INCLUDES "${PROJECT_SOURCE_DIR}/include")
 check_cxx_source_compiles("#include <ccr/batch/isa.hpp>
 #if !defined(CCR_BATCH_AVX2_VARIANT)
 #error no AVX2 variant

@@ -147,10 +147,9 @@ CCR_FLATTEN void evaluate_range(const Model<S, N>& model, BatchData<S, N, W>& da
 /// packet by value to code compiled without AVX2 would pass it the wrong way
 /// (tests/isa/avx2_calls.py checks that no such call is left).
 template <typename L, typename S, int N>
-__attribute__((target("avx2"), flatten)) void evaluate_range_avx2(const Model<S, N>& model,
-                                                                      BatchData<S, N, 4>& data, const S* Q,
-                                                                      long begin, long end,
-                                                                      const BatchOutput<S>& out) {
+__attribute__((target("avx2"), flatten)) void evaluate_range_avx2(const Model<S, N>& model, BatchData<S, N, 4>& data,
+                                                                  const S* Q, long begin, long end,
+                                                                  const BatchOutput<S>& out) {
   evaluate_range<L>(model, data, Q, begin, end, out);
 }
 #endif

@@ -10,8 +10,6 @@
 /// with -mavx or more already has four lanes everywhere and nothing to choose; other
 /// targets have their one variant.
 
-#include "ccr/batch/lanes.hpp"
-
 // CCR_BATCH_AVX2_VARIANT: the batch kernels also have an AVX2 variant in this build.
 // Define CCR_BATCH_NO_DISPATCH to compile the build's own variant only.
 #if (defined(__x86_64__) || defined(__i386__)) && (defined(__GNUC__) || defined(__clang__)) && \
@@ -24,7 +22,7 @@ namespace ccr {
 /// Which variant of the batch kernels an evaluator runs.
 enum class BatchIsa {
   automatic,  ///< the widest variant this build has and this processor runs (the default)
-  baseline,   ///< the build's own flags: kBatchLanes lanes (SSE2 on baseline x86-64)
+  baseline,   ///< the build's own flags: kBatchLanes lanes (batch/lanes.hpp; SSE2 on baseline x86-64)
   avx2,       ///< four lanes of AVX2 (x86-64 builds without -mavx; falls back to baseline elsewhere)
 };
 

@@ -25,10 +25,11 @@
 #include "ccr/detail/sincos.hpp"
 #include "ccr/status.hpp"
 
-// A baseline build's AVX2 variant (batch/isa.hpp) has packets of 32 bytes, which GCC and Clang warn
-// are passed differently with and without AVX wherever a function returns one. Every
-// function here is inlined into the kernel that uses it (the kernels are flattened), so no
-// call passes a packet from code of one variant to code of the other.
+// A baseline build's AVX2 variant (batch/isa.hpp) has packets of 32 bytes, which GCC and
+// Clang warn are passed differently with and without AVX wherever a function returns one.
+// Every function here is inlined into the kernel that uses it (the AVX2 kernel is always
+// flattened; tests/isa/avx2_calls.py checks it), so no call passes a packet from code of one
+// variant to code of the other.
 #if defined(__GNUC__)  // (GCC and Clang)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
