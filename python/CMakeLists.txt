@@ -32,7 +32,8 @@ python_add_library(_pyccr MODULE WITH_SOABI
   bind_paths.cpp
   bind_scenario.cpp
   bind_frames.cpp
-  bind_workspace.cpp)
+  bind_workspace.cpp
+  bind_statics.cpp)
 target_link_libraries(_pyccr PRIVATE ccr::ccr pybind11::headers)
 # pybind11, Eigen and the core, parsed once for the ten units instead of once each
 # (docs/testing.md: the python stage's time).

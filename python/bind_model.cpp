@@ -103,7 +103,7 @@ const char* const kRobotFields[] = {"lengths",      "chart",         "angles",  
                                     "cable_model",  "disk_gaps",     "disk_thickness", "shared_holes",
                                     "base_rotation", "base_position", "tool_rotation", "tool_offset",
                                     "limits",       "cable_travel",  "section_charts", "plane_angles",
-                                    "spacers",      "spool_radius"};
+                                    "spacers",      "spool_radius",  "mechanics"};
 
 /// Sets one field of spec from its Python value, checked as Robot(...) checks it; None
 /// for a transform or the limits means the default (identity, zero, no limits).
@@ -181,6 +181,8 @@ void set_robot_field(ccr::RobotSpec<double>& spec, const std::string& key, py::h
         spec.spool_radii.assign(a.data(), a.data() + a.size());
       }
     }
+  } else if (key == "mechanics") {
+    set_mechanics(spec, value);
   } else {
     std::string list;
     for (const char* k : kRobotFields) list += std::string(list.empty() ? "" : ", ") + k;
@@ -223,6 +225,13 @@ spool_radius : None, float or array_like (k,)
     Radius of each cable's motor spool [m], > 0: one for every cable or one per cable.
     Runs then add the motor-angle columns phi{i}_{k}_rad = dL / spool_radius (positive:
     the cable wound in).
+mechanics : None or dict
+    The backbone's mechanics for Robot.statics and Robot.tensions (docs/statics.md): the
+    keys of a scenario's [mechanics] table (youngs_modulus [Pa], shear_modulus [Pa],
+    poisson_ratio, outer_radius [m], inner_radius [m] or bending_stiffness [N m^2],
+    torsional_stiffness [N m^2], axial_stiffness [N]; mass_per_length [kg/m], disk_mass
+    [kg]: a number or one per section; extensible: a bool or one per section; tau_min,
+    tau_max [N]: a number or one per cable) and gravity (3,) [m/s^2] (base frame).
 dynamic : bool
     Use the ccr::Dynamic instantiation even for n = 3 (the same numbers, for tests).
 
@@ -314,12 +323,12 @@ void bind_model(py::module_& m) {
                         py::object base_rotation, py::object base_position, py::object tool_rotation,
                         py::object tool_offset, py::object limits, py::object cable_travel, py::object dynamic,
                         py::object section_charts, py::object plane_angles, py::object spacers,
-                        py::object spool_radius) {
+                        py::object spool_radius, py::object mechanics) {
               ccr::RobotSpec<double> spec;
               const py::handle values[] = {lengths,       chart,          angles,        cables,       cable_model,
                                            disk_gaps,     disk_thickness, shared_holes,  base_rotation, base_position,
                                            tool_rotation, tool_offset,    limits,        cable_travel, section_charts,
-                                           plane_angles,  spacers,        spool_radius};
+                                           plane_angles,  spacers,        spool_radius, mechanics};
               for (std::size_t k = 0; k < std::size(kRobotFields); ++k) set_robot_field(spec, kRobotFields[k], values[k]);
               return Robot(std::move(spec), bool_arg(dynamic, "dynamic"));
             }),
@@ -330,7 +339,7 @@ void bind_model(py::module_& m) {
             py::arg("tool_offset") = py::none(), py::arg("limits") = py::none(),
             py::arg("cable_travel") = std::numeric_limits<double>::infinity(), py::arg("dynamic") = false,
             py::arg("section_charts") = py::none(), py::arg("plane_angles") = py::none(), py::arg("spacers") = py::none(),
-            py::arg("spool_radius") = py::none());
+            py::arg("spool_radius") = py::none(), py::arg("mechanics") = py::none());
 
   robot.def(
       "replace",

@@ -9,10 +9,12 @@
 
 #if CCR_PYTHON_HAS_SCENARIOS
 #include <cstdint>
+#include <memory>
 #include <optional>
 
 #include "ccr/io.hpp"
 #include "ccr/io/frames_output.hpp"
+#include "ccr/io/statics_run.hpp"
 #endif
 
 namespace pyccr {
@@ -266,12 +268,18 @@ Raises CcrError naming the source, the line when known, the key and the rule.)do
         // Rows of ccr::io::run_scenario: every decimation-th of the steps + 1 records, and the last.
         const long steps = sc.steps();
         const long rows = ccr::run_record_count(steps, sc.decimation);
-        Trajectory trajectory(sc.robot, sc.task, static_cast<std::size_t>(rows));
+        Trajectory trajectory(sc.robot, sc.task, static_cast<std::size_t>(rows), sc.statics());
+        std::unique_ptr<ccr::io::StaticsRecorder> statics =
+            sc.statics() ? std::make_unique<ccr::io::StaticsRecorder>(sc) : nullptr;
         ccr::io::RunSummary summary;
         try {
           py::gil_scoped_release release;
           summary = ccr::io::run_scenario(
-              sc, [&trajectory](const ccr::io::Record& rec) { trajectory.add(rec); }, signals_not_pending);
+              sc,
+              [&trajectory, &statics](const ccr::io::Record& rec) {
+                trajectory.add(rec, statics ? &statics->record(rec) : nullptr);
+              },
+              signals_not_pending);
         } catch (const ccr::io::RunStopped&) {
           throw py::error_already_set();  // the KeyboardInterrupt (or other signal) PyErr_CheckSignals raised
         }

@@ -51,7 +51,8 @@ Robot::Robot(ccr::RobotSpec<double> spec, bool dynamic) {
   const bool fixed = !dynamic && n == kFixedSections &&
                      static_cast<int>(spec.cables.size()) <= ccr::kMaxCablesPerSection * n;
   ModelVariant model = fixed ? build<kFixedSections>(spec) : build<ccr::Dynamic>(spec);
-  data_ = std::make_shared<const RobotData>(RobotData{std::move(spec), std::move(model)});
+  std::shared_ptr<const RobotStatics> statics = make_robot_statics(spec);
+  data_ = std::make_shared<const RobotData>(RobotData{std::move(spec), std::move(model), std::move(statics)});
 }
 
 std::string number_text(double x) {
@@ -78,6 +79,9 @@ Array to_array(py::handle obj, const std::string& name) {
   try {
     a = py::module_::import("numpy").attr("asarray")(obj);
   } catch (py::error_already_set& e) {
+    // Ctrl-C (KeyboardInterrupt, not an Exception) and MemoryError go on as they are: they
+    // are not a fault of the argument.
+    if (!e.matches(PyExc_Exception) || e.matches(PyExc_MemoryError)) throw;
     fail(name + ": cannot be read as an array of numbers (" + std::string(e.what()) + ")");
   }
   const char kind = a.dtype().kind();
@@ -229,12 +233,12 @@ ccr::DampingMode damping_mode_arg(py::handle obj) {
 }
 
 struct Trajectory::Impl {
-  explicit Impl(const ccr::RobotSpec<double>& spec, ccr::Task task) : columns(spec, task) {}
+  Impl(const ccr::RobotSpec<double>& spec, ccr::Task task, bool statics) : columns(spec, task, statics) {}
   ccr::Columns columns;  // the one table of columns (ccr/columns.hpp), as ccr_sim writes them
 };
 
-Trajectory::Trajectory(const ccr::RobotSpec<double>& spec, ccr::Task task, std::size_t capacity)
-    : impl_(std::make_unique<Impl>(spec, task)) {
+Trajectory::Trajectory(const ccr::RobotSpec<double>& spec, ccr::Task task, std::size_t capacity, bool statics)
+    : impl_(std::make_unique<Impl>(spec, task, statics)) {
   columns_ = impl_->columns.names();
   capacity_ = capacity;
   block_ = py::array_t<double>({static_cast<py::ssize_t>(columns_.size()), static_cast<py::ssize_t>(capacity)});
@@ -266,8 +270,8 @@ void warn_deprecated(const std::string& message) {
   if (PyErr_WarnEx(PyExc_DeprecationWarning, message.c_str(), 1) != 0) throw py::error_already_set();
 }
 
-void Trajectory::add_dynamic() {
-  impl_->columns.row(record_, row_);
+void Trajectory::add_dynamic(const ccr::StaticsRow* statics) {
+  impl_->columns.row(record_, row_, statics);
   if (rows_ < capacity_) {
     double* out = data_ + rows_;
     for (std::size_t c = 0; c < row_.size(); ++c) out[c * capacity_] = row_[c];

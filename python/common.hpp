@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "ccr/ccr.hpp"
+#include "ccr/columns.hpp"
 #include "ccr/error.hpp"
 
 namespace pyccr {
@@ -60,10 +61,23 @@ class ConstructedOnly : public py::detail::type_caster_base<T> {
   }
 };
 
-/// The immutable state of a Robot: the spec it was built from and the model.
+/// The statics of a Robot with mechanics (bind_statics.cpp): its Dynamic model and the
+/// resolved mechanics.
+struct RobotStatics;
+
+/// Validates spec.mechanics against the robot (CcrError naming the field and the rule, as
+/// statics::make_mechanics words it); nullptr when the spec gives no mechanics.
+std::shared_ptr<const RobotStatics> make_robot_statics(const ccr::RobotSpec<double>& spec);
+
+/// Sets spec.mechanics from Robot(mechanics=...): None (a kinematic robot) or a dict of the
+/// scenario's [mechanics] keys (bind_statics.cpp); needs spec's lengths and cables.
+void set_mechanics(ccr::RobotSpec<double>& spec, py::handle value);
+
+/// The immutable state of a Robot: the spec it was built from, the model and its statics.
 struct RobotData {
   ccr::RobotSpec<double> spec;
   ModelVariant model;
+  std::shared_ptr<const RobotStatics> statics;  ///< nullptr without mechanics
 };
 
 /// pyccr.Robot: a shared, immutable model. Solvers keep the data alive.
@@ -406,7 +420,8 @@ ccr::DampingMode damping_mode_arg(py::handle obj);
 class Trajectory {
  public:
   /// The layout of runs of this robot and task, room for `capacity` rows. Needs the GIL.
-  Trajectory(const ccr::RobotSpec<double>& spec, ccr::Task task, std::size_t capacity);
+  /// statics: the statics columns too (a statics scenario's run: add() gets each row's statics).
+  Trajectory(const ccr::RobotSpec<double>& spec, ccr::Task task, std::size_t capacity, bool statics = false);
   ~Trajectory();
   Trajectory(const Trajectory&) = delete;
   Trajectory& operator=(const Trajectory&) = delete;
@@ -417,9 +432,10 @@ class Trajectory {
   /// Time [s] of the last row kept (0 if none).
   double last_time() const { return rows_ == 0 ? 0.0 : data_[std::min(rows_, capacity_) - 1]; }
 
-  /// Appends a record (any N). Touches no Python object: call it without the GIL.
+  /// Appends a record (any N) and, with the statics columns, its statics. Touches no Python
+  /// object: call it without the GIL.
   template <typename R>
-  void add(const R& rec) {
+  void add(const R& rec, const ccr::StaticsRow* statics = nullptr) {
     record_.t = rec.t;
     record_.xd = rec.xd;
     record_.xd_dot = rec.xd_dot;
@@ -437,7 +453,7 @@ class Trajectory {
     record_.accel = rec.accel;
     record_.status = rec.status;
     record_.binding_cable = rec.binding_cable;
-    add_dynamic();
+    add_dynamic(statics);
   }
 
   /// The run as a pyccr.RunResult (a dict {column: array (rows,)}: float64 columns, status
@@ -446,7 +462,7 @@ class Trajectory {
   py::object to_result(const Convention& convention) const;
 
  private:
-  void add_dynamic();
+  void add_dynamic(const ccr::StaticsRow* statics);
 
   struct Impl;
   std::unique_ptr<Impl> impl_;

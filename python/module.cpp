@@ -17,6 +17,7 @@ void bind_solver(py::module_& m);
 void bind_scenario(py::module_& m);
 void bind_frames(py::module_& m);
 void bind_workspace(py::module_& m);
+void bind_statics(py::module_& m);
 }  // namespace pyccr
 
 PYBIND11_MODULE(_pyccr, m) {
@@ -33,4 +34,5 @@ PYBIND11_MODULE(_pyccr, m) {
   pyccr::bind_scenario(m);
   pyccr::bind_frames(m);
   pyccr::bind_workspace(m);
+  pyccr::bind_statics(m);
 }

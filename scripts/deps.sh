@@ -17,8 +17,8 @@ CCR_APT_RUN=(
 )
 CCR_PIP_RUN=(numpy matplotlib pillow)
 # The tests besides: Catch2, the pyccr build (python3-dev, pybind11,
-# scikit-build-core, cmeel-eigen for the PyPI-only check), pytest and
-# hypothesis, valgrind (benchmarks), clang (the fuzz stage) and the cross tools; the design
+# scikit-build-core, cmeel-eigen for the PyPI-only check), pytest,
+# pytest-xdist (the python stage runs pytest on two workers) and hypothesis, valgrind (benchmarks), clang (the fuzz stage) and the cross tools; the design
 # search's optimizer and cluster (pyproject's [design] extra: optuna, dask, distributed).
 CCR_APT_TEST=(
   git python3-dev catch2 valgrind clang clang-14 libclang-rt-14-dev
@@ -27,7 +27,7 @@ CCR_APT_TEST=(
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
   g++-aarch64-linux-gnu qemu-system-arm qemu-user
 )
-CCR_PIP_TEST=(pytest hypothesis scikit-build-core pybind11 cmeel-eigen optuna dask distributed)
+CCR_PIP_TEST=(pytest pytest-xdist hypothesis scikit-build-core pybind11 cmeel-eigen optuna dask distributed)
 # Optional test packages: installed when the platform has them (MuJoCo publishes wheels
 # for x86-64 and aarch64 Linux only); a failure is a note, and the tests that need one
 # skip saying why (tests/python/test_mujoco.py: the MJCF export read by MuJoCo).

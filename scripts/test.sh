@@ -88,7 +88,11 @@ stage_python() {
   if [[ -d tests/python ]]; then
     local rc=0
     # tests/cli/test_workspace_cli.py: python -m pyccr.workspace (the other CLI test, ccr_sim's, runs in CTest).
-    .venv/bin/python -m pytest -q tests/python tests/cli/test_workspace_cli.py || rc=$?
+    # pytest-xdist: one worker per core (the tests are independent: each writes in its own
+    # tmp_path; a module that shares an expensive fixture, test_design's LocalCluster, is one
+    # xdist_group, so it starts once), the 15 slowest tests printed (docs/testing.md).
+    .venv/bin/python -m pytest -q -n "$CCR_JOBS" --dist loadgroup --durations=15 \
+      tests/python tests/cli/test_workspace_cli.py || rc=$?
     if [[ $rc -eq 5 ]]; then
       echo "python: pytest collected no tests in tests/python"
     elif [[ $rc -ne 0 ]]; then

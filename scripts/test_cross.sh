@@ -28,18 +28,20 @@ FW_DIR="$CCR_ROOT/build/fw"
 # and how they are configured: "defaults" with the toolchain file alone (what a newcomer
 # runs first: examples/cortex_m/CMakeLists.txt's per-board defaults, which must equal the
 # values listed), "options" with the three options given. The -Os float image on the M4F
-# carries the code budget: DESIGN's is 64 KiB for n = 3, float, one chart; the image
-# outgrew it in the round that added the registry, the travel projection and the n log n
-# cable check (70,612 B), so its CODE region is 72 KiB until that is won back
-# (docs/embedded.md); outgrowing the region fails the link.
+# carries the code budget: DESIGN's 64 KiB for n = 3, float, one chart (docs/embedded.md);
+# outgrowing the region fails the link.
 FW_IMAGES=(
   "m7 arm-cortex-m7 mps2-an500 double -O2 96 defaults"
   "m4f arm-cortex-m4f mps2-an386 float -O2 96 options"
-  "m4f-os arm-cortex-m4f mps2-an386 float -Os 72 defaults"
+  "m4f-os arm-cortex-m4f mps2-an386 float -Os 68 defaults"
 )
 
 # fw_cache_value DIR NAME: a variable's value in a build tree's CMakeCache.txt.
 fw_cache_value() { sed -n "s/^$2:[A-Z]*=//p" "$1/CMakeCache.txt"; }
+# fw_configured DIR: its scalar, optimisation and code budget, as "float -Os 64".
+fw_configured() {
+  echo "$(fw_cache_value "$1" CCR_FW_SCALAR) $(fw_cache_value "$1" CCR_FW_OPT) $(fw_cache_value "$1" CCR_FW_CODE_BUDGET_KIB)"
+}
 
 firmware() {
   cross_tools arm-none-eabi-g++ arm-none-eabi-size qemu-system-arm || return 0
@@ -49,9 +51,13 @@ firmware() {
     local args=(-DCMAKE_BUILD_TYPE= "-DCMAKE_TOOLCHAIN_FILE=$CCR_ROOT/cmake/$tc.cmake")
     [[ $how == defaults ]] ||
       args+=("-DCCR_FW_SCALAR=$scalar" "-DCCR_FW_OPT=$opt" "-DCCR_FW_CODE_BUDGET_KIB=$budget")
+    # A tree configured before the defaults changed keeps the old ones in its cache: afresh.
+    if [[ $how == defaults && -f "$FW_DIR/$name/CMakeCache.txt" && $(fw_configured "$FW_DIR/$name") != "$scalar $opt $budget" ]]; then
+      rm -rf "${FW_DIR:?}/$name"
+    fi
     ccr_configure_source "$FW_SRC" "$FW_DIR/$name" "${args[@]}"
     local got
-    got="$(fw_cache_value "$FW_DIR/$name" CCR_FW_SCALAR) $(fw_cache_value "$FW_DIR/$name" CCR_FW_OPT) $(fw_cache_value "$FW_DIR/$name" CCR_FW_CODE_BUDGET_KIB)"
+    got=$(fw_configured "$FW_DIR/$name")
     if [[ $got != "$scalar $opt $budget" ]]; then
       echo "firmware: $name is configured as '$got', expected '$scalar $opt $budget' ($how)" >&2
       return 1

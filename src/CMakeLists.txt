@@ -3,8 +3,14 @@
 # that it links into the Python module as well as into ccr_sim.
 
 # The sources of ccr_io, also compiled into the fuzzer (tests/fuzz) with toml++ header-only.
-set(CCR_IO_SOURCES frames_output.cpp input_file.cpp output_file.cpp scenario.cpp sha256.cpp trajectory.cpp)
+set(CCR_IO_SOURCES frames_output.cpp input_file.cpp output_file.cpp scenario.cpp sha256.cpp statics_run.cpp
+    trajectory.cpp scenario/parser.cpp scenario/overrides.cpp)
 list(TRANSFORM CCR_IO_SOURCES PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
+# The tables of a scenario file, one unit each (src/scenario/tables.hpp lists them): a
+# new table's unit is picked up without a line here.
+file(GLOB CCR_SCENARIO_TABLE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/scenario/*_table.cpp")
+list(SORT CCR_SCENARIO_TABLE_SOURCES)
+list(APPEND CCR_IO_SOURCES ${CCR_SCENARIO_TABLE_SOURCES})
 set(CCR_IO_SOURCES "${CCR_IO_SOURCES}" PARENT_SCOPE)
 
 # toml++ (Debian: libtomlplusplus-dev, installed by scripts/deps.sh). Without it the

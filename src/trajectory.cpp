@@ -15,6 +15,7 @@
 
 #include "ccr/io/input_file.hpp"
 #include "ccr/io/sha256.hpp"
+#include "ccr/io/statics_run.hpp"
 #include "ccr/version.hpp"
 #include "json_writer.hpp"
 #include "robot_json.hpp"
@@ -26,14 +27,10 @@ namespace {
 namespace fs = std::filesystem;
 using detail::short_double;
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
 /// kappa [1/m], beta [rad], theta [rad] of section i from a record, as written (ccr::written_bending).
-void section_values(const RobotSpec<double>& robot, const Record& rec, int i, double& kappa, double& beta,
+void section_values(const Model<double, Dynamic>& model, const Record& rec, int i, double& kappa, double& beta,
                     double& theta) {
-  int offset = 0;
-  for (int k = 0; k < i; ++k) offset += dof_per_section(robot.section_chart(k));
-  written_bending(robot.section_chart(i), rec.q.data() + offset, rec.s[i], robot.plane_angle(i), kappa, beta, theta);
+  written_bending(model.charts[i], rec.q.data() + model.offset(i), rec.s[i], model.plane_angle[i], kappa, beta, theta);
 }
 
 // ---------------------------------------------------------------------------
@@ -104,9 +101,7 @@ struct Accumulator {
     sum.s_min.assign(n, std::numeric_limits<double>::infinity());
     sum.s_max.assign(n, -std::numeric_limits<double>::infinity());
     sum.limit_hits.assign(n, LimitHits{});
-    for (int i = 0; i < m.n; ++i)
-      kappa_lim.push_back(m.hole_radius_max[i] > 0 ? std::min(m.kappa_max[i], (1 - 1e-6) / m.hole_radius_max[i])
-                                                   : m.kappa_max[i]);
+    for (int i = 0; i < m.n; ++i) kappa_lim.push_back(curvature_limit(m, i));
   }
 
   void add(const Record& rec) {
@@ -134,7 +129,7 @@ struct Accumulator {
     for (int i = 0; i < model.n; ++i) {
       const std::size_t j = static_cast<std::size_t>(i);
       double kappa = 0, beta = 0, theta = 0;
-      section_values(sc.robot, rec, i, kappa, beta, theta);
+      section_values(model, rec, i, kappa, beta, theta);
       const double s = rec.s[i];
       sum.kappa_max[j] = std::max(sum.kappa_max[j], std::abs(kappa));
       sum.beta_max[j] = std::max(sum.beta_max[j], std::abs(beta));
@@ -226,10 +221,11 @@ void run_task(const Scenario& sc, const Model<double, Dynamic>& model, RunSummar
 
 // ---------------------------------------------------------------------------
 
-std::vector<std::string> trajectory_columns(const Scenario& sc) { return Columns(sc.robot, sc.task).names(); }
+std::vector<std::string> trajectory_columns(const Scenario& sc) { return Columns(sc.robot, sc.task, sc.statics()).names(); }
 
 void trajectory_row(const Scenario& sc, const Record& rec, std::vector<double>& out) {
-  Columns(sc.robot, sc.task).row(rec, out);
+  // One record alone: its statics from a cold start.
+  Columns(sc.robot, sc.task, sc.statics()).row(rec, out, sc.statics() ? &StaticsRecorder(sc).record(rec) : nullptr);
 }
 
 std::vector<double> trajectory_row(const Scenario& sc, const Record& rec) {
@@ -275,7 +271,7 @@ std::string csv_header(const Scenario& sc) {
 std::string sidecar_json(const Scenario& sc, const RunSummary& sum, const std::string& csv_sha256) {
   detail::JsonWriter w;
   const RobotSpec<double>& r = sc.robot;
-  const Columns columns(r, sc.task);
+  const Columns columns(r, sc.task, sc.statics());
   const std::vector<int> index = cable_numbers(r);
   w.begin_object();
   w.key("format").value("ccr_sim trajectory sidecar");
@@ -298,9 +294,7 @@ std::string sidecar_json(const Scenario& sc, const RunSummary& sum, const std::s
     w.key(std::to_string(s)).value(to_string(static_cast<Status>(s)));
   w.end_object();
 
-  w.key("chart").value(to_string(r.chart));
-  detail::write_section_layout(w, r);
-  w.key("angles").value(to_string(r.angles));
+  detail::write_sections(w, r);
   w.key("angle_note")
       .value(!has_theta(r.chart)
                  ? "theta columns: atan2(v, u) of the exponential coordinates, absolute (torsion-free), 0 at straight"
@@ -314,18 +308,12 @@ std::string sidecar_json(const Scenario& sc, const RunSummary& sum, const std::s
   for (std::size_t k = 0; k < r.cables.size(); ++k) {
     const CableSpec<double>& c = r.cables[k];
     w.begin_object();
-    w.key("section").value(c.section);
-    w.key("index").value(index[k]);
-    w.key("radius_m").value(c.radius);
-    w.key("angle_rad").value(c.angle);
-    w.key("angle_deg").value(c.angle / kDeg);
+    detail::write_cable_hole(w, c, index[k]);
     w.end_object();
   }
   w.end_array();
   w.key("disk_model").begin_object();
-  w.key("model").value(to_string(r.cable_model));
-  w.key("disk_gaps").value(r.disk_gaps);
-  w.key("disk_thickness_m").value(r.disk_thickness);
+  detail::write_disk_model(w, r);
   w.key("layout").value(sc.cable_layout);
   w.key("shared_holes").value(r.shared_holes);
   w.end_object();
@@ -402,11 +390,12 @@ RunSummary run_to_files(const Scenario& sc, const std::string& csv_path, const s
   CsvWriter writer(csv);
   writer.header(csv_header(sc));
   std::vector<double> row;
-  Columns columns(sc.robot, sc.task);
+  Columns columns(sc.robot, sc.task, sc.statics());
+  std::unique_ptr<StaticsRecorder> statics = sc.statics() ? std::make_unique<StaticsRecorder>(sc) : nullptr;
   const RunSummary sum = run_scenario(
       sc,
       [&](const Record& rec) {
-        columns.row(rec, row);
+        columns.row(rec, row, statics ? &statics->record(rec) : nullptr);
         writer.row(row);
         if (extra) extra->record(rec);
       },

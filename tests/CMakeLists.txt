@@ -18,6 +18,12 @@ target_compile_definitions(ccr_test_options INTERFACE
   EIGEN_RUNTIME_NO_MALLOC
   CCR_NO_FORCED_INLINE
   CCR_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# -O2 instead of Release's -O3 for the tests (after it on the command line, so it wins): the
+# same IEEE arithmetic (no -ffast-math, so neither level reassociates or contracts beyond the
+# other), without -O3's extra inlining, unrolling and vectorisation of test code, which cost
+# 45 % more compile time (test_clik_status.cpp: 102.5 s against 70.5 s of CPU,
+# docs/testing.md). The shipped code (ccr_sim, pyccr, the benchmarks, the firmware) keeps -O3.
+target_compile_options(ccr_test_options INTERFACE $<$<AND:$<CONFIG:Release>,$<CXX_COMPILER_ID:GNU,Clang>>:-O2>)
 # The batch kernels' AVX2 variant (include/ccr/batch/isa.hpp) is flattened even with
 # CCR_NO_FORCED_INLINE, and so compiled, instrumented, it took the sanitizer build's
 # test_batch and test_workspace 5 minutes instead of 2.4 (two cores): the sanitizer build
@@ -71,6 +77,18 @@ set(CCR_TEST_PCH_OWNER "")
 
 # ccr_add_catch_test(<name> <sources>...)
 function(ccr_add_catch_test name)
+  # catch_discover_tests registers each test case by name in a CMake list: a ';' in a
+  # name splits it into two ctest entries whose filters match nothing, and Catch2 then
+  # passes without running the case. Refused here, by file.
+  foreach(source IN LISTS ARGN)
+    get_filename_component(path "${source}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+    file(READ "${path}" text)
+    string(REGEX MATCH "TEST_CASE\\(\"[^\"]*;[^\"]*\"" bad "${text}")
+    if(bad)
+      message(FATAL_ERROR "${path}: ${bad}...: a test case name must not contain ';' (ctest would "
+                          "split it and run nothing)")
+    endif()
+  endforeach()
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE ccr::ccr ccr_test_options ccr_catch_main ccr_alloc_counter Catch2::Catch2)
   if(TARGET ccr_io)
@@ -91,10 +109,20 @@ endfunction()
 # target to be built (REUSE_FROM), and this one is small.
 ccr_add_catch_test(test_alloc_counter_selftest support/test_alloc_counter_selftest.cpp)
 
+# Not in the sanitizer build: units whose checks are numbers of code other than the
+# library's, in library calls that sanitized suites make too. test_statics_references calls
+# no library code (tests/support's Cosserat rod, elastica and load sweep; test_statics runs
+# them sanitized against the library); test_baseline checks bench/baseline.hpp against
+# ClikSolver<double, 3>'s step, which test_clik runs sanitized. Both run in the release
+# build; here they cost compile and run time for no check of the library (docs/testing.md).
+set(CCR_TEST_NOT_SANITIZED test_statics_references test_baseline)
 file(GLOB CCR_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 list(SORT CCR_TEST_SOURCES)
 foreach(src IN LISTS CCR_TEST_SOURCES)
   get_filename_component(name "${src}" NAME_WE)
+  if(CCR_SANITIZE AND name IN_LIST CCR_TEST_NOT_SANITIZED)
+    continue()
+  endif()
   ccr_add_catch_test(${name} "${src}")
 endforeach()
 

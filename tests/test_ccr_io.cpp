@@ -552,7 +552,8 @@ TEST_CASE("the step must exceed the time resolution at t0 and t_end", "[io][scen
 }
 
 TEST_CASE("explicit cables: the shared-hole check finds the nested loop's first pair", "[io][cables]") {
-  // make_model's check sorts the cables into cells; the reference is the plain loop over
+  // make_model's check sorts the cables into cells (a Dynamic model; a fixed-size one, at
+  // most kMaxCablesPerSection N cables, loops over the pairs); the reference is the plain loop over
   // every pair (a < b), on sets made to hit the tolerance's edges (radii and angles
   // 0.5e-12 and 1.5e-12 relative apart, angles across +-pi) and with no pair at all.
   auto reference = [](const std::vector<ccr::CableSpec<double>>& cables) -> std::pair<int, int> {
@@ -582,6 +583,7 @@ TEST_CASE("explicit cables: the shared-hole check finds the nested loop's first 
     const std::pair<int, int> want = reference(cables);
     INFO("trial " << trial);
     CHECK(ccr::detail::first_shared_hole(cables, 1e-12) == want);
+    CHECK(ccr::detail::first_shared_hole_pairwise(cables, 1e-12) == want);  // a fixed-size model's form
     (want.first >= 0 ? shared : distinct) += 1;
   }
   CHECK(shared > 100);  // both outcomes were tried

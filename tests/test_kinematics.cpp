@@ -393,7 +393,7 @@ TEST_CASE("eq. (10) as transcribed here reproduces the printed formula (symbolic
   }
 }
 
-TEST_CASE("Chain: ccr's tip equals eqs. (8)-(9) and the corrected eq. (10); the printed eq. (10) is wrong",
+TEST_CASE("Chain: ccr's tip equals eqs. (8)-(9) and the corrected eq. (10), and the printed eq. (10) is wrong",
           "[kinematics][eq10]") {
   std::mt19937 g = make_rng(1);
   const ccr::RobotSpec<double> spec = make_spec({Chart::paper, AngleConvention::relative}, 3, false);
@@ -1148,6 +1148,30 @@ TEST_CASE("Numbers that overflow: forward kinematics and Jacobians are finite or
     REQUIRE(ccr::forward_kinematics(model, data, q) == Status::ok);
     CHECK(data.op_tip.allFinite());
   }
+}
+
+namespace {
+/// arc_length_in_range(s) against the two comparisons it stands for, at s and its neighbours.
+template <typename S>
+void check_arc_length_in_range() {
+  using L = std::numeric_limits<S>;
+  const S longest = ccr::max_arc_length<S>();
+  const S values[] = {S(0), -S(0), L::denorm_min(), -L::denorm_min(), L::min(), S(1e-30), S(0.3), S(1),
+                      longest, std::nextafter(longest, S(0)), std::nextafter(longest, L::infinity()),
+                      -longest, L::max(), L::lowest(), L::infinity(), -L::infinity(), L::quiet_NaN(),
+                      -L::quiet_NaN(), L::signaling_NaN()};
+  for (const S x : values) {
+    INFO(double(x));
+    CHECK(ccr::arc_length_in_range(x) == (x > S(0) && x < longest));
+  }
+  CHECK(ccr::arc_length_in_range(std::nextafter(longest, S(0))));
+  CHECK_FALSE(ccr::arc_length_in_range(longest));
+}
+}  // namespace
+
+TEST_CASE("arc_length_in_range is 0 < s < max_arc_length, NaN of either sign out", "[kinematics][overflow]") {
+  check_arc_length_in_range<double>();
+  check_arc_length_in_range<float>();
 }
 
 TEST_CASE("make_model refuses lengths beyond max_arc_length, naming the field", "[kinematics][model][overflow]") {

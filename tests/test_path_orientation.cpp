@@ -129,7 +129,7 @@ TEST_CASE("slerp of rotations: the angle is linear in u, endpoints exact, angula
   }
 }
 
-TEST_CASE("sampled directions turn at constant angular speed; waypoint directions with quintic timing",
+TEST_CASE("sampled directions turn at constant angular speed, waypoint directions with quintic timing",
           "[orientation][paths]") {
   const std::vector<double> times = {1.0, 3.0, 4.0};
   const std::vector<Vec3> points(3, Vec3(0, 0, 0.5));
@@ -204,7 +204,7 @@ TEST_CASE("orientation tracks: the set-up rules name the field", "[orientation][
   CHECK_THAT(check(t).message, Catch::Contains("rotation 2 must be a unit quaternion [w, x, y, z]"));
 }
 
-TEST_CASE("the direction task follows a rotating direction; the pose task a rotating frame; no allocation",
+TEST_CASE("the direction task follows a rotating direction, the pose task a rotating frame, with no allocation",
           "[orientation][clik]") {
   ccr::Model<double, 3> model;
   REQUIRE(ccr::make_model(s_robot(), model).status == Status::ok);

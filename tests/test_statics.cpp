@@ -94,9 +94,12 @@ Robot benchmark(double rho = 0.0, double disk_mass = 0.0) {
 }
 
 /// Every feature at once: three sections (the middle one extensible), a spacer, a tool
-/// offset and rotation, cables of several radii, masses and gravity off the axis.
-Robot general() {
+/// offset and rotation, cables of several radii, masses and gravity off the axis; each
+/// section in `pieces` pieces (4 disk gaps: with 2 pieces a disk on a piece's end, with 3
+/// disks inside the pieces).
+Robot general(int pieces = 3) {
   Robot r;
+  r.mech.pieces = pieces;
   r.spec.lengths = {0.15, 0.1, 0.12};
   r.spec.chart = ccr::Chart::exponential;
   r.spec.spacers = {{1, 0.02}};
@@ -153,12 +156,29 @@ Built<N> build(const Robot& r) {
   return b;
 }
 
-/// Section i's strains (u, eps) from x.
+/// Piece p's strains (u, eps) from x.
 template <int N>
-void strains_of(const Mechanics<double, N>& mech, const VX& x, int i, V3& u, double& eps) {
-  const int o = mech.offsets[i];
+void strains_of(const Mechanics<double, N>& mech, const VX& x, int p, V3& u, double& eps) {
+  const int o = mech.offsets[p];
   u = x.segment<3>(o);
-  eps = mech.section_size(i) == 4 ? x[o + 3] : 0.0;
+  eps = mech.piece_size(p) == 4 ? x[o + 3] : 0.0;
+}
+
+/// The frame at arc s of section i (its pieces of constant strain integrated one after the
+/// other), from the section's base.
+template <int N>
+Pose section_frame(const Built<N>& b, const VX& x, int i, double s) {
+  const int K = b.mech.pieces;
+  const double Lp = b.model.lengths[i] / K;
+  Pose g;
+  for (int j = 0; j < K && s > j * Lp; ++j) {
+    V3 u;
+    double eps;
+    strains_of(b.mech, x, i * K + j, u, eps);
+    const double run = std::min(Lp, s - j * Lp);
+    g = compose(g, integrate(u, eps, run, static_cast<int>(2000 * run / Lp) + 1));
+  }
+  return g;
 }
 
 /// Every lumped mass point (position and mass) and the tool frame, by the integrated backbone:
@@ -170,18 +190,15 @@ void integrated_robot(const Built<N>& b, const VX& x, std::vector<V3>& points, s
   Pose g;
   const int G = b.model.disk_gaps;
   for (int i = 0; i < b.model.n; ++i) {
-    V3 u;
-    double eps;
-    strains_of(b.mech, x, i, u, eps);
     const double L = b.model.lengths[i], h = L / G;
     for (int k = 0; k <= G; ++k) {
-      const Pose at = compose(g, integrate(u, eps, h * k, 40 * k + 1));
+      const Pose at = compose(g, section_frame(b, x, i, h * k));
       const double m = b.mech.mass_per_length[i] * h * (k == 0 || k == G ? 0.5 : 1.0) + (k > 0 ? b.mech.disk_mass[i] : 0.0);
       if (i == 0 && k == 0) continue;
       points.push_back(at.p);
       masses.push_back(m);
     }
-    g = compose(g, integrate(u, eps, L));
+    g = compose(g, section_frame(b, x, i, L));
     if (i + 1 < b.model.n) g.p += g.R.col(2) * b.model.spacer_after[i];
   }
   tool = {g.R * b.model.tool_rotation, g.p + g.R * b.model.tool_offset};
@@ -191,11 +208,12 @@ void integrated_robot(const Built<N>& b, const VX& x, std::vector<V3>& points, s
 template <int N>
 double potential(const Built<N>& b, const VX& x, const VX& tau, const V3& f) {
   double V = 0;
-  for (int i = 0; i < b.model.n; ++i) {
+  for (int p = 0; p < b.mech.piece_count(); ++p) {
     V3 u;
     double eps;
-    strains_of(b.mech, x, i, u, eps);
-    V += b.model.lengths[i] / 2 *
+    strains_of(b.mech, x, p, u, eps);
+    const int i = b.mech.section_of(p);
+    V += b.model.lengths[i] / b.mech.pieces / 2 *
          (b.mech.EI[i] * (u.x() * u.x() + u.y() * u.y()) + b.mech.GJ[i] * u.z() * u.z() + b.mech.EA[i] * eps * eps);
   }
   VX l(b.model.cable_count);
@@ -215,8 +233,8 @@ VX random_strains(const Mechanics<double, N>& mech, std::mt19937& rng, double sc
   std::uniform_real_distribution<double> U(-1, 1);
   VX x(mech.size());
   for (int k = 0; k < x.size(); ++k) x[k] = scale * U(rng);
-  for (int i = 0; i < mech.n; ++i)
-    if (mech.section_size(i) == 4) x[mech.offsets[i] + 3] = 0.05 * U(rng);
+  for (int p = 0; p < mech.piece_count(); ++p)
+    if (mech.piece_size(p) == 4) x[mech.offsets[p] + 3] = 0.05 * U(rng);
   return x;
 }
 
@@ -275,7 +293,7 @@ TEST_CASE("statics: the Stumpff functions are continuous across the series' end"
   }
 }
 
-TEST_CASE("statics: cable lengths against the hole's integrated path; J_l against their differences", "[statics]") {
+TEST_CASE("statics: cable lengths against the hole's integrated path, and J_l against their differences", "[statics]") {
   const Built<ccr::Dynamic> b = build<ccr::Dynamic>(general());
   std::mt19937 rng = ccr_test::make_rng("test_statics", "cables", 2502);
   for (double scale : {0.0, 1.0, 6.0}) {
@@ -283,23 +301,25 @@ TEST_CASE("statics: cable lengths against the hole's integrated path; J_l agains
     VX l(b.model.cable_count);
     strain_cable_lengths(b.model, b.mech, x, l);
     for (int k = 0; k < b.model.cable_count; ++k) {
-      // The polyline through the hole p + R r, M chords per section (extrapolated from 1000
+      // The polyline through the hole p + R r, M chords per piece (extrapolated from 1000
       // and 2000 chords: its error is O(M^-2)), plus the spacers.
       const V3 r(b.model.cable_rc[k], b.model.cable_rs[k], 0);
       auto polyline = [&](int M) {
         double len = 0;
         for (int i = 0; i <= b.model.cable_section[k]; ++i) {
-          V3 u;
-          double eps;
-          strains_of(b.mech, x, i, u, eps);
-          V3 prev = r;
-          const double L = b.model.lengths[i];
+          const double Lp = b.model.lengths[i] / b.mech.pieces;
           Pose g;
-          for (int s = 1; s <= M; ++s) {
-            for (int sub = 0; sub < 4000 / M; ++sub) rk4_step(g, u, eps, L / 4000);
-            const V3 hole = g.p + g.R * r;
-            len += (hole - prev).norm();
-            prev = hole;
+          V3 prev = r;
+          for (int j = 0; j < b.mech.pieces; ++j) {
+            V3 u;
+            double eps;
+            strains_of(b.mech, x, i * b.mech.pieces + j, u, eps);
+            for (int s = 1; s <= M; ++s) {
+              for (int sub = 0; sub < 4000 / M; ++sub) rk4_step(g, u, eps, Lp / 4000);
+              const V3 hole = g.p + g.R * r;
+              len += (hole - prev).norm();
+              prev = hole;
+            }
           }
           if (i < b.model.cable_section[k]) len += b.model.spacer_after[i];
         }
@@ -325,7 +345,8 @@ TEST_CASE("statics: cable lengths against the hole's integrated path; J_l agains
 }
 
 TEST_CASE("statics: F is the derivative of the potential, plus the tip moment's work", "[statics]") {
-  const Built<ccr::Dynamic> b = build<ccr::Dynamic>(general());
+  const int pieces = GENERATE(1, 2, 3);
+  const Built<ccr::Dynamic> b = build<ccr::Dynamic>(general(pieces));
   std::mt19937 rng = ccr_test::make_rng("test_statics", "residual", 2503);
   std::uniform_real_distribution<double> U(-1, 1);
   for (double scale : {0.0, 1.0, 5.0}) {
@@ -366,7 +387,9 @@ TEST_CASE("statics: F is the derivative of the potential, plus the tip moment's 
 }
 
 TEST_CASE("statics: H against central differences of F (tensions, tip wrench, weight)", "[statics]") {
-  const Built<ccr::Dynamic> b = build<ccr::Dynamic>(general());
+  const int pieces = GENERATE(1, 2, 3, 4);
+  INFO("pieces " << pieces);
+  const Built<ccr::Dynamic> b = build<ccr::Dynamic>(general(pieces));
   std::mt19937 rng = ccr_test::make_rng("test_statics", "jacobian", 2504);
   std::uniform_real_distribution<double> U(-1, 1);
   for (double scale : {0.0, 1e-8, 1.0, 5.0}) {
@@ -409,7 +432,7 @@ Eigen::Matrix<double, 6, 1> integrated_base_wrench(const Built<N>& b, const VX& 
   }
   V3 u;
   double eps;
-  strains_of(b.mech, x, 0, u, eps);
+  strains_of(b.mech, x, 0, u, eps);  // the first piece's
   const double h = 1e-6;
   const Pose ahead = integrate(u, eps, h, 4), behind = integrate(u, eps, -h, 4);
   for (int k = 0; k < b.model.cable_count; ++k) {
@@ -423,6 +446,19 @@ Eigen::Matrix<double, 6, 1> integrated_base_wrench(const Built<N>& b, const VX& 
   return out;
 }
 
+/// F = 0 to the documented tolerance: per piece, the turn it would give on the elastic
+/// stiffness alone (|F| / EI ...), below 1e-11 rad.
+template <int N, typename FV>
+void check_residual(const Built<N>& b, const FV& F) {
+  for (int p = 0; p < b.mech.piece_count(); ++p) {
+    const int at = b.mech.offsets[p], i = b.mech.section_of(p);
+    double turn2 = std::pow(F[at] / b.mech.EI[i], 2) + std::pow(F[at + 1] / b.mech.EI[i], 2) +
+                   std::pow(F[at + 2] / b.mech.GJ[i], 2);
+    if (b.mech.piece_size(p) == 4) turn2 += std::pow(F[at + 3] / b.mech.EA[i], 2);
+    CHECK(std::sqrt(turn2) < 1e-11);
+  }
+}
+
 /// Runs the solver and checks what every answer must satisfy: converged, F = 0, and the
 /// base wrench equal to the integrated balance to 1e-9 (N, N m).
 template <int N>
@@ -432,7 +468,7 @@ VX solve_checked(const Built<N>& b, StaticsSolver<double, N>& solver, const VX& 
   INFO("status " << to_string(s) << ", iterations " << solver.report().iterations << ", load "
                  << solver.report().load_factor);
   REQUIRE(s == StaticsStatus::converged);
-  CHECK(solver.data().F.norm() < 1e-12);
+  check_residual(b, solver.data().F);
   const Eigen::Matrix<double, 6, 1> base = solver.base_wrench(tau, w);
   const Eigen::Matrix<double, 6, 1> ref = integrated_base_wrench(b, xs, tau, w);
   CHECK((base - ref).template head<3>().norm() < 1e-9);
@@ -460,13 +496,14 @@ TEST_CASE("statics: the closed form without load is Newton's equilibrium", "[sta
     CHECK((x - closed).norm() < 1e-10);
     // Independently: a section's curvature is its cables' moment over EI (the moment of
     // tau at hole r pulling along -z is r x (-tau e3)).
-    for (int i = 0; i < b.model.n; ++i) {
+    for (int p = 0; p < b.mech.piece_count(); ++p) {
+      const int i = b.mech.section_of(p);
       V3 moment = V3::Zero();
       for (int k = 0; k < b.model.cable_count; ++k)
         if (b.model.cable_section[k] >= i) moment += V3(b.model.cable_rc[k], b.model.cable_rs[k], 0).cross(V3(0, 0, -tau[k]));
-      CHECK(closed[b.mech.offsets[i]] == Approx(moment.x() / b.mech.EI[i]).margin(1e-12));
-      CHECK(closed[b.mech.offsets[i] + 1] == Approx(moment.y() / b.mech.EI[i]).margin(1e-12));
-      CHECK(closed[b.mech.offsets[i] + 2] == 0.0);
+      CHECK(closed[b.mech.offsets[p]] == Approx(moment.x() / b.mech.EI[i]).margin(1e-12));
+      CHECK(closed[b.mech.offsets[p] + 1] == Approx(moment.y() / b.mech.EI[i]).margin(1e-12));
+      CHECK(closed[b.mech.offsets[p] + 2] == 0.0);
     }
   }
   // A common tension on a section's evenly spaced cables bends nothing.
@@ -474,8 +511,8 @@ TEST_CASE("statics: the closed form without load is Newton's equilibrium", "[sta
   tau.segment(6, 4).setConstant(3.0);
   StrainVector<double, 3> closed(b.mech.size());
   REQUIRE(no_load_strains(b.model, b.mech, tau, closed) == StaticsStatus::converged);
-  for (int i = 0; i < 3; ++i) CHECK(closed.segment(b.mech.offsets[i], 3).norm() < 1e-12);
-  CHECK(closed[b.mech.offsets[1] + 3] == Approx(-12.0 / b.mech.EA[1]));
+  for (int p = 0; p < b.mech.piece_count(); ++p) CHECK(closed.segment(b.mech.offsets[p], 3).norm() < 1e-12);
+  for (int p = b.mech.pieces; p < 2 * b.mech.pieces; ++p) CHECK(closed[b.mech.offsets[p] + 3] == Approx(-12.0 / b.mech.EA[1]));
 }
 
 TEST_CASE("statics: every answer in global equilibrium, warm and cold", "[statics]") {
@@ -494,6 +531,24 @@ TEST_CASE("statics: every answer in global equilibrium, warm and cold", "[static
     const VX x = solve_checked(b, solver, tau, w, warm);
     CHECK((x - cold).norm() < 1e-9);
     warm = x;
+  }
+}
+
+TEST_CASE("statics: along a load path, warm from the last answer (the predictor step), as cold", "[statics]") {
+  const Built<ccr::Dynamic> b = build<ccr::Dynamic>(general());
+  StaticsSolver<double, ccr::Dynamic> solver(b.model, b.mech), cold_solver(b.model, b.mech);
+  VX x = VX::Zero(b.mech.size());
+  for (int k = 0; k < 20; ++k) {
+    const double t = 0.01 * k;  // 10 ms steps of a smooth path
+    VX tau(b.model.cable_count);
+    for (int c = 0; c < tau.size(); ++c) tau[c] = 2 + std::sin(3 * t + c);
+    TipWrench<double> w;
+    w.force = V3(0.08 * std::sin(2 * t), 0.05 * std::cos(t), -0.05);
+    w.moment = V3(0.005, -0.004 * std::sin(t), 0.003 * std::cos(2 * t));
+    x = solve_checked(b, solver, tau, w, x);
+    if (k > 0) CHECK(solver.report().iterations <= 3);
+    const VX cold = solve_checked(b, cold_solver, tau, w, VX::Zero(b.mech.size()));
+    CHECK((x - cold).norm() < 1e-9);
   }
 }
 
@@ -550,8 +605,11 @@ TEST_CASE("statics: statuses: past buckling, at the cap, bad input", "[statics]"
     StrainVector<double, 2> x = StrainVector<double, 2>::Zero(b.mech.size());
     CHECK(solver.solve(tau, w, x) == StaticsStatus::cap_reached);
     CHECK(solver.report().iterations == 1);
+    CHECK(solver.report().evaluations <= solver.max_evaluations());
     CHECK(solver.report().load_factor < 1.0);
-    CHECK(solver.data().F.norm() < 1e-12);
+    // F = 0 to the documented tolerance: per piece, the turn it would give on the elastic
+  // stiffness alone (|F| / EI ...), below 1e-11 rad.
+  check_residual(b, solver.data().F);
   }
   SECTION("a negative or NaN tension, a NaN wrench, a wrong size: invalid_input, x unchanged") {
     StaticsSolver<double, 2> solver(b.model, b.mech);
@@ -594,7 +652,7 @@ TEMPLATE_TEST_CASE_SIG("statics: no allocation in a solve, fixed and dynamic siz
   TipWrench<S> w;
   w.force = ccr::Vec3<S>(S(0.05), S(0), S(-0.05));
   StrainVector<S, N> x = StrainVector<S, N>::Zero(mech.size());
-  Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, 0, 8, 6> dx(mech.size(), 6);
+  Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, 0, 4 * kMaxPieces * 2, 6> dx(mech.size(), 6);
   ccr_test::AllocationGuard guard;
   const StaticsStatus status = solver.solve(tau, w, x);
   solver.tension_sensitivity(dx);
@@ -687,15 +745,12 @@ TEST_CASE("statics: the benchmark robot against the Cosserat rod, tensions alone
 TEST_CASE("statics: the benchmark robot against the Cosserat rod, with tip loads", "[statics][reference]") {
   int missed = 0;
   const std::vector<double> e = benchmark_sweep(80, 0.157, 0.02, 0.0, 2508, missed);
-  // Measured 1.97 % / 4.07 % (seed 2508): order 0 misses issue 25's budget (0.5 % / 2 %). One
-  // constant curvature per section cannot follow the moment of a tip force, which grows
-  // linearly towards the base (the elastica below: 1.5 % alone); the next test shows that the
-  // gap is the discretisation, closing as the sections are split. These bounds hold the
-  // measured accuracy (a regression fails them), not the issue's budget.
-  check_sweep("Cosserat, tip loads", e, missed, 60, 0.025, 0.05);
+  // Issue 25's budget: median 0.5 %, p90 2 % of the length (three pieces per section, the
+  // default; one piece gave 1.97 % / 4.07 %, see the next test for the convergence).
+  check_sweep("Cosserat, tip loads", e, missed, 60, 0.005, 0.02);
 }
 
-TEST_CASE("statics: split into shorter sections, order 0 converges to the Cosserat rod", "[statics][reference]") {
+TEST_CASE("statics: more pieces per section converge to the Cosserat rod, as split sections do", "[statics][reference]") {
   namespace cr = ccr_test::cosserat;
   const cr::Robot ref_robot = cr::tdcr_benchmark(0.0);
   std::mt19937 rng = ccr_test::make_rng("test_statics", "refinement", 2510);
@@ -714,37 +769,51 @@ TEST_CASE("statics: split into shorter sections, order 0 converges to the Cosser
     refs.push_back(ref);
   }
   REQUIRE(loads.size() >= 4);
-  double previous = 1;
-  for (int pieces : {1, 2, 5, 10}) {
-    // Each benchmark section as `pieces` sections of the same backbone; its cables end on the last.
+  // The tips of the benchmark robot with `pieces` pieces per section, and of the same
+  // backbone split into `split` times as many sections (its cables end on the last).
+  auto tips = [&](int pieces, int split) {
     Robot robot = benchmark();
-    robot.spec.lengths.assign(2 * pieces, 0.2 / pieces);
-    robot.spec.disk_gaps = 10 / pieces;
-    for (int k = 0; k < 6; ++k) robot.spec.cables[k].section = (k / 3 + 1) * pieces;
-    robot.mech.sections.assign(2 * pieces, robot.mech.sections[0]);
+    robot.mech.pieces = pieces;
+    robot.spec.lengths.assign(2 * split, 0.2 / split);
+    robot.spec.disk_gaps = 10 / split;
+    for (int k = 0; k < 6; ++k) robot.spec.cables[k].section = (k / 3 + 1) * split;
+    robot.mech.sections.assign(2 * split, robot.mech.sections[0]);
     const Built<ccr::Dynamic> b = build<ccr::Dynamic>(robot);
     StaticsSolver<double, ccr::Dynamic> solver(b.model, b.mech);
-    double worst = 0;
-    for (std::size_t c = 0; c < loads.size(); ++c) {
+    std::vector<V3> out;
+    for (const cr::Load& l : loads) {
       TipWrench<double> w;
-      w.force = loads[c].tip_force;
-      w.moment = loads[c].tip_moment;
+      w.force = l.tip_force;
+      w.moment = l.tip_moment;
       StrainVector<double, ccr::Dynamic> x = StrainVector<double, ccr::Dynamic>::Zero(b.mech.size());
-      REQUIRE(solver.solve(loads[c].tensions, w, x) == StaticsStatus::converged);
-      worst = std::max(worst, (solver.data().tip.p - refs[c].disks.back().p).norm() / 0.4);
+      REQUIRE(solver.solve(l.tensions, w, x) == StaticsStatus::converged);
+      out.push_back(solver.data().tip.p);
     }
-    std::printf("[test_statics] %d sections of %.3f m: worst tip error %.4f %% of L\n", 2 * pieces, 0.2 / pieces, 100 * worst);
-    if (pieces > 1) CHECK(worst < previous / 2);
+    return out;
+  };
+  double previous = 1;
+  for (int pieces : {1, 2, 4}) {
+    const std::vector<V3> t = tips(pieces, 1);
+    double worst = 0;
+    for (std::size_t c = 0; c < loads.size(); ++c) worst = std::max(worst, (t[c] - refs[c].disks.back().p).norm() / 0.4);
+    std::printf("[test_statics] %d pieces of %.3f m per section: worst tip error %.4f %% of L\n", pieces, 0.2 / pieces,
+                100 * worst);
+    if (pieces > 1) CHECK(worst < previous / 3);  // second order: a quarter per halving
     previous = worst;
+    // k pieces per section are k sections of one piece each, sharing the cables (no weight here).
+    if (pieces > 1) {
+      const std::vector<V3> split = tips(1, pieces);
+      for (std::size_t c = 0; c < loads.size(); ++c) CHECK((t[c] - split[c]).norm() < 1e-12);
+    }
   }
-  CHECK(previous < 0.001);
+  CHECK(previous < 0.003);
 }
 
 TEST_CASE("statics: the benchmark robot against the Cosserat rod, with gravity", "[statics][reference]") {
   int missed = 0;
   const std::vector<double> e = benchmark_sweep(40, 0.157, 0.02, 6450.0, 2509, missed);
-  // Measured 1.42 % / 3.92 % (seed 2509): as with tip loads alone (see there), not issue 25's budget.
-  check_sweep("Cosserat, tip loads and gravity", e, missed, 30, 0.025, 0.05);
+  // Issue 25's budget, as without gravity (one piece per section gave 1.42 % / 3.92 %).
+  check_sweep("Cosserat, tip loads and gravity", e, missed, 30, 0.005, 0.02);
 }
 
 TEST_CASE("statics: the planar cantilever against the elastica", "[statics][reference]") {
@@ -778,9 +847,10 @@ TEST_CASE("statics: the planar cantilever against the elastica", "[statics][refe
       }
     std::printf("[test_statics] elastica, tip force: %zu cases, median %.4f %%, p90 %.4f %%, worst %.4f %% of L\n",
                 errors.size(), 100 * quantile(errors, 0.5), 100 * quantile(errors, 0.9), 100 * quantile(errors, 1.0));
-    // Measured 1.47 % median, 4.8 % worst: the Ritz error of two constant curvatures under a
-    // moment that varies linearly (small deflections: 10/32 of P L^3 / EI instead of 1/3).
-    CHECK(quantile(errors, 0.5) <= 0.02);
+    // The Ritz error of constant curvatures under a moment that varies linearly (one piece
+    // per section, small deflections: 10/32 of P L^3 / EI instead of 1/3; measured 1.47 %
+    // median); two pieces per section (the default) are within issue 25's 0.5 %.
+    CHECK(quantile(errors, 0.5) <= 0.005);
   }
 }
 

@@ -31,7 +31,7 @@ ccr::RobotSpec<double> limited(const std::vector<Chart>& kinds, ccr::AngleConven
   const double lengths[] = {0.3, 0.25, 0.35};
   for (std::size_t i = 0; i < kinds.size(); ++i) {
     spec.lengths.push_back(lengths[i]);
-    spec.plane_angles.push_back(kinds[i] == Chart::planar || kinds[i] == Chart::planar_extensible ? 0.7 : 0.0);
+    spec.plane_angles.push_back(ccr::section_bending(kinds[i]) == ccr::Bending::fixed_plane ? 0.7 : 0.0);
     for (int k = 0; k < 3; ++k) spec.cables.push_back({int(i) + 1, 0.008, 2.0 * kPi * k / 3.0 + 0.3 * double(i)});
     ccr::SectionLimits<double> l;
     l.beta_max = 1.1;
@@ -45,7 +45,25 @@ ccr::RobotSpec<double> limited(const std::vector<Chart>& kinds, ccr::AngleConven
   return spec;
 }
 
-bool planar(Chart c) { return c == Chart::planar || c == Chart::planar_extensible; }
+ccr::Bending bending(Chart c) { return ccr::section_bending(c); }
+
+/// A robot of these kinds takes relative angles when every kind does.
+bool takes_relative_angles(const std::vector<Chart>& kinds) {
+  for (const Chart c : kinds)
+    if (!ccr::takes_relative_angles(c)) return false;
+  return true;
+}
+
+/// Every registered kind appears in one of these robots (a new kind must be added to the list).
+void require_every_kind(const std::vector<std::vector<Chart>>& robots) {
+  for (const Chart c : ccr::kCharts) {
+    bool found = false;
+    for (const auto& kinds : robots)
+      for (const Chart k : kinds) found = found || k == c;
+    INFO("kind " << ccr::to_string(c));
+    REQUIRE(found);
+  }
+}
 
 ccr::WorkspaceOptions<double> options(ccr::Sampling method, long samples, double voxel, int threads) {
   ccr::WorkspaceOptions<double> o;
@@ -64,18 +82,26 @@ ccr::WorkspaceSummary explore(const Model& model, const ccr::WorkspaceOptions<do
 }  // namespace
 
 TEST_CASE("samples lie within the limits at the (s, beta, theta) of their unit points", "[workspace]") {
+  // Sampled per section: beta and theta (bending in any plane), a signed beta (in a fixed
+  // plane) or nothing (straight), then s when the arc length is a variable.
   const std::vector<std::vector<Chart>> robots = {
       {Chart::paper, Chart::inextensible, Chart::planar},
-      {Chart::exponential, Chart::exponential_extensible, Chart::planar_extensible}};
+      {Chart::exponential, Chart::exponential_extensible, Chart::planar_extensible},
+      {Chart::prismatic, Chart::paper, Chart::prismatic}};
+  require_every_kind(robots);
   for (const auto& kinds : robots)
     for (const auto angles : {ccr::AngleConvention::absolute, ccr::AngleConvention::relative}) {
-      if (angles == ccr::AngleConvention::relative && kinds[0] == Chart::exponential) continue;  // absolute only
+      if (angles == ccr::AngleConvention::relative && !takes_relative_angles(kinds)) continue;
+      INFO(ccr::to_string(kinds[0]) << "+" << ccr::to_string(kinds[1]) << "+" << ccr::to_string(kinds[2]));
       const Model model = ccr_test::build<ccr::Dynamic>(limited(kinds, angles));
+      int expected_dimensions = 0;
+      for (const Chart c : kinds)
+        expected_dimensions += (bending(c) == ccr::Bending::any_plane ? 2 : bending(c) == ccr::Bending::fixed_plane ? 1 : 0) +
+                               (ccr::is_extensible(c) ? 1 : 0);
       for (const auto method : {ccr::Sampling::uniform, ccr::Sampling::halton, ccr::Sampling::grid}) {
         const ccr::ConfigurationSampler<double, ccr::Dynamic> sampler(model, method, 700, 5);
         const int D = sampler.dimensions(), m = model.dof();
-        CHECK(D == 2 + 2 + 1 + (kinds[0] == Chart::paper ? 1 : 0) + (kinds[1] == Chart::exponential_extensible ? 1 : 0) +
-                       (kinds[2] == Chart::planar_extensible ? 1 : 0));
+        CHECK(D == expected_dimensions);
         std::vector<double> Q(static_cast<std::size_t>(sampler.size() * m)), u(static_cast<std::size_t>(D));
         sampler.configurations(0, sampler.size(), Q.data());
         ccr::KinematicsData<double, ccr::Dynamic> kin(model);
@@ -86,7 +112,9 @@ TEST_CASE("samples lie within the limits at the (s, beta, theta) of their unit p
           int d = 0;
           for (int i = 0; i < model.n; ++i) {
             const ccr::SectionState<double>& st = kin.sections[i];
-            const double a = u[std::size_t(d++)], t = planar(kinds[std::size_t(i)]) ? 0.0 : u[std::size_t(d++)];
+            const ccr::Bending b = bending(kinds[std::size_t(i)]);
+            const double a = b == ccr::Bending::none ? 0.0 : u[std::size_t(d++)];
+            const double t = b == ccr::Bending::any_plane ? u[std::size_t(d++)] : 0.0;
             const double s = ccr::is_extensible(kinds[std::size_t(i)]) ? model.s_min[i] + u[std::size_t(d++)] * (model.s_max[i] - model.s_min[i])
                                                                    : model.lengths[i];
             const double hi = std::min(1.1, (1 - 1e-6) / 0.008 * s);
@@ -94,7 +122,9 @@ TEST_CASE("samples lie within the limits at the (s, beta, theta) of their unit p
             CHECK(st.s >= model.s_min[i] * (1 - 1e-12));
             CHECK(st.s <= model.s_max[i] * (1 + 1e-12));
             CHECK(st.beta <= hi * (1 + 1e-12));
-            if (planar(kinds[std::size_t(i)])) {  // signed bend along the fixed plane
+            if (b == ccr::Bending::none) {  // straight
+              CHECK(st.beta == 0.0);
+            } else if (b == ccr::Bending::fixed_plane) {  // signed bend along the fixed plane
               const double bend = st.u * std::cos(0.7) + st.v * std::sin(0.7);
               CHECK(bend == Approx((2 * a - 1) * hi).margin(1e-12));
             } else {
@@ -313,17 +343,23 @@ TEST_CASE("dexterity and cable travel against central differences and the single
   // [rad] and s / L0 when extensible (planar: the signed bend, s / L0): here by central
   // differences of the same robot built in the exponential charts, at the xi read from the
   // sampled configuration's forward kinematics.
-  for (const auto& kinds : std::vector<std::vector<Chart>>{{Chart::paper, Chart::paper, Chart::paper},
-                                                           {Chart::exponential_extensible, Chart::inextensible, Chart::planar},
-                                                           {Chart::inextensible, Chart::planar_extensible},
-                                                           {Chart::planar, Chart::planar}}) {
+  const std::vector<std::vector<Chart>> robots = {{Chart::paper, Chart::paper, Chart::paper},
+                                                 {Chart::exponential_extensible, Chart::inextensible, Chart::planar},
+                                                 {Chart::inextensible, Chart::planar_extensible},
+                                                 {Chart::planar, Chart::planar},
+                                                 {Chart::prismatic, Chart::exponential, Chart::prismatic}};
+  require_every_kind(robots);
+  for (const auto& kinds : robots) {
     for (const auto angles : {ccr::AngleConvention::absolute, ccr::AngleConvention::relative}) {
-      if (angles == ccr::AngleConvention::relative && kinds[0] == Chart::exponential_extensible) continue;
+      if (angles == ccr::AngleConvention::relative && !takes_relative_angles(kinds)) continue;
       const Model model = ccr_test::build<ccr::Dynamic>(limited(kinds, angles));
+      // The kind of the same bending and extensibility in (u, v) (fixed-plane and straight
+      // kinds are their own).
       std::vector<Chart> exponential_kinds;
       for (const Chart c : kinds)
-        exponential_kinds.push_back(c == Chart::paper ? Chart::exponential_extensible
-                                                      : c == Chart::inextensible ? Chart::exponential : c);
+        exponential_kinds.push_back(bending(c) != ccr::Bending::any_plane ? c
+                                    : ccr::is_extensible(c)              ? Chart::exponential_extensible
+                                                                         : Chart::exponential);
       const Model twin = ccr_test::build<ccr::Dynamic>(limited(exponential_kinds, ccr::AngleConvention::absolute));
       const int m = model.dof();
       ccr::WorkspaceOptions<double> o;
@@ -352,9 +388,9 @@ TEST_CASE("dexterity and cable travel against central differences and the single
             const ccr::SectionState<double>& st = kin.sections[i];
             const int at = model.offset(i);
             const Chart kind = exponential_kinds[std::size_t(i)];
-            if (kind == Chart::planar || kind == Chart::planar_extensible) {
+            if (bending(kind) == ccr::Bending::fixed_plane) {
               xi[at] = st.u * std::cos(0.7) + st.v * std::sin(0.7);
-            } else {
+            } else if (bending(kind) == ccr::Bending::any_plane) {
               xi[at] = st.u;
               xi[at + 1] = st.v;
             }
@@ -390,7 +426,7 @@ TEST_CASE("dexterity and cable travel against central differences and the single
   }
 }
 
-TEST_CASE("the summary does not depend on the chunking or the threads; the callback can stop", "[workspace]") {
+TEST_CASE("the summary does not depend on the chunking or the threads, and the callback can stop", "[workspace]") {
   const Model model = ccr_test::build<ccr::Dynamic>(limited({Chart::paper, Chart::paper, Chart::paper}, ccr::AngleConvention::relative));
   ccr::WorkspaceOptions<double> o = options(ccr::Sampling::uniform, 5000, 0.02, 1);
   const ccr::WorkspaceSummary a = explore(model, o);

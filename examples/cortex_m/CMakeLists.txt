@@ -7,8 +7,8 @@
 #   cmake --build build/fw-m4f          # ccr_firmware.elf, its map and its .su files
 #
 # The defaults fit the toolchain file's board: the M7 runs double at -O2 in 96 KiB of code,
-# the M4F float at -Os in 72 KiB (DESIGN's budget is 64 KiB, which the image outgrew in this
-# round: docs/embedded.md); scripts/test_cross.sh builds both with these defaults alone. Other choices are CCR_FW_SCALAR, CCR_FW_OPT, CCR_FW_CODE_BUDGET_KIB.
+# the M4F float at -Os in 68 KiB (DESIGN asks 64: docs/embedded.md); scripts/test_cross.sh builds both with these
+# defaults alone. Other choices are CCR_FW_SCALAR, CCR_FW_OPT, CCR_FW_CODE_BUDGET_KIB.
 #
 # Configured without a cross toolchain, it builds host_reference instead: the same run on
 # the host, in float and in double (scripts/check_firmware.py compares the two).
@@ -29,7 +29,7 @@ if(CCR_ARM_CPU_FLAGS MATCHES "cortex-m7")
 elseif(CCR_ARM_CPU_FLAGS MATCHES "cortex-m4")
   set(ccr_fw_default_scalar float)
   set(ccr_fw_default_opt -Os)
-  set(ccr_fw_default_code_kib 72)  # DESIGN's budget is 64: this round's image is 70,612 B (docs/embedded.md)
+  set(ccr_fw_default_code_kib 68)  # DESIGN asks 64 KiB: 2 KiB over since the statics and travel merges (docs/embedded.md)
 else()
   set(ccr_fw_default_scalar float)
   set(ccr_fw_default_opt -O2)

@@ -9,6 +9,7 @@
 
 #include <cmath>
 
+#include "ccr/detail/spd_solver.hpp"
 #include "ccr/limits.hpp"
 
 namespace ccr {
@@ -21,9 +22,10 @@ class CableTravel {
 
   explicit CableTravel(const Model<S, N>& model)
       : unit_(CableVector<S, N>::Zero(model.cable_count)),
-        rates_(CableVector<S, N>::Zero(model.cable_count)),
-        jacobian_(CableJacobian<S, N>::Zero(model.cable_count, model.dof())),
+        jacobian_(RowJacobian::Zero(model.cable_count, model.dof())),
+        row_ready_(RowIds::Zero(model.cable_count)),
         gradient_(Joints::Zero(model.dof())),
+        push_(Joints::Zero(model.dof())),
         stage_(Joints::Zero(model.dof())),
         dq_(Joints::Zero(model.dof())),
         rows_(RowMatrix::Zero(row_capacity(model), model.dof())),
@@ -40,29 +42,31 @@ class CableTravel {
   static int row_capacity(const Model<S, N>& model) { return model.cable_count + 4 * model.n; }
 
   /// cable_lengths at kin into cables. The gradients that follow, until the next lengths(),
-  /// are rows of one explicit J_l at those lengths (cable_jacobian, O(n cables), formed
-  /// at the first gradient asked for), not O(n + cables) each.
+  /// are rows of J_l at those lengths, each computed once (O(n + cables)) when first asked
+  /// for, or all at once by push() (cable_jacobian, O(n cables)).
   Status lengths(const Model<S, N>& model, const KinematicsData<S, N>& kin, CableData<S, N>& cables) {
     caching_ = true;
     jacobian_ready_ = false;
+    row_ready_.setZero();
     return cable_lengths(model, kin, cables);
   }
 
   /// a = dg/dq of cable j's travel limit g = cable_travel - |delta_j| (sign: of delta_j):
   /// since d(delta)/dq = -J_l, a = sign J_l^T e_j, in O(n + cables) (after lengths(): a
-  /// row of the J_l it formed).
+  /// row of J_l kept until the next lengths()).
   void gradient(const Model<S, N>& model, const KinematicsData<S, N>& kin, const CableData<S, N>& cables, int j,
                 S sign, Joints& a) {
-    if (caching_) {
-      if (!jacobian_ready_) jacobian_ready_ = cable_jacobian(model, kin, cables, jacobian_) != Status::invalid_input;
-      if (jacobian_ready_) {
-        a = sign * jacobian_.row(j).transpose();
+    if (!caching_ || (!jacobian_ready_ && !row_ready_[j])) {
+      unit_.setZero();
+      unit_[j] = S(1);
+      if (cable_jacobian_transpose_times(model, kin, cables, unit_, a) == Status::invalid_input || !caching_) {
+        a *= sign;
         return;
       }
+      jacobian_.row(j) = a.transpose();
+      row_ready_[j] = 1;
     }
-    unit_.setZero();
-    unit_[j] = sign;
-    cable_jacobian_transpose_times(model, kin, cables, unit_, a);
+    a = sign * jacobian_.row(j).transpose();
   }
   /// The gradient of cable j into this workspace's own buffer.
   const Joints& gradient(const Model<S, N>& model, const KinematicsData<S, N>& kin, const CableData<S, N>& cables,
@@ -71,11 +75,25 @@ class CableTravel {
     return gradient_;
   }
 
-  /// J_l qdot at kin (cable_lengths done) into this workspace; returns it.
-  const CableVector<S, N>& rates(const Model<S, N>& model, const KinematicsData<S, N>& kin,
-                                 const CableData<S, N>& cables, const Joints& qdot) {
-    cable_length_rates(model, kin, cables, qdot, rates_);
-    return rates_;
+  /// The cable travels' limit push of add_limit_push (objectives.hpp): sum over the cables
+  /// inside the margin (g_j < m = limit_margin x cable_travel) of gain (m - g_j) a_j / |a_j|^2,
+  /// at kin when `fresh`, else the last fresh one (cables done). Null when no cable is inside.
+  const Joints* push(const Model<S, N>& model, const KinematicsData<S, N>& kin, const CableData<S, N>& cables,
+                     S limit_margin, S gain, bool fresh) {
+    if (!fresh) return push_active_ ? &push_ : nullptr;
+    push_active_ = false;
+    if (caching_ && !jacobian_ready_) jacobian_ready_ = cable_jacobian(model, kin, cables, jacobian_) != Status::invalid_input;
+    const S margin = limit_margin * model.cable_travel;
+    for_each_cable_limit(model, cables, [&](int j, S g, S sign) {
+      if (!(g < margin)) return;
+      gradient(model, kin, cables, j, sign, gradient_);
+      const S a2 = gradient_.squaredNorm();
+      if (!(a2 > S(0))) return;
+      if (!push_active_) push_.setZero();
+      push_active_ = true;
+      push_.noalias() += (gain * (margin - g) / a2) * gradient_;
+    });
+    return push_active_ ? &push_ : nullptr;
   }
 
   /// Moves q back onto the cable travel where a cable exceeds it, with the section limits
@@ -229,16 +247,8 @@ class CableTravel {
       order_[kept++] = order_[a];
     }
     // L L^T mu = -g_W.
-    for (int a = 0; a < kept; ++a) {
-      S x = -value_[order_[a]];
-      for (int c = 0; c < a; ++c) x -= gram_(a, c) * mu_[c];
-      mu_[a] = x / gram_(a, a);
-    }
-    for (int a = kept - 1; a >= 0; --a) {
-      S x = mu_[a];
-      for (int c = a + 1; c < kept; ++c) x -= gram_(c, a) * mu_[c];
-      mu_[a] = x / gram_(a, a);
-    }
+    for (int a = 0; a < kept; ++a) mu_[a] = -value_[order_[a]];
+    detail::cholesky_solve_in_place(gram_, kept, mu_);
     int most_negative = -1;
     for (int a = 0; a < kept; ++a)
       if (mu_[a] < S(0) && (most_negative < 0 || mu_[a] < mu_[most_negative])) most_negative = a;
@@ -251,11 +261,17 @@ class CableTravel {
     return true;
   }
 
-  CableVector<S, N> unit_, rates_;  ///< e_j (signed), J_l qdot
-  CableJacobian<S, N> jacobian_;    ///< J_l at the last lengths() (cables x m), once jacobian_ready_
+  CableVector<S, N> unit_;          ///< e_j
+  /// J_l, row-major: its rows are the gradients.
+  using RowJacobian = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, times(kMaxCablesPerSection, N),
+                                    times(3, N)>;
+  RowJacobian jacobian_;            ///< J_l at the last lengths() (cables x m): every row once jacobian_ready_, else those in row_ready_
   bool caching_ = false;            ///< lengths() was used: gradients from jacobian_
   bool jacobian_ready_ = false;     ///< jacobian_ is at the last lengths()
+  RowIds row_ready_;                ///< 1 for the rows of jacobian_ at the last lengths() (per cable)
   Joints gradient_;                 ///< one cable limit's gradient (m values)
+  Joints push_;                     ///< the last fresh push() (m values), when push_active_
+  bool push_active_ = false;        ///< a cable was inside the margin at the last fresh push()
   Joints stage_;                    ///< the bisection's trial configuration
   Joints dq_;                       ///< the last correction [units of q]
   RowMatrix rows_;                  ///< the collected rows a_r = dg_r/dq (rows_count_ of them)

@@ -153,7 +153,11 @@ Status cable_lengths(const Model<S, N>& model, const KinematicsData<S, N>& kin, 
 
 /// The explicit cable Jacobian J_l_q = d(L_now)/dq (cables x m, pre-sized) at the state of
 /// the last cable_lengths; lower block-triangular (a cable does not see the sections
-/// beyond its own). O(n * cables). d(delta)/dq = -J_l_q.
+/// beyond its own). O(n * cables): one pass from the tip, each section's columns turned
+/// once into the three terms of l = a - rc b - rs c (the gradient terms of
+/// cable_length_rates), then a cable's entry e0 + rc e1 + rs e2. With relative angles a
+/// theta column adds the entry of the nearest theta column beyond it (the angles it turns),
+/// up to a section that bends in a fixed plane. d(delta)/dq = -J_l_q.
 template <typename S, int N, typename DJ>
 Status cable_jacobian(const Model<S, N>& model, const KinematicsData<S, N>& kin, const CableData<S, N>& cd,
                       const Eigen::MatrixBase<DJ>& J_l_q_out) {
@@ -162,23 +166,35 @@ Status cable_jacobian(const Model<S, N>& model, const KinematicsData<S, N>& kin,
     return Status::invalid_input;
   const bool relative = model.angles == AngleConvention::relative;
   J.setZero();
-  for (int j = 0; j < model.cable_count; ++j) {
-    const S rc = model.cable_rc[j];
-    const S rs = model.cable_rs[j];
-    AngleSuffix<S> turns{relative, S(0)};
-    for (int i = model.cable_section[j]; i >= 0; --i)
-      Mixed::visit(model, i, [&](auto kind) {
+  dispatch_layout(model, 0, [&](auto layout) {
+    using L = decltype(layout);
+    int carry = -1;  // the theta column whose entries (sums over the sections beyond) a theta column adds
+    for (int i = model.n - 1; i >= 0; --i)
+      L::visit(model, i, [&](auto kind) {
         using K = decltype(kind);
         const SectionState<S>& st = kin.sections[i];
-        const Vec3<S> grad = detail::cable_section_gradient(cd, st, i, rc, rs);
+        const S D = cd.D[i], T = cd.T[i], k = cd.k[i];
+        const S u = st.u, v = st.v, s = st.s;
+        const int first = i == 0 ? 0 : model.cables_through[i - 1];
         for (int col = 0; col < K::kDof; ++col) {
-          S& entry = J(j, model.offset(i) + col);
-          entry = grad.dot(K::natural_column(st, col));
-          if (col == K::kThetaColumn) turns.template turn<K>(entry);
+          const Vec3<S> n = K::natural_column(st, col);
+          const S e0 = n[0] * k + n[1] * (D * u * s + T * u) + n[2] * (D * v * s + T * v);
+          const S e1 = n[1] * (-D * u * u - k) + n[2] * (-D * u * v);
+          const S e2 = n[1] * (-D * u * v) + n[2] * (-D * v * v - k);
+          const int c = L::offset(model, i) + col;
+          const bool adds = relative && col == K::kThetaColumn && carry >= 0;
+          for (int o = first; o < model.cable_count; ++o) {
+            const int j = model.cable_order[o];
+            S entry = e0 + model.cable_rc[j] * e1 + model.cable_rs[j] * e2;
+            if (adds) entry += J(j, carry);
+            J(j, c) = entry;
+          }
         }
-        turns.template passed<K>(S(0));
+        if constexpr (K::kThetaColumn >= 0) carry = L::offset(model, i) + K::kThetaColumn;
+        if constexpr (K::kBending == Bending::fixed_plane) carry = -1;
       });
-  }
+    return 0;
+  });
   return cd.status;
 }
 

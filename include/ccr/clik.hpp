@@ -10,8 +10,8 @@
 /// Real-time contract: after construction, rate() and step() allocate nothing (for fixed N
 /// and for Dynamic), throw nothing, return a Status and do a bounded amount of work: at
 /// most max_evaluations_per_step() forward-kinematics evaluations and max_solves_per_step()
-/// Cholesky factorisations of the damped Gram matrix per step (docs/solver.md, "What one
-/// step costs"); last_step() reports what the last step used. One solver per thread; the
+/// solves per step (a Cholesky factorisation of the damped Gram matrix, of an active set's
+/// clamp or of the travel projection's rows; docs/solver.md, "What one step costs"); last_step() reports what the last step used. One solver per thread; the
 /// model it reads may be shared.
 ///
 /// The offline layer builds on it: the one-shot IK (ik.hpp), the recorded run (run.hpp,
@@ -38,9 +38,9 @@ struct ClikAccess;
 }
 
 /// What one step (or one rate()) used: kinematics evaluations (one forward-kinematics pass,
-/// with the task Jacobian for the rate evaluations) and Cholesky solves of the damped Gram
-/// matrix (and of the cable-travel projection's binding rows), whether a loop stopped at
-/// its cap, and which cable binds at the step's end.
+/// with the task Jacobian for the rate evaluations) and Cholesky solves (of the damped Gram
+/// matrix, of the active set's clamps and of the cable-travel projection's binding rows),
+/// whether a loop stopped at its cap, and which cable binds at the step's end.
 struct StepCounts {
   int evaluations = 0;
   int solves = 0;
@@ -80,8 +80,7 @@ class ClikSolver {
         stage_(model.dof()), start_(model.dof()),
         scratch_(Joints::Zero(model.dof())),
         end_q_(Joints::Zero(model.dof())),
-        J_free_(Task_::Jacobian::Zero(kRows, model.dof())),
-        q0dot_free_(Joints::Zero(model.dof())) {
+        qdot_free_(Joints::Zero(model.dof())) {
     gain_ = options.gain.template topLeftCorner<kRows, kRows>();
     gain_is_scalar_ = gain_ == TaskMatrix::Identity() * gain_(0, 0);
     if (options.q_rest.size() == model.dof()) q_rest_ = options.q_rest;
@@ -122,7 +121,7 @@ class ClikSolver {
     return 4 + (options_.enforce_limits && travel_limited_ ? options_.travel_sweeps + options_.travel_halvings + 1 : 0);
   }
   /// Most Cholesky solves one step can make: per RK4 stage one, and with enforced limits up
-  /// to active_set_passes more (active_set_passes = 0 means m, the joint count); with a
+  /// to active_set_passes clamps more (active_set_passes = 0 means m, the joint count); with a
   /// finite cable travel also up to active_set_passes per projection correction.
   int max_solves_per_step() const noexcept {
     if (!options_.enforce_limits) return 4;
@@ -140,7 +139,7 @@ class ClikSolver {
   /// damping and tests the task's singularity at q (near_singular), as a step does once.
   template <typename Path>
   Status rate(const Path& path, S t, const Joints& q, Joints& qdot) noexcept {
-    counts_ = StepCounts{1, 1, false};  // one evaluation and one solve; the active set counts its re-solves
+    counts_ = StepCounts{1, 1, false};  // one evaluation and one solve; the active set counts its clamps
     kin_at_end_ = false;  // rate_in moves kin_
     if (setup_.status != Status::ok || q.size() != model_->dof() || qdot.size() != model_->dof())
       return Status::invalid_input;
@@ -223,7 +222,8 @@ class ClikSolver {
   /// lengths when the travel is limited; both kept from before when kin_ready says kin_ and
   /// cables_ are at q), the task, then eq. (17) into qdot. With
   /// choose_damping (a step's first stage, or rate()) it also decides the task singularity
-  /// and lambda, which the step's later stages reuse.
+  /// and lambda, and evaluates the cable travels' limit push, which the step's later stages
+  /// reuse (the push's gradients are rows of J_l: one J_l a step when no cable binds).
   template <typename L>
   CCR_ALWAYS_INLINE Status rate_in(const PathPoint<S>& desired, const Joints& q, Joints& qdot, bool choose_damping,
                                    bool kin_ready) {
@@ -256,7 +256,7 @@ class ClikSolver {
       }
     }
     q0dot_is_zero_ =
-        !has_secondary_ || !secondary_objective(*model_, kin_, cables_, travel_, options_, q_rest_, q, q0dot_);
+        !has_secondary_ || !secondary_objective(*model_, kin_, cables_, travel_, options_, q_rest_, q, q0dot_, choose_damping);
     bool limited = false;
     if (!clamped_damped_solve<M>(lambda_, v, qdot, limited)) return Status::invalid_input;
     if (limited) status = worst(status, Status::limit_active);
@@ -377,38 +377,35 @@ class ClikSolver {
   }
 
   /// qdot = J* v + (I - J* J) q0dot_ with A = J J^T (task_.gram, undamped) + lambda^2 I,
-  /// factored once. Limits at their bound that qdot pushes beyond are clamped: solved
-  /// again with J P and P q0dot, P the projector of the active set (sets limited), at most
-  /// active_set_passes times (then counts_.cap_reached). Modifies task_.J and q0dot_ then.
-  /// False if A is not SPD.
+  /// factored once. Limits at their bound that qdot pushes beyond are clamped: qdot becomes
+  /// the minimiser of the same damped least squares with the blocking limits' rates zero
+  /// (ActiveSet::clamp, from the free qdot and the factored A; sets limited), at most
+  /// active_set_passes times while the clamped qdot pushes another limit at its bound (then
+  /// counts_.cap_reached). False if A is not SPD.
   template <int M>
   bool clamped_damped_solve(S lambda, const TaskVector& v, Joints& qdot, bool& limited) {
     lambda_sq_ = lambda * lambda;
     if (!llt_.compute(task_.gram, lambda_sq_)) return false;
     damped_solve<M>(v, qdot);
     if (!options_.enforce_limits || !active_.find_blocking(*model_, kin_, cables_, travel_, qdot, false)) return true;
-    // Active set: the clamped qdot may push other limits at their bound; add them and solve
+    // Active set: the clamped qdot may push other limits at their bound; add them and clamp
     // again until none does (each pass adds at least one axis, so m passes always suffice).
-    J_free_ = task_.J;
-    if (!q0dot_is_zero_) q0dot_free_ = q0dot_;
+    qdot_free_ = qdot;
+    const auto J = task_.template jacobian<M>();
+    auto weigh = [&](const Joints& n, Joints& w) {  // w = n - J^T A^-1 J n
+      TaskVector Jn;
+      Jn.noalias() = J * fixed<M>(n);
+      const TaskVector y = llt_.solve(Jn);
+      fixed<M>(w) = fixed<M>(n);
+      fixed<M>(w).noalias() -= J.transpose() * y;
+    };
     for (int pass = 0;; ++pass) {
       if (pass == active_set_passes_) {
         counts_.cap_reached = true;
         break;
       }
-      task_.J = J_free_;
-      for (int r = 0; r < kRows; ++r) {
-        scratch_ = task_.J.row(r).transpose();
-        active_.apply(*model_, scratch_);
-        task_.J.row(r) = scratch_.transpose();
-      }
-      if (!q0dot_is_zero_) {
-        q0dot_ = q0dot_free_;
-        active_.apply(*model_, q0dot_);
-      }
       ++counts_.solves;
-      if (!llt_.compute(task_.template gram_of_jacobian<M>(), lambda_sq_)) return false;
-      damped_solve<M>(v, qdot);
+      if (!active_.clamp(*model_, qdot_free_, qdot, weigh)) return false;
       active_.apply(*model_, qdot);  // removes round-off along the clamped directions
       if (!active_.find_blocking(*model_, kin_, cables_, travel_, qdot, true)) break;
     }
@@ -445,7 +442,7 @@ class ClikSolver {
   TaskMatrix gain_;
   bool gain_is_scalar_ = false;  ///< gain_ = k I: Kp e is a scaling
   bool travel_limited_ = false;  ///< finite cable travel and cables
-  int active_set_passes_ = 0;    ///< the cap of clamped_damped_solve's re-solves
+  int active_set_passes_ = 0;    ///< the cap of clamped_damped_solve's clamps
   detail::SpdSolver<S, kRows> llt_;
   PathPoint<S> desired_{};
   OrientationPoint<S> orientation_{};  ///< desired orientation of the current stage (orientation tasks)
@@ -458,8 +455,7 @@ class ClikSolver {
   bool kin_at_end_ = false;      ///< kin_ and cables_ are at end_q_ (no evaluation since that step)
   bool q0dot_is_zero_ = true;    ///< no secondary objective: q0dot_ is 0 and its term is skipped
   bool has_secondary_ = false;   ///< a rest or limit gain > 0 (fixed at construction)
-  typename Task_::Jacobian J_free_;  ///< task_.J before clamping (clamped_damped_solve)
-  Joints q0dot_free_;            ///< q0dot_ before clamping
+  Joints qdot_free_;             ///< the rate before clamping (clamped_damped_solve)
   Vec3<S> step_desired_ = Vec3<S>::Zero();   ///< desired position at the step's start [m]
   Vec3<S> step_direction_ = Vec3<S>::UnitZ();  ///< desired direction at the step's start (direction task)
   TaskVector step_error_ = TaskVector::Zero();  ///< task error e at the step's start

@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -39,6 +41,14 @@ enum class ColumnWhen {
   pose_task,         ///< the pose task
   spool_radius,      ///< RobotSpec::spool_radii is given
   cable_travel,      ///< RobotSpec::cable_travel is finite
+  statics,           ///< the run evaluates the statics (a scenario with a [mechanics] table)
+};
+
+/// The statics of one row of a statics run (ccr::io::StaticsRecorder fills it).
+struct StaticsRow {
+  std::vector<double> tensions;  ///< per cable, model order [N]
+  Vec3<double> tip = Vec3<double>::Constant(std::numeric_limits<double>::quiet_NaN());  ///< the loaded tool point (world) [m]
+  int status = 0;                ///< the statics_status column's code
 };
 
 /// What a column's value is computed from: the record and the values derived once per row.
@@ -46,6 +56,7 @@ struct ColumnInput {
   const StepRecord<double, Dynamic>& record;
   const double* bending;  ///< kappa [1/m], beta [rad], theta [rad] of each section, 3 per section (written_bending)
   const double* spool;    ///< spool radius of each cable [m] (spool_radius columns only)
+  const StaticsRow* statics;  ///< the row's statics (statics columns only)
 };
 
 /// One entry of the table.
@@ -149,6 +160,26 @@ inline constexpr ColumnSpec kColumns[] = {
      "with the largest abs(dL) if several; 0 when none is",
      "abs(dL) >= (1 - 1e-7) limits.cable_travel at q (ccr::binding_cable)",
      [](const ColumnInput& in, int) { return static_cast<double>(in.record.binding_cable + 1); }},
+    {"tau{i}_{k}_N", "N", ColumnRepeat::per_cable, ColumnWhen::statics,
+     "tension of cable k of section i (>= 0 pulls): the tensions that hold the shape q without tip load or weight "
+     "(what a kinematic controller commands), the smallest in [tau_min, tau_max]",
+     "inverse statics at q's strains, no load (statics::InverseStatics)",
+     [](const ColumnInput& in, int c) { return in.statics->tensions[static_cast<std::size_t>(c)]; }},
+    {"xl_m", "m", ColumnRepeat::once, ColumnWhen::statics,
+     "tip (tool point) of the loaded robot, x (world): where those tensions hold it under the [load] table's tip "
+     "wrench and gravity",
+     "forward statics (statics::StaticsSolver) at t, warm-started from the previous row",
+     [](const ColumnInput& in, int) { return in.statics->tip[0]; }},
+    {"yl_m", "m", ColumnRepeat::once, ColumnWhen::statics, "tip of the loaded robot, y", "as xl_m",
+     [](const ColumnInput& in, int) { return in.statics->tip[1]; }},
+    {"zl_m", "m", ColumnRepeat::once, ColumnWhen::statics, "tip of the loaded robot, z", "as xl_m",
+     [](const ColumnInput& in, int) { return in.statics->tip[2]; }},
+    {"statics_status", "", ColumnRepeat::once, ColumnWhen::statics,
+     "the row's statics: 0 ok, 1 the tensions are infeasible (none in range hold q: tau the closest in range), 2 the "
+     "forward statics reached its iteration cap (xl_m at a partial load), 3 the loaded equilibrium is unstable "
+     "(e.g. past buckling), 4 the statics refused its input (xl_m NaN); the largest code that applies",
+     "statics::TensionStatus and statics::StaticsStatus of the row",
+     [](const ColumnInput& in, int) { return static_cast<double>(in.statics->status); }},
 };
 
 /// Each cable's number within the section it ends on (from 1), in model order: the {k} of
@@ -172,7 +203,9 @@ class Columns {
   };
 
   /// Expands kColumns for robot (sections, cables in model order, spool radii) and task.
-  Columns(const RobotSpec<double>& robot, Task task) : robot_(robot), number_(cable_numbers(robot)) {
+  /// statics: the run evaluates the statics (the statics columns; Scenario::statics()).
+  Columns(const RobotSpec<double>& robot, Task task, bool statics = false)
+      : robot_(robot), statics_(statics), number_(cable_numbers(robot)) {
     const int n = static_cast<int>(robot.lengths.size());
     const int cables = static_cast<int>(robot.cables.size());
     for (int k = 0; k < cables; ++k)
@@ -206,6 +239,7 @@ class Columns {
       case ColumnWhen::pose_task: return task == Task::pose;
       case ColumnWhen::spool_radius: return !robot_.spool_radii.empty();
       case ColumnWhen::cable_travel: return std::isfinite(robot_.cable_travel);
+      case ColumnWhen::statics: return statics_;
     }
     return false;
   }
@@ -221,8 +255,11 @@ class Columns {
     return static_cast<std::size_t>(std::find(names_.begin(), names_.end(), name) - names_.begin());
   }
 
-  /// The values of one record, in names() order; out is resized to size().
-  void row(const StepRecord<double, Dynamic>& record, std::vector<double>& out) {
+  /// The values of one record, in names() order; out is resized to size(). statics: the
+  /// row's statics, required when the layout has the statics columns.
+  void row(const StepRecord<double, Dynamic>& record, std::vector<double>& out, const StaticsRow* statics = nullptr) {
+    if (statics_ && (!statics || statics->tensions.size() != robot_.cables.size()))
+      throw std::invalid_argument("Columns::row: this layout has the statics columns: give the row's statics");
     int offset = 0;
     for (int i = 0; i < static_cast<int>(robot_.lengths.size()); ++i) {
       double* b = bending_.data() + 3 * i;
@@ -230,7 +267,7 @@ class Columns {
                       b[1], b[2]);
       offset += dof_per_section(robot_.section_chart(i));
     }
-    const ColumnInput in{record, bending_.data(), spool_.data()};
+    const ColumnInput in{record, bending_.data(), spool_.data(), statics};
     out.resize(entries_.size());
     for (std::size_t c = 0; c < entries_.size(); ++c) out[c] = entries_[c].spec->value(in, entries_[c].index);
   }
@@ -255,6 +292,7 @@ class Columns {
   }
 
   RobotSpec<double> robot_;
+  bool statics_ = false;
   std::vector<int> number_;      ///< each cable's number within its section (from 1)
   std::vector<double> spool_;    ///< each cable's spool radius [m] (0 without spool radii)
   std::vector<Entry> entries_;
@@ -272,6 +310,7 @@ inline std::string columns_markdown() {
                        : c.when == ColumnWhen::direction_task   ? "direction task"
                        : c.when == ColumnWhen::pose_task        ? "pose task"
                        : c.when == ColumnWhen::cable_travel     ? "with a finite limits.cable_travel"
+                       : c.when == ColumnWhen::statics          ? "with a [mechanics] table"
                                                                  : "with cables.spool_radius";
     out += std::string("| `") + c.pattern + "` | " + c.unit + " | " + when + " | " + c.meaning + " | " + c.how + " |\n";
   }

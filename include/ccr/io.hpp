@@ -7,4 +7,5 @@
 #include "ccr/io/output_file.hpp"
 #include "ccr/io/scenario.hpp"
 #include "ccr/io/sha256.hpp"
+#include "ccr/io/statics_run.hpp"
 #include "ccr/io/trajectory.hpp"

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "ccr/section_kinds.hpp"
+#include "ccr/statics/mechanics_spec.hpp"
 #include "ccr/status.hpp"
 #include "ccr/types.hpp"
 #include "ccr/validation.hpp"
@@ -78,6 +79,7 @@ struct RobotSpec {
   std::vector<SectionLimits<S>> limits;                   ///< one per section, or empty for the defaults
   S cable_travel = std::numeric_limits<S>::infinity();    ///< |Delta L| <= cable_travel for every cable [m]
   std::vector<S> spool_radii;                             ///< spool radius of the motor of each cable [m]: none, one for every cable, or one per cable (motor-angle outputs only)
+  statics::MechanicsSpec<S> mechanics;                    ///< the backbone's stiffness and mass, gravity, the tension ranges (the statics only: statics::make_mechanics checks it; no sections: none given, a kinematic robot)
 
   /// The kind of section i (0-based): section_charts[i], or chart when that is empty.
   Chart section_chart(int i) const { return section_charts.empty() ? chart : section_charts[static_cast<std::size_t>(i)]; }
@@ -222,9 +224,28 @@ S angle_distance(S a, S b) {
   return abs(remainder(a - b, S(2) * S(EIGEN_PI)));
 }
 
+/// Whether cables a and b are in one hole: |r_a - r_b| <= tol r_a and their angles at most
+/// tol apart (angle_distance; radii finite and > 0, angles finite).
+template <typename S>
+bool same_hole(const CableSpec<S>& a, const CableSpec<S>& b, S tol) {
+  using std::abs;
+  return abs(a.radius - b.radius) <= tol * a.radius && a.radius * angle_distance(a.angle, b.angle) <= tol * a.radius;
+}
+
+/// first_shared_hole by the nested loop itself: O(K^2) for K cables, for the at most
+/// kMaxCablesPerSection N cables of a fixed-size model. The smaller code (no sort, no double
+/// log, floor or remainder: 4.6 KiB of a Cortex-M4F image, docs/embedded.md).
+template <typename S>
+std::pair<int, int> first_shared_hole_pairwise(const std::vector<CableSpec<S>>& cables, S tol) {
+  const int count = static_cast<int>(cables.size());
+  for (int a = 0; a < count; ++a)
+    for (int b = a + 1; b < count; ++b)
+      if (same_hole(cables[static_cast<std::size_t>(a)], cables[static_cast<std::size_t>(b)], tol)) return {a, b};
+  return {-1, -1};
+}
+
 /// The first pair (a, b), a < b, in the order of the nested loop over a then b, of cables
-/// in one hole: |r_a - r_b| <= tol r_a and angle_distance <= tol (radii finite and > 0,
-/// angles finite); (-1, -1) for none. O(K log K) for K cables: the cables are sorted
+/// in one hole (same_hole); (-1, -1) for none. O(K log K) for K cables: the cables are sorted
 /// into cells of at least 2 tol in log r and in the angle (remainder(angle, 2 pi)), so
 /// that a cable meets only the cables of its own and the 8 neighbouring cells.
 template <typename S>
@@ -255,9 +276,7 @@ std::pair<int, int> first_shared_hole(const std::vector<CableSpec<S>>& cables, S
         // The cables of that cell numbered above a, in order: the first in the hole is its best.
         for (auto it = std::lower_bound(sorted.begin(), sorted.end(), std::make_pair(near, a + 1));
              it != sorted.end() && it->first == near && (best < 0 || it->second < best); ++it) {
-          const CableSpec<S>& cb = cables[static_cast<std::size_t>(it->second)];
-          if (std::abs(ca.radius - cb.radius) <= tol * ca.radius &&
-              ca.radius * angle_distance(ca.angle, cb.angle) <= tol * ca.radius) {
+          if (same_hole(ca, cables[static_cast<std::size_t>(it->second)], tol)) {
             best = it->second;
             break;
           }
@@ -294,13 +313,14 @@ BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
   if (N != Dynamic && n != N)
     return violation({"robot.lengths"}, "this model has " + to_string(N) + " sections, the spec gives " + to_string(n));
   // Every length and offset at most max_arc_length (section.hpp), so no position overflows.
-  const std::string longest = std::string("at most ") + (sizeof(S) < sizeof(double) ? "3.2e29" : "1.67e299") +
-                              " m (max_arc_length: beyond it positions or Jacobians could overflow)";
+  const char* const longest = sizeof(S) < sizeof(double)
+                                  ? "at most 3.2e29 m (max_arc_length: beyond it positions or Jacobians could overflow)"
+                                  : "at most 1.67e299 m (max_arc_length: beyond it positions or Jacobians could overflow)";
   for (int i = 0; i < n; ++i) {
     if (!isfinite(spec.lengths[i]) || !(spec.lengths[i] > S(0)))
       return violation({"robot.lengths", i + 1}, "a section length must be finite and > 0 m", num(spec.lengths[i]));
     if (!(spec.lengths[i] <= max_arc_length<S>()))
-      return violation({"robot.lengths", i + 1}, "a section length must be " + longest, num(spec.lengths[i]));
+      return violation({"robot.lengths", i + 1}, std::string("a section length must be ") + longest, num(spec.lengths[i]));
   }
   if (!spec.section_charts.empty() && static_cast<int>(spec.section_charts.size()) != n)
     return violation({"robot.section_charts"}, "give one chart per section (" + to_string(n) + ") or none",
@@ -347,7 +367,7 @@ BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
     if (!isfinite(sp.length) || !(sp.length > S(0)))
       return violation({"robot.spacers", at, ".length"}, "must be finite and > 0 m", num(sp.length));
     if (!(sp.length <= max_arc_length<S>()))
-      return violation({"robot.spacers", at, ".length"}, "must be " + longest, num(sp.length));
+      return violation({"robot.spacers", at, ".length"}, std::string("must be ") + longest, num(sp.length));
     for (std::size_t j = 0; j < k; ++j)
       if (spec.spacers[j].after == sp.after)
         return violation({"robot.spacers", at, ".after"},
@@ -357,10 +377,10 @@ BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
   }
   if (!detail::is_rotation(spec.base_rotation)) return violation({"robot.base_rotation"}, "must be a proper rotation matrix");
   if (!spec.base_position.allFinite() || !(spec.base_position.cwiseAbs().maxCoeff() <= max_arc_length<S>()))
-    return violation({"robot.base_position"}, "must be finite, each coordinate " + longest);
+    return violation({"robot.base_position"}, std::string("must be finite, each coordinate ") + longest);
   if (!detail::is_rotation(spec.tool_rotation)) return violation({"robot.tool_rotation"}, "must be a proper rotation matrix");
   if (!spec.tool_offset.allFinite() || !(spec.tool_offset.cwiseAbs().maxCoeff() <= max_arc_length<S>()))
-    return violation({"robot.tool_offset"}, "must be finite, each coordinate " + longest);
+    return violation({"robot.tool_offset"}, std::string("must be finite, each coordinate ") + longest);
 
   const int cables = static_cast<int>(spec.cables.size());
   if (N != Dynamic && cables > kMaxCablesPerSection * N)
@@ -377,7 +397,11 @@ BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
   if (!spec.shared_holes) {
     // Every cable passes through the disks of section 1, so no two may share (r, sigma).
     const S tol = std::is_same<S, float>::value ? S(1e-6) : S(1e-12);
-    const std::pair<int, int> shared = detail::first_shared_hole(spec.cables, tol);
+    // A fixed-size model holds at most kMaxCablesPerSection N cables (checked above): the
+    // plain loop over the pairs is bounded there and the smaller code.
+    std::pair<int, int> shared;
+    if constexpr (N == Dynamic) shared = detail::first_shared_hole(spec.cables, tol);
+    else shared = detail::first_shared_hole_pairwise(spec.cables, tol);
     if (shared.first >= 0) {
       const int a = shared.first, b = shared.second;
       const CableSpec<S>& ca = spec.cables[a];

@@ -30,7 +30,9 @@ struct PathPoint {
 /// The paper's eq. (24): x = 0.6 + 0.2 sin t, y = 0.1 + 0.5 cos t, z = 0.4 - 0.1 cos t [m], t [s].
 template <typename S>
 struct PaperPath {
-  PathPoint<S> operator()(S t) const {
+  // Inlined into the step that evaluates it three times (GCC stopped doing so by itself when
+  // the step grew: 14 instructions a step, docs/benchmarks.md).
+  CCR_ALWAYS_INLINE PathPoint<S> operator()(S t) const {
     S st, ct;
     detail::sincos(t, st, ct);
     return {Vec3<S>(S(0.6) + S(0.2) * st, S(0.1) + S(0.5) * ct, S(0.4) - S(0.1) * ct),
@@ -166,7 +168,7 @@ using AnyPath = std::variant<PaperPath<S>, CirclePath<S>, LinePath<S>, WaypointP
 
 /// Evaluates a path: a callable returning PathPoint, or an AnyPath.
 template <typename S, typename Path>
-PathPoint<S> evaluate_path(const Path& path, S t) {
+CCR_ALWAYS_INLINE PathPoint<S> evaluate_path(const Path& path, S t) {
   return path(t);
 }
 template <typename S>

@@ -13,6 +13,8 @@
 /// by Rz(theta), written without 1/kappa so that it is exact at and near straight.
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <type_traits>
 
@@ -39,6 +41,26 @@ template <typename S>
 CCR_ALWAYS_INLINE S max_arc_length() {
   using T = typename lane_scalar<S>::type;
   return S(std::numeric_limits<T>::max() / T(1073741824));
+}
+
+/// 0 < s < max_arc_length() (false for NaN): an arc length a section takes. For float and
+/// double in one integer comparison of the bits (the positive numbers order as their bit
+/// patterns; zero, the negative numbers and NaN of either sign wrap above the bound once 1
+/// is subtracted); the paper chart tests it per section and evaluation (docs/benchmarks.md).
+/// For lanes, a mask of the two comparisons.
+template <typename S>
+CCR_ALWAYS_INLINE auto arc_length_in_range(S s) {
+  if constexpr (std::is_same<S, double>::value || std::is_same<S, float>::value) {
+    using Bits = std::conditional_t<sizeof(S) == sizeof(std::uint64_t), std::uint64_t, std::uint32_t>;
+    static_assert(sizeof(Bits) == sizeof(S), "IEEE binary32 or binary64");
+    const S longest = max_arc_length<S>();
+    Bits bits, bound;
+    std::memcpy(&bits, &s, sizeof(S));
+    std::memcpy(&bound, &longest, sizeof(S));
+    return Bits(bits - 1) < Bits(bound - 1);
+  } else {
+    return (s > S(0)) && (s < max_arc_length<S>());
+  }
 }
 
 /// What the chain needs of one section at one configuration: its natural coordinates, arc

@@ -3,6 +3,7 @@
 /// What the CLIK solver is asked to do and how: the task, the damping, the options of
 /// eq. (17) and its limits, and their set-up check. Set-up only: nothing here runs per step.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -59,7 +60,7 @@ struct SolverOptions {
   S ik_max_step = S(0.2);                                      ///< largest |dq| per iteration (units of q)
   // Caps of the loops inside one step (docs/solver.md, "What one step costs"). A step that
   // reaches one ends with Status::cap_reached; its q is still within the hard limits.
-  int active_set_passes = 0;   ///< re-solves per evaluation for limits the clamped rate still pushes; 0: m (always enough)
+  int active_set_passes = 0;   ///< clamps per evaluation for limits the clamped rate still pushes; 0: m (always enough)
   int travel_sweeps = 4;       ///< cable-travel projection evaluations per step (each one FK pass, then a correction but for the last), >= 1
   int travel_halvings = 30;    ///< bisection halvings of the step when the sweeps do not converge (each one FK pass), >= 1
 };
@@ -76,8 +77,15 @@ BuildResult check_solver_options(const Model<S, N>& model, const SolverOptions<S
   // Eigen's blocked kernels into a firmware image).
   Eigen::Matrix<S, 6, 6> K = Eigen::Matrix<S, 6, 6>::Identity();
   K.topLeftCorner(r, r) = o.gain.topLeftCorner(r, r);
-  if (((K - K.transpose()).cwiseAbs().maxCoeff()) > S(1e-9) * (S(1) + K.cwiseAbs().maxCoeff()))
-    return violation({"solver.gain"}, "Kp must be symmetric");
+  // The largest |K - K^T| and |K| entries by a loop (K is finite: exact in any order);
+  // Eigen's two unrolled 36-entry reductions took 0.8 KiB of a Cortex-M4F image.
+  S asymmetry = S(0), largest = S(0);
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) {
+      asymmetry = std::max(asymmetry, std::abs(K(i, j) - K(j, i)));
+      largest = std::max(largest, std::abs(K(i, j)));
+    }
+  if (asymmetry > S(1e-9) * (S(1) + largest)) return violation({"solver.gain"}, "Kp must be symmetric");
   Eigen::LLT<Eigen::Matrix<S, 6, 6>> llt(K);
   if (llt.info() != Eigen::Success) return violation({"solver.gain"}, "Kp must be positive definite");
   if (!std::isfinite(o.damping) || o.damping < S(0)) return violation({"solver.damping"}, "must be finite and >= 0");

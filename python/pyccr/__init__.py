@@ -50,9 +50,15 @@ try:
         SampledPath,
         Scenario,
         Solver,
+        StaticsBatchResult,
+        StaticsResult,
+        StaticsStatus,
         Status,
         StepResult,
         Task,
+        TensionBatchResult,
+        TensionResult,
+        TensionStatus,
         TipJacobians,
         WaypointPath,
         __version__,
@@ -81,8 +87,10 @@ try:
             return format(int(self), spec)
         return format(self.name, spec)
 
-    Status.__str__ = _status_str
-    Status.__format__ = _status_format
+    for _enum in (Status, StaticsStatus, TensionStatus):
+        _enum.__str__ = _status_str
+        _enum.__format__ = _status_format
+    del _enum
 except ModuleNotFoundError as _missing:
     if _missing.name != f"{__name__}._pyccr":
         raise
@@ -122,9 +130,15 @@ __all__ = [
     "SampledPath",
     "Scenario",
     "Solver",
+    "StaticsBatchResult",
+    "StaticsResult",
+    "StaticsStatus",
     "Status",
     "StepResult",
     "Task",
+    "TensionBatchResult",
+    "TensionResult",
+    "TensionStatus",
     "TipJacobians",
     "WaypointPath",
     "__version__",

@@ -152,7 +152,19 @@ class Robot:
         plane_angles: Optional[ArrayLike] = None,
         spacers: Optional[Sequence[Tuple[int, float]]] = None,
         spool_radius: Optional[Union[float, ArrayLike]] = None,
+        mechanics: Optional[Dict[str, Any]] = None,
     ) -> None: ...
+    @property
+    def mechanics(self) -> Optional[Dict[str, Any]]: ...  # the statics' mechanics (docs/statics.md), or None
+    # statics (order 0)
+    def statics(self, tau: ArrayLike, *, wrench: Optional[ArrayLike] = None, gravity: Optional[ArrayLike] = None,
+                x0: Optional[ArrayLike] = None) -> StaticsResult: ...
+    def tensions(self, q: ArrayLike, *, wrench: Optional[ArrayLike] = None,
+                 gravity: Optional[ArrayLike] = None) -> TensionResult: ...
+    def statics_batch(self, tau: ArrayLike, *, wrenches: Optional[ArrayLike] = None,
+                      gravity: Optional[ArrayLike] = None, warm_start: bool = True) -> StaticsBatchResult: ...
+    def tensions_batch(self, q: ArrayLike, *, wrenches: Optional[ArrayLike] = None,
+                       gravity: Optional[ArrayLike] = None) -> TensionBatchResult: ...
     @property
     def spool_radius(self) -> Optional[F64]: ...  # (k,) [m], or None
     @property
@@ -318,6 +330,53 @@ class RateResult(_Convention):
     def qdot(self) -> F64: ...  # (m,)
     @property
     def status(self) -> Status: ...
+
+class StaticsStatus(enum.IntEnum):
+    converged = 0
+    cap_reached = 1
+    unstable = 2
+    invalid_input = 3
+
+class TensionStatus(enum.IntEnum):
+    ok = 0
+    infeasible = 1
+    cap_reached = 2
+    invalid_input = 3
+
+class StaticsResult(_Convention):
+    status: StaticsStatus
+    iterations: int
+    load_steps: int
+    load_factor: float
+    strains: F64  # (size of x,): per section u_x, u_y, u_z [1/m] (and eps)
+    q: F64  # (m,)
+    q_status: Status
+    tip_position: F64  # (3,) [m], world
+    tip_rotation: F64  # (3, 3)
+    base_wrench: F64  # (6,) [N, N m], base frame
+
+class TensionResult(_Convention):
+    status: TensionStatus
+    tensions: F64  # (k,) [N]
+    strains: F64
+    binding_cable: int  # from 0; -1 none
+    at_upper: bool
+    residual: float
+    iterations: int
+
+class StaticsBatchResult:
+    status: NDArray[np.int8]  # (K,) StaticsStatus codes
+    iterations: NDArray[np.int32]
+    load_factor: F64
+    strains: F64  # (K, size of x)
+    tip_position: F64  # (K, 3)
+    base_wrench: F64  # (K, 6)
+
+class TensionBatchResult:
+    status: NDArray[np.int8]  # (K,) TensionStatus codes
+    tensions: F64  # (K, k)
+    binding_cable: NDArray[np.int32]
+    residual: F64
 
 class StepResult(_Convention):
     @property

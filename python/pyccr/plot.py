@@ -25,6 +25,13 @@ instants, computed by ccr's forward kinematics), and writes into DIR:
 ``robot_3d.png``               the robot at a few instants of the frames file:
                                backbone, disks and cables (needs the sidecar and
                                the frames file; skipped with a note without them)
+``tensions.png``               a statics run (a [mechanics] table): the cable
+                               tensions of each section over time
+``loaded_robot.png``           a statics run: the kinematic and the loaded tip
+                               paths, and at a few instants the robot as the
+                               kinematics put it (frames file) beside the robot
+                               under its loads (computed with the extension,
+                               skipped with a note without it)
 ``robot.gif``                  with ``--animate``: the robot, its disks and cables
                                at every instant of the frames file, the desired
                                path drawn
@@ -68,6 +75,7 @@ __all__ = [
     "frames_path",
     "robot_from_sidecar",
     "configurations",
+    "loads_at",
     "hole_paths",
     "draw_robot",
     "plot_run",
@@ -81,6 +89,13 @@ __all__ = [
 
 _CABLE_COLUMN = re.compile(r"^dL(\d+)_(\d+)_m$")
 _SECTION_COLUMN = re.compile(r"^kappa(\d+)_1pm$")
+_TENSION_COLUMN = re.compile(r"^tau(\d+)_(\d+)_N$")
+# The sidecar's mechanics (the scenario's JSON) by the keys of Robot(mechanics=...).
+_MECHANICS_KEYS = {"youngs_modulus_Pa": "youngs_modulus", "shear_modulus_Pa": "shear_modulus",
+                   "poisson_ratio": "poisson_ratio", "outer_radius_m": "outer_radius", "inner_radius_m": "inner_radius",
+                   "bending_stiffness_Nm2": "bending_stiffness", "torsional_stiffness_Nm2": "torsional_stiffness",
+                   "axial_stiffness_N": "axial_stiffness", "mass_per_length_kgpm": "mass_per_length",
+                   "disk_mass_kg": "disk_mass", "extensible": "extensible"}
 
 
 def _pyplot():
@@ -372,7 +387,39 @@ def robot_from_sidecar(sidecar: dict):
         section_charts=sidecar.get("section_charts"),
         plane_angles=sidecar.get("plane_angles_rad"),
         spacers=[(int(sp["after"]), float(sp["length_m"])) for sp in sidecar.get("spacers") or []] or None,
+        mechanics=_mechanics_from_sidecar(sidecar),
     )
+
+
+def _mechanics_from_sidecar(sidecar: dict) -> Optional[dict]:
+    """The Robot(mechanics=...) dict of a statics run's sidecar, or None."""
+    mech = (sidecar.get("scenario") or {}).get("mechanics")
+    if not mech:
+        return None
+    sections = mech.get("sections") or []
+    out = {key: [s[field] for s in sections] for field, key in _MECHANICS_KEYS.items()}
+    tensions = mech.get("tensions") or []
+    if tensions:
+        out["tau_min"] = [t["tau_min_N"] for t in tensions]
+        out["tau_max"] = [math.inf if t["tau_max_N"] is None else t["tau_max_N"] for t in tensions]  # JSON: inf as null
+    return out
+
+
+def loads_at(sidecar: dict, t) -> Tuple[np.ndarray, np.ndarray]:
+    """The [load] table of a statics run's sidecar at times t (K,): wrenches (K, 6) = (tip
+    force [N], tip moment [N m]) and gravity (K, 3) [m/s^2], base frame; linear between the
+    table's times, held outside (as the run)."""
+    load = (sidecar.get("scenario") or {}).get("load") or {}
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    times = np.asarray(load.get("times_s") or [], dtype=float)
+
+    def series(key):
+        v = np.asarray(load.get(key) or [[0.0, 0.0, 0.0]], dtype=float).reshape(-1, 3)
+        if len(v) == 1:
+            return np.tile(v[0], (len(t), 1))
+        return np.stack([np.interp(t, times, v[:, j]) for j in range(3)], axis=1)
+
+    return np.hstack([series("tip_force_N"), series("tip_moment_Nm")]), series("gravity_mps2")
 
 
 def configurations(run: Dict[str, np.ndarray], robot) -> np.ndarray:
@@ -560,6 +607,7 @@ def plot_run(csv_path, out_dir, sidecar_path=None, instants: int = 5, frames_fil
 
     written.append(_time_plot(plt, out, "arc_lengths.png", t, [(run[f"s{i}_m"], f"s{i}") for i in sections],
                               "arc length [m]", "Arc lengths s = beta / kappa"))
+    written += _statics_figures(plt, out, run, robot, instants)
 
     if robot is not None:
         sidecar, frames = robot
@@ -579,6 +627,89 @@ def plot_run(csv_path, out_dir, sidecar_path=None, instants: int = 5, frames_fil
         _save_figure(fig, written[-1], dpi=120)
         plt.close(fig)
     return written
+
+
+def _statics_figures(plt, out: Path, run: Dict[str, np.ndarray], robot, instants: int) -> List[Path]:
+    """A statics run's figures (its CSV has tau{i}_{k}_N and xl_m yl_m zl_m): the tensions
+    over time, and the loaded robot beside the kinematic one. robot: (sidecar, frames) or None."""
+    taus: Dict[int, List[int]] = {}
+    for name in run:
+        m = _TENSION_COLUMN.match(name)
+        if m:
+            taus.setdefault(int(m.group(1)), []).append(int(m.group(2)))
+    if not taus or "xl_m" not in run:
+        return []
+    t = run["t_s"]
+    written = []
+    fig, axes = plt.subplots(1, len(taus), figsize=(5.5 * len(taus), 4), sharex=True, squeeze=False)
+    for a, (i, ks) in zip(axes[0], sorted(taus.items())):
+        for k in ks:
+            a.plot(t, run[f"tau{i}_{k}_N"], label=f"cable {k}")
+        a.set_title(f"Section {i}: cable tensions (without load)")
+        a.set_xlabel("t [s]")
+        a.set_ylabel("tension [N] (>= 0 pulls)")
+        a.grid(True, alpha=0.3)
+        a.legend()
+    fig.tight_layout()
+    written.append(out / "tensions.png")
+    _save_figure(fig, written[-1], dpi=120)
+    plt.close(fig)
+
+    kinematic = np.stack([run["x_m"], run["y_m"], run["z_m"]], axis=1)
+    loaded = np.stack([run["xl_m"], run["yl_m"], run["zl_m"]], axis=1)
+    fig = plt.figure(figsize=(7, 6))
+    ax = fig.add_subplot(projection="3d")
+    ax.plot(*kinematic.T, "k:", lw=1, label="tip, kinematic")
+    ax.plot(*loaded.T, "C3", lw=1.5, label="tip, loaded")
+    points = [kinematic, loaded]
+    title = "Loaded tip beside the kinematic one"
+    if robot is not None:
+        sidecar, frames = robot
+        cables = _cable_list(sidecar)
+        g = frames["g"]
+        picks = np.unique(np.linspace(0, len(g) - 1, max(1, min(instants, len(g)))).round().astype(int))
+        rows = [int(np.argmin(np.abs(t - frames["t"][k]))) for k in picks]
+        loaded_g = _loaded_frames(sidecar, run, taus, rows)
+        for c, (k, row) in enumerate(zip(picks, rows)):
+            draw_robot(ax, g[k], frames["seg_end"], cables, color="0.6", alpha=0.5,
+                       label="kinematic" if c == 0 else None)
+            points.append(g[k][:, 12:15])
+            if loaded_g is not None:
+                draw_robot(ax, loaded_g["g"][c], loaded_g["seg_end"], cables, color=f"C{c % 10}", alpha=0.9,
+                           label=f"loaded, t = {t[row]:.2f} s")
+                points.append(loaded_g["g"][c][:, 12:15])
+        title = "The robot under its loads (colour) and as the kinematics put it (grey)" if loaded_g is not None \
+            else "Loaded tip beside the kinematic robot (the loaded shapes need the extension)"
+    _equal_3d(ax, np.concatenate(points))
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=7, loc="upper left")
+    fig.tight_layout()
+    written.append(out / "loaded_robot.png")
+    _save_figure(fig, written[-1], dpi=120)
+    plt.close(fig)
+    return written
+
+
+def _loaded_frames(sidecar: dict, run: Dict[str, np.ndarray], taus: Dict[int, List[int]], rows: List[int]):
+    """The frames (as read_frames gives them) of the loaded robot at the given rows of a
+    statics run: its tensions and the sidecar's loads through Robot.statics. None without
+    the compiled extension."""
+    try:
+        robot = robot_from_sidecar(sidecar)
+    except (ImportError, AttributeError):  # no compiled extension (pyccr/__init__.py then has no Robot)
+        return None
+    names = [f"tau{i}_{k}_N" for i, ks in sorted(taus.items()) for k in ks]  # the model's cable order
+    t = run["t_s"][rows]
+    wrenches, gravity = loads_at(sidecar, t)
+    Q = np.array([robot.statics([run[n][row] for n in names], wrench=wrenches[j], gravity=gravity[j]).q
+                  for j, row in enumerate(rows)])
+    with tempfile.TemporaryDirectory() as d:
+        path = Path(d) / "loaded_frames.json"
+        robot.write_frames(str(path), Q, t)
+        return read_frames(path)
 
 
 def _robot_files(csv_path, sidecar_path, frames_file, what: str) -> Optional[Tuple[dict, dict]]:

@@ -21,6 +21,11 @@ settings.load_profile(os.environ.get("CCR_HYPOTHESIS_PROFILE", "ccr"))
 ROOT = Path(__file__).resolve().parents[2]
 
 
+def pytest_configure(config):
+    # pytest-xdist registers it; without xdist (a plain `pytest`) the mark is a no-op.
+    config.addinivalue_line("markers", "xdist_group(name): run these tests on one xdist worker (--dist loadgroup)")
+
+
 def rot_z(a: float) -> np.ndarray:
     c, s = math.cos(a), math.sin(a)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])

@@ -10,6 +10,7 @@ import importlib.util
 import json
 import math
 import os
+import re
 import signal
 import socket
 import subprocess
@@ -25,13 +26,16 @@ import pyccr
 
 tomllib = pytest.importorskip("tomllib" if sys.version_info >= (3, 11) else "tomli")
 design = pytest.importorskip("pyccr.design")
-from pyccr.design import (Design, DesignError, DesignSpace, Problem, SearchSettings, Targets, evaluate,  # noqa: E402
+from pyccr.design import (Design, DesignError, DesignSpace, Problem, Region, SearchSettings, Targets, evaluate,  # noqa: E402
                           load_design, pareto_front, run_in_process, search)
 
 ROOT = Path(__file__).resolve().parents[2]
 needs_search = pytest.mark.skipif(not all(importlib.util.find_spec(m) for m in ("optuna", "dask", "distributed")),
                                   reason="the search needs the [design] extra (optuna, dask, distributed)")
 ENDOSCOPE = ROOT / "scenarios" / "design_endoscope.toml"
+# One pytest-xdist worker runs the whole module (scripts/test.sh: --dist loadgroup), so its
+# module fixtures (the reference search, the LocalCluster) are made once.
+pytestmark = pytest.mark.xdist_group("design")
 
 
 def arc(L: float, beta: float, theta: float):
@@ -168,6 +172,89 @@ def test_evaluation_is_bit_for_bit_repeatable():
     problem, _ = load_design(ENDOSCOPE)
     d = Design((0.05, 0.06, 0.04), 0.002, 8, 1.5, 0.01)
     assert evaluate(problem, d, seed=3).to_json() == evaluate(problem, d, seed=3).to_json()
+
+
+# ---- regions and volume --------------------------------------------------------------------
+
+def test_a_box_region_is_the_grid_of_cell_centres():
+    # 20 x 10 mm, flat in z: cells of edge sqrt(200 / 8) = 5 mm, so 4 x 2 x 1.
+    r = Region(box=([0.0, 0.0, 0.1], [0.02, 0.01, 0.1]), count=8)
+    x, y = np.meshgrid([0.0025, 0.0075, 0.0125, 0.0175], [0.0025, 0.0075], indexing="ij")
+    np.testing.assert_allclose(r.points, np.column_stack([x.ravel(), y.ravel(), np.full(8, 0.1)]), rtol=0, atol=1e-15)
+    cube = Region(box=([-0.01, -0.01, 0.05], [0.01, 0.01, 0.07]), count=27).points
+    assert cube.shape == (27, 3) and len(np.unique(cube[:, 0])) == 3
+    assert (cube >= [-0.01, -0.01, 0.05]).all() and (cube <= [0.01, 0.01, 0.07]).all()
+    np.testing.assert_allclose(cube.mean(axis=0), [0.0, 0.0, 0.06], atol=1e-15)
+    assert Region(box=([0.0, 0.0, 0.1], [0.0, 0.0, 0.1]), count=5).points.shape == (1, 3)  # a point
+
+
+def test_a_region_counts_the_points_on_the_reachable_surface():
+    """One fixed-length section reaches only the surface of its arcs' tips (eq. 2): three of
+    them are reached, the same three pulled 5 % toward the base (off the surface: r(beta) =
+    2 L sin(beta / 2) / beta at the angle beta / 2 from the axis is one-to-one) are not."""
+    on = [arc(0.1, b, t)[0] for b, t in ((0.5, 0.3), (1.0, -1.2), (1.5, 2.5))]
+    problem = one_section(region=Region(cloud=on + [0.95 * p for p in on]), tolerance=1e-3)
+    assert problem.targets.points.shape == (0, 3) and problem.targets.task_points.shape == (6, 3)
+    e = evaluate(problem, ONE)
+    assert e.reached == [True, True, True, False, False, False] and e.coverage == 0.5
+    for k in range(3):
+        assert np.linalg.norm(ONE.robot().tip_position(e.q[k]) - on[k]) <= 1e-3
+
+
+def test_points_with_directions_and_a_region_without():
+    tip, tangent = arc(0.1, 0.8, 0.0)
+    targets = Targets(points=[tip], directions=[tangent], region=Region(cloud=[arc(0.1, 1.2, 1.0)[0]]))
+    assert targets.direction(0) is not None and targets.direction(1) is None
+    e = evaluate(one_section(points=[tip], directions=[tangent], region=Region(cloud=[arc(0.1, 1.2, 1.0)[0]]),
+                             angle_tolerance=math.radians(2.0)), ONE)
+    assert e.reached == [True, True]
+
+
+def test_region_in_a_design_file(tmp_path):
+    (tmp_path / "cavity.csv").write_text("x,y,z\n0.0,0.0,0.1\n0.01,0.0,0.09\n")
+    base = GOOD.replace('points = [[0.0, 0.05, 0.12]]', 'region = { cloud = "cavity.csv" }')
+    path = tmp_path / "d.toml"
+    path.write_text(base)
+    problem, _ = load_design(path)
+    np.testing.assert_allclose(problem.targets.task_points, [[0.0, 0.0, 0.1], [0.01, 0.0, 0.09]], rtol=0, atol=0)
+    path.write_text(GOOD.replace('points = [[0.0, 0.05, 0.12]]',
+                                 'region = { box = [[-0.01, -0.01, 0.1], [0.01, 0.01, 0.12]], points = 8 }'))
+    assert load_design(path)[0].targets.task_points.shape == (8, 3)
+
+
+@pytest.mark.parametrize("region, message", [
+    ('{ box = [[0.01, 0.0, 0.1], [0.0, 0.0, 0.1]] }', "targets.region.box: lo x 0.01 > hi x 0.0"),
+    ('{ box = [[0.0, 0.0, 0.1], [0.01, 0.0, 0.1]], points = 0 }', "targets.region.points: must be an integer in 1..10000"),
+    ('{ box = [[0.0, 0.0, 0.1], [0.01, 0.0, 0.1]], cloud = [[0.0, 0.0, 0.1]] }', "targets.region: give box"),
+    ('{ cloud = [[0.0, nan, 0.1]] }', "targets.region.cloud[0]: must be finite"),
+    ('{ cloud = "missing.csv" }', "targets.region.cloud: cannot read"),
+    ('{ cloud = "bad.csv" }', "line 2: expected three numbers x, y, z [m]"),
+    ('{ cloud = [[0.0, 0.0, 0.5]] }', "targets.region point 0 [0.0, 0.0, 0.5]: 0.5 m from the base, beyond"),
+    ('{ size = 3 }', "targets.region.size: unknown key"),
+])
+def test_bad_regions_name_the_field(tmp_path, region, message):
+    (tmp_path / "bad.csv").write_text("0.0,0.0,0.1\n0.0,0.1\n")
+    path = tmp_path / "d.toml"
+    path.write_text(GOOD.replace('points = [[0.0, 0.05, 0.12]]', f"region = {region}"))
+    with pytest.raises(DesignError, match=re.escape(message)):
+        load_design(path)
+
+
+def test_volume_when_asked_is_the_designs_workspace_volume():
+    """Two sections of 50 mm: the figure Robot.workspace gives for the same robot, samples,
+    seed and voxel (its accuracy against closed forms is test_workspace's), inside the ball
+    of the robot's length."""
+    space = DesignSpace(sections=(2,), length=(0.05, 0.05), hole_radius=(0.003, 0.003), beta_max=(1.5, 1.5))
+    d = Design((0.05, 0.05), 0.003, 10, 1.5)
+    plain = evaluate(Problem(space, Targets(points=[[0.0, 0.0, 0.1]])), d)
+    assert math.isnan(plain.volume)
+    e = evaluate(Problem(space, Targets(points=[[0.0, 0.0, 0.1]], volume_samples=20000, volume_voxel=0.004)), d, seed=2)
+    ball = 4.0 / 3.0 * math.pi * 0.1 ** 3
+    assert 0.0 < e.volume < ball
+    direct = d.robot().workspace(20000, seed=2, voxel=0.004, keep=0, threads=1)["corrected_volume"]
+    assert e.volume == direct
+    with pytest.raises(DesignError, match=re.escape("targets.volume.samples: must be an integer in 0..10^8")):
+        Targets(points=[[0.0, 0.0, 0.1]], volume_samples=-1)
 
 
 # ---- the search -------------------------------------------------------------------------

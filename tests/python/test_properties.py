@@ -28,8 +28,10 @@ import pyccr
 SPECIAL = [0.0, -0.0, math.nan, math.inf, -math.inf, 5e-324, -5e-324, 1e-300, 1e-12, 1e300, -1e300,
            1.7976931348623157e308]
 
-CHARTS = ["paper", "inextensible", "exponential", "exponential_extensible"]
-DOF_PER_SECTION = {"paper": 3, "inextensible": 2, "exponential": 2, "exponential_extensible": 3}
+#: Every kind of section the library registers (pyccr.section_kinds(): a new kind is tested here as it lands).
+KINDS = {kind["name"]: kind for kind in pyccr.section_kinds()}
+CHARTS = list(KINDS)
+DOF_PER_SECTION = {name: len(kind["variables"]) for name, kind in KINDS.items()}
 
 
 def any_float():
@@ -109,7 +111,7 @@ def robot_for(chart: str, n: int, angles: str = "absolute", cables: bool = True,
 def robots(draw):
     chart = draw(st.sampled_from(CHARTS))
     n = draw(st.integers(1, 6))
-    angles = "absolute" if chart.startswith("exponential") else draw(st.sampled_from(["absolute", "relative"]))
+    angles = draw(st.sampled_from(["absolute", "relative"])) if KINDS[chart]["relative_angles"] else "absolute"
     return robot_for(chart, n, angles, cables=draw(st.booleans()), dynamic=draw(st.booleans()))
 
 
@@ -122,14 +124,10 @@ def valid_q(draw, robot):
         beta = draw(st.floats(1e-6, 3.0)) * draw(st.sampled_from([1.0, -1.0]))
         theta = draw(st.floats(-10.0, 10.0))
         s = L * draw(st.floats(0.2, 3.0))
-        if robot.chart == "paper":
-            q += [beta / s, beta, theta]
-        elif robot.chart == "inextensible":
-            q += [beta, theta]
-        elif robot.chart == "exponential":
-            q += [beta * math.cos(theta), beta * math.sin(theta)]
-        else:
-            q += [beta * math.cos(theta), beta * math.sin(theta), s]
+        # The same shape in each kind's own variables (pyccr.section_kinds() names them).
+        value = {"kappa": beta / s, "beta": beta, "theta": theta, "u": beta * math.cos(theta),
+                 "v": beta * math.sin(theta), "s": s}
+        q += [value[name] for name in KINDS[robot.section_charts[i]]["variables"]]
     return np.array(q)
 
 
@@ -148,7 +146,7 @@ def test_robot_construction(lengths, form, chart, angles, dynamic):
     finite_positive = len(lengths) > 0 and all(math.isfinite(x) and x > 0 for x in np.asarray(lengths, np.float64)
                                                .astype(np.float32 if form == "float32" else np.float64))
     valid = (finite_positive and form != "object" and chart != "banana"
-             and not (chart.startswith("exponential") and angles == "relative"))
+             and not (angles == "relative" and not KINDS[chart]["relative_angles"]))
     note(f"ok={ok} valid={valid} result={r}")
     assert ok == valid, f"Robot({lengths!r}, form={form}, chart={chart}, angles={angles}): {r}"
     if ok:

@@ -137,8 +137,12 @@ def test_ccr_sim_run_scenario_and_solver_run_agree(source, overrides, tmp_path):
     solver = pyccr.Solver(robot, sc.task, **sc.solver_options)
     mine = solver.run(sc.path, sc.q0, sc.t0, sc.t_end, record_every=sc.decimation, start_on_path=sc.start_on_path)
 
-    # The columns: one list, the three ways and the scenario's own.
-    assert header == list(run) == list(mine) == sc.columns
+    # The columns: one list, the three ways and the scenario's own. Solver.run carries no
+    # loads: a statics scenario's (a [mechanics] table) tension and loaded-tip columns,
+    # after every kinematic one, are ccr_sim's and run_scenario's only.
+    assert header == list(run) == sc.columns
+    assert list(mine) == header[:len(mine)] == robot.columns(sc.task)
+    assert len(mine) == len(header) or robot.mechanics is not None
     rows = len(sim["t_s"])
     assert rows == len(run["t_s"]) == len(mine["t_s"]) > 2
     # ccr_sim and run_scenario: the same run and rows, bit for bit (%.17g reads back exactly).
@@ -146,7 +150,7 @@ def test_ccr_sim_run_scenario_and_solver_run_agree(source, overrides, tmp_path):
         np.testing.assert_array_equal(np.asarray(run[name], dtype=float), sim[name], err_msg=name)
     # Solver.run: the same trajectory through its own model and loop (rounding apart; the
     # cable accelerations, differences of speeds over dt, carry it 1 / dt larger).
-    for name in header:
+    for name in mine:
         if name != "status":
             atol = 1e-10 if name.startswith("aL") else 1e-13
             np.testing.assert_allclose(mine[name], run[name], rtol=1e-12, atol=atol, err_msg=name)

@@ -70,5 +70,21 @@ class SpdSolver<S, 3> {
   S l00_ = S(1), l10_ = S(0), l20_ = S(0), l11_ = S(1), l21_ = S(0), l22_ = S(1);
 };
 
+/// x <- (L L^T)^-1 x for the k x k lower triangle L of factor (a Cholesky factor built in
+/// place, sizes known at run time only): the forward then the backward substitution.
+template <typename Factor, typename Vector>
+void cholesky_solve_in_place(const Factor& factor, int k, Vector& x) {
+  for (int a = 0; a < k; ++a) {
+    auto y = x[a];
+    for (int c = 0; c < a; ++c) y -= factor(a, c) * x[c];
+    x[a] = y / factor(a, a);
+  }
+  for (int a = k - 1; a >= 0; --a) {
+    auto y = x[a];
+    for (int c = a + 1; c < k; ++c) y -= factor(c, a) * x[c];
+    x[a] = y / factor(a, a);
+  }
+}
+
 }  // namespace detail
 }  // namespace ccr

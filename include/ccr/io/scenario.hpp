@@ -37,6 +37,19 @@ class OverrideError : public ScenarioError {
   explicit OverrideError(const std::string& message) : ScenarioError(message) {}
 };
 
+/// The loads of a statics run (the [load] table), in the robot's base frame: the tip wrench
+/// at the tool point and gravity, each constant or varying over time (linear between the
+/// given times, held before the first and after the last).
+struct LoadSchedule {
+  std::vector<double> times;                 ///< [s], increasing; empty: every load constant
+  std::vector<Vec3<double>> tip_force{Vec3<double>::Zero()};   ///< [N]: one (constant) or one per time
+  std::vector<Vec3<double>> tip_moment{Vec3<double>::Zero()};  ///< [N m]: one or one per time
+  std::vector<Vec3<double>> gravity{Vec3<double>::Zero()};     ///< [m/s^2]: one or one per time
+
+  /// The loads at time t [s].
+  void at(double t, Vec3<double>& force, Vec3<double>& moment, Vec3<double>& g) const;
+};
+
 /// A validated, fully resolved scenario: every default filled in.
 struct Scenario {
   std::string name;                       ///< `name`, default the source's stem ("paper")
@@ -45,7 +58,8 @@ struct Scenario {
   std::string scenario_file;              ///< the scenario file read (load_scenario_file), else empty
   std::vector<std::string> overrides;     ///< the `key.path=value` overrides applied, in order
 
-  ccr::RobotSpec<double> robot;           ///< lengths, chart, angles, transforms, cables (sorted by section), limits
+  ccr::RobotSpec<double> robot;           ///< lengths, chart, angles, transforms, cables (sorted by section), limits, mechanics
+  LoadSchedule load;                      ///< the [load] table (statics runs only)
   std::string cable_layout = "paper";     ///< "paper", "constant_disks", "varied_disks", "explicit" or "none"
 
   ccr::Task task = ccr::Task::position;   ///< solver.task
@@ -64,6 +78,10 @@ struct Scenario {
 
   /// The files the run reads (scenario_file, path_file; those not empty): no output may replace them.
   std::vector<std::string> input_files() const;
+
+  /// True when the run evaluates the statics (the file has a [mechanics] table): the
+  /// tension and loaded-tip columns are written.
+  bool statics() const { return !robot.mechanics.sections.empty(); }
 
   /// Number of RK4 steps of the run (ccr::run_step_count: ceil((t_end - t0) / dt), the last shorter).
   long steps() const;

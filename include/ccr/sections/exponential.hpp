@@ -25,7 +25,7 @@ struct ExponentialKind {
     const S s = Extensible ? q[2] : L0;
     // s beta^2 = s (u^2 + v^2) finite rejects a NaN or infinite u or v and bends so large
     // (above ~1e154 rad at s ~ 1 m) that beta^2 or the Jacobian's s u v products overflow.
-    const auto valid = finite_values(s * (q[0] * q[0] + q[1] * q[1])) && (s > S(0)) && (s < max_arc_length<S>());
+    const auto valid = finite_values(s * (q[0] * q[0] + q[1] * q[1])) && arc_length_in_range(s);
     if (!any_lane(valid)) return section_status(valid);
     evaluate_section(s, q[0], q[1], st);
     return section_status(valid);

@@ -34,7 +34,7 @@ struct SectionKind<Chart::paper> {
     // s in (0, max_arc_length) also rejects kappa = 0, NaN and a non-finite bend; s / kappa
     // (the kappa column's scale, bend / kappa^2) finite rejects curvatures so small that the
     // Jacobian would overflow.
-    const auto valid = (s > S(0)) && (s < max_arc_length<S>()) && detail::finite_values(s * inv_kappa, theta_abs);
+    const auto valid = arc_length_in_range(s) && detail::finite_values(s * inv_kappa, theta_abs);
     if (!any_lane(valid)) return section_status(valid);
     S sn, ct;
     sincos(theta_abs, sn, ct);

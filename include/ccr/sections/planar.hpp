@@ -27,7 +27,7 @@ struct PlanarKind {
   template <typename S>
   static CCR_ALWAYS_INLINE StatusOf<S> calc(const S* q, S plane, S L0, SectionState<S>& st) {
     const S s = Extensible ? q[1] : L0;
-    const auto valid = finite_values(q[0], plane) && (s > S(0)) && (s < max_arc_length<S>());
+    const auto valid = finite_values(q[0], plane) && arc_length_in_range(s);
     if (!any_lane(valid)) return section_status(valid);
     S sn, ct;
     sincos(plane, sn, ct);

@@ -28,7 +28,7 @@ struct SectionKind<Chart::prismatic> {
   template <typename S>
   static CCR_ALWAYS_INLINE StatusOf<S> calc(const S* q, S, S, SectionState<S>& st) {
     const S s = q[0];
-    const auto valid = (s > S(0)) && (s < max_arc_length<S>());  // also rejects NaN and inf
+    const auto valid = arc_length_in_range(s);  // also rejects NaN and inf
     if (!any_lane(valid)) return section_status(valid);
     evaluate_section(s, S(0), S(1), S(0), st);
     return section_status(valid);

@@ -2,23 +2,26 @@
 /// \file statics/configuration.hpp
 /// The statics' strains as the kinematic configuration q of the model's section kinds, so
 /// that the rest of ccr (cables, disks, the CSV) can use an equilibrium shape. A section of
-/// strains (u, eps) is the kinds' arc of natural coordinates s = L0 (1 + eps) and bending
-/// rotation vector L0 (u_x, u_y, 0) = (-v, u, 0) (section.hpp), when it does not twist.
+/// strains (u, eps), alike in all its pieces, is the kinds' arc of natural coordinates s =
+/// L0 (1 + eps) and bending rotation vector L0 (u_x, u_y, 0) = (-v, u, 0) (section.hpp),
+/// when it does not twist. A section whose pieces differ is no arc: its projection is the
+/// arc of the pieces' mean strain.
 
 #include <cmath>
 
 #include "ccr/cables.hpp"
-#include "ccr/statics/mechanics.hpp"
+#include "ccr/statics/equilibrium.hpp"
 
 namespace ccr {
 namespace statics {
 
 /// q (size model.dof()) from strains x (size mech.size()). Status: ok; near_singular for a
 /// straight section of a theta kind (cables.hpp); unreachable where the kinds cannot
-/// represent the shape (q is then its twist-free projection): a twist |u_z| L0, an axial
-/// strain of a fixed-length kind |eps|, or a bending across a planar section's plane,
-/// beyond inverse_length_tolerance (relative); invalid_input for a wrong size or a value
-/// not finite (q unchanged).
+/// represent the shape (q is then its twist-free projection, of the pieces' mean strains): a
+/// twist |u_z| L0, an axial strain of a fixed-length kind |eps|, a bending across a planar
+/// section's plane, or pieces whose strains differ from their mean by more than
+/// inverse_length_tolerance (relative, times L0); invalid_input for a wrong size or a
+/// value not finite (q unchanged).
 template <typename S, int N, typename XV, typename DQ>
 Status configuration_from_strains(const Model<S, N>& model, const Mechanics<S, N>& mech, const XV& x,
                                   Eigen::MatrixBase<DQ>& q) noexcept {
@@ -28,11 +31,23 @@ Status configuration_from_strains(const Model<S, N>& model, const Mechanics<S, N
   Status status = Status::ok;
   S theta_prev = S(0);
   for (int i = 0; i < model.n; ++i) {
-    const int o = mech.offsets[i];
     const S L = model.lengths[i];
-    const S eps = mech.section_size(i) == 4 ? x[o + 3] : S(0);
-    const S s = L * (S(1) + eps), u = L * x[o + 1], v = -L * x[o];
-    if (abs(x[o + 2]) * L > tol) status = worst(status, Status::unreachable);
+    const int pieces = mech.pieces;
+    S mean[kStrains] = {S(0), S(0), S(0), S(0)};
+    for (int p = i * pieces; p < (i + 1) * pieces; ++p) {
+      S xp[kStrains];
+      detail::piece_strains(mech, x, p, xp);
+      for (int a = 0; a < kStrains; ++a) mean[a] += xp[a] / S(pieces);
+    }
+    for (int p = i * pieces; p < (i + 1) * pieces; ++p) {
+      S xp[kStrains];
+      detail::piece_strains(mech, x, p, xp);
+      for (int a = 0; a < kStrains; ++a)
+        if (abs(xp[a] - mean[a]) * L > tol) status = worst(status, Status::unreachable);
+    }
+    const S eps = mean[3];
+    const S s = L * (S(1) + eps), u = L * mean[1], v = -L * mean[0];
+    if (abs(mean[2]) * L > tol) status = worst(status, Status::unreachable);
     Mixed::visit(model, i, [&](auto kind) {
       using K = decltype(kind);
       if (!K::kExtensible && abs(eps) > tol) status = worst(status, Status::unreachable);

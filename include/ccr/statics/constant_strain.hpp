@@ -10,7 +10,8 @@
 /// with the Stumpff functions c_k = c_k(z), z = sigma^2 |u|^2 (c1 = sin(t)/t, c2 = (1 -
 /// cos t)/t^2, c3 = (t - sin t)/t^3, t = sqrt(z)), entire in z: exact at and near straight.
 /// section_pose carries it through a second-order jet, so that the pose's first and second
-/// derivatives by the four strains are exact (the Newton matrix of the statics needs both).
+/// derivatives by the strains are exact (the Newton matrix of the statics needs both); an
+/// inextensible section's jets carry three variables, not four.
 
 #include <cmath>
 
@@ -31,30 +32,38 @@ struct Stumpff {
   S c[3], d1[3], d2[3];
 };
 
+namespace detail {
+inline constexpr int kStumpffTerms = 12;
+/// (-1)^j / (2 j + k)! for k = 1, 2, 3 (row k - 1) and j = 0..11: the Stumpff series' coefficients.
+struct StumpffSeries {
+  double coef[3][kStumpffTerms] = {};
+  constexpr StumpffSeries() {
+    for (int k = 1; k <= 3; ++k)
+      for (int j = 0; j < kStumpffTerms; ++j) {
+        double f = 1;
+        for (int m = 2; m <= 2 * j + k; ++m) f *= m;
+        coef[k - 1][j] = (j % 2 == 0 ? 1.0 : -1.0) / f;
+      }
+  }
+};
+inline constexpr StumpffSeries kStumpffSeries{};
+}  // namespace detail
+
 /// The Stumpff functions c_1..c_3 of z >= 0 with two derivatives: the series below z = 1
-/// (14 terms: below rounding), the closed forms and their recurrences
+/// (12 terms by Horner's rule: the first left out is below 1 / 25!, far below rounding),
+/// the closed forms and their recurrences
 /// c_k' = (c_{k-1} - k c_k) / (2 z), c_k'' = (c_{k-1}' - (k + 2) c_k') / (2 z) above.
 template <typename S>
 Stumpff<S> stumpff(S z) noexcept {
   Stumpff<S> out{};
   if (z < S(1)) {
     for (int k = 1; k <= 3; ++k) {
-      // term_j = (-z)^j / (2 j + k)!
-      S fact = S(1);
-      for (int m = 2; m <= k; ++m) fact *= S(m);
       S c = S(0), d1 = S(0), d2 = S(0);
-      S zj = S(1), zj1 = S(0), zj2 = S(0);  // z^j, z^(j-1), z^(j-2) (0 for negative powers)
-      S sign = S(1);
-      for (int j = 0; j < 14; ++j) {
-        const S coef = sign / fact;
-        c += coef * zj;
-        d1 += coef * S(j) * zj1;
-        d2 += coef * S(j) * S(j - 1) * zj2;
-        zj2 = zj1;
-        zj1 = zj;
-        zj *= z;
-        sign = -sign;
-        fact *= S(2 * j + k + 1) * S(2 * j + k + 2);
+      for (int j = detail::kStumpffTerms - 1; j >= 0; --j) {
+        const S coef = S(detail::kStumpffSeries.coef[k - 1][j]);
+        c = c * z + coef;
+        if (j >= 1) d1 = d1 * z + S(j) * coef;
+        if (j >= 2) d2 = d2 * z + S(j * (j - 1)) * coef;
       }
       out.c[k - 1] = c;
       out.d1[k - 1] = d1;
@@ -86,19 +95,22 @@ Stumpff<S> stumpff(S z) noexcept {
   return out;
 }
 
-/// A section's frame at arc length sigma in its base frame, as jets in the four strains.
-template <typename S>
+/// A section's frame at arc length sigma in its base frame, as jets in its first D strains
+/// (D = 4: u and eps; D = 3: u, for an inextensible section, eps then held at x[3]).
+template <typename S, int D = kStrains>
 struct PoseJet {
-  Jet2<S, kStrains> R[3][3];
-  Jet2<S, kStrains> p[3];
+  Jet2<S, D> R[3][3];
+  Jet2<S, D> p[3];
 };
 
-/// The frame at sigma [m] of a section of strains x = (u_x, u_y, u_z, eps) (see the file comment).
-template <typename S>
-PoseJet<S> section_pose(const S* x, S sigma) noexcept {
-  using J = Jet2<S, kStrains>;
+/// The frame at sigma [m] of a section of strains x = (u_x, u_y, u_z, eps) (see the file
+/// comment), differentiated by the first D of them.
+template <typename S, int D = kStrains>
+PoseJet<S, D> section_pose(const S* x, S sigma) noexcept {
+  static_assert(D == 3 || D == 4, "a section has 3 or 4 strains");
+  using J = Jet2<S, D>;
   const J ux = J::variable(x[0], 0), uy = J::variable(x[1], 1), uz = J::variable(x[2], 2);
-  const J vz = J::variable(S(1) + x[3], 3);
+  const J vz = D == 4 ? J::variable(S(1) + x[3], D - 1) : J::constant(S(1) + x[3]);
   const J uxx = ux * ux, uyy = uy * uy, uzz = uz * uz;
   const J t = uxx + uyy + uzz;
   const S s2 = sigma * sigma;
@@ -109,7 +121,7 @@ PoseJet<S> section_pose(const S* x, S sigma) noexcept {
   const J a = sigma * C1, b = s2 * C2;
   // [u]x^2 = u u^T - t I
   const J uxy = ux * uy, uxz = ux * uz, uyz = uy * uz;
-  PoseJet<S> P;
+  PoseJet<S, D> P;
   P.R[0][0] = J::constant(S(1)) - b * (uyy + uzz);
   P.R[1][1] = J::constant(S(1)) - b * (uxx + uzz);
   P.R[2][2] = J::constant(S(1)) - b * (uxx + uyy);
@@ -129,71 +141,89 @@ PoseJet<S> section_pose(const S* x, S sigma) noexcept {
   return P;
 }
 
-/// What the statics reads of a frame at sigma of a section, for its first d strains, all in
-/// the section's base frame: the frame's position p and rotation R, and per strain a the
-/// frame's twist at the base origin Y_a = (dp_a - w_a x p, w_a) (w_a = vee(dR_a R^T)), so
-/// that a wrench W = (f, n) at the base origin does the virtual work Y_a . W.
-template <typename S>
-struct FrameDerivatives {
-  Mat3<S> R;
-  Vec3<S> p;
-  Eigen::Matrix<S, 6, kStrains> Y;
-};
-
 template <typename S>
 Vec3<S> vee(const Mat3<S>& M) noexcept {
   return Vec3<S>(M(2, 1) - M(1, 2), M(0, 2) - M(2, 0), M(1, 0) - M(0, 1)) / S(2);
 }
 
-/// R, p and the twists Y of a PoseJet.
+/// vee(A B^T) without forming the product.
 template <typename S>
-FrameDerivatives<S> frame_derivatives(const PoseJet<S>& P) noexcept {
+Vec3<S> vee_of_product(const Mat3<S>& A, const Mat3<S>& B) noexcept {
+  return Vec3<S>(A.row(2).dot(B.row(1)) - A.row(1).dot(B.row(2)), A.row(0).dot(B.row(2)) - A.row(2).dot(B.row(0)),
+                 A.row(1).dot(B.row(0)) - A.row(0).dot(B.row(1))) /
+         S(2);
+}
+
+/// What the statics reads of a frame at sigma of a section, in the section's base frame,
+/// for its first d strains (the rest zero, up to kStrains): the frame's position p and
+/// rotation R; per strain a, dp_a and the frame's twist at the base origin Y_a = (dp_a -
+/// w_a x p, w_a) (w_a = vee(dR_a R^T)), so that a wrench W = (f, n) at the base origin does
+/// the virtual work Y_a . W; and the second derivatives, d2p_ab (component c: d2p[c]) and
+/// dw_a/dx_b = vee(d2R_ab R^T + dR_a dR_b^T) (component c: dw[c]).
+template <typename S>
+struct FrameDerivatives {
+  using Square = Eigen::Matrix<S, kStrains, kStrains>;
+  Mat3<S> R;
+  Vec3<S> p;
+  Eigen::Matrix<S, 3, kStrains> dp;
+  Eigen::Matrix<S, 6, kStrains> Y;
+  Square d2p[3], dw[3];
+  int d = kStrains;
+
+  /// d(Y_a . W)/dx_b (d x d, top left) for a wrench W = (f, n) at the base origin held
+  /// fixed (base frame): f . d2p_ab + (n - p x f) . dw_a/dx_b - (dp_b x f) . w_a.
+  Square work_derivative(const Vec3<S>& f, const Vec3<S>& n) const noexcept {
+    const Vec3<S> n_p = n - p.cross(f);
+    Square K = f[0] * d2p[0] + f[1] * d2p[1] + f[2] * d2p[2] + n_p[0] * dw[0] + n_p[1] * dw[1] + n_p[2] * dw[2];
+    Eigen::Matrix<S, 3, kStrains> pf;  // dp_b x f
+    for (int b = 0; b < d; ++b) pf.col(b) = dp.col(b).cross(f);
+    K.topLeftCorner(d, d).noalias() -= Y.template bottomRows<3>().leftCols(d).transpose() * pf.leftCols(d);
+    return K;
+  }
+};
+
+/// The FrameDerivatives of the frame at sigma [m] of a section of strains x, by its first D.
+template <int D, typename S>
+FrameDerivatives<S> frame_derivatives(const S* x, S sigma) noexcept {
+  const PoseJet<S, D> P = section_pose<S, D>(x, sigma);
   FrameDerivatives<S> out;
+  out.d = D;
   for (int r = 0; r < 3; ++r) {
     out.p[r] = P.p[r].v;
     for (int c = 0; c < 3; ++c) out.R(r, c) = P.R[r][c].v;
   }
-  for (int a = 0; a < kStrains; ++a) {
-    Mat3<S> dR;
-    Vec3<S> dp;
-    for (int r = 0; r < 3; ++r) {
-      dp[r] = P.p[r].g[a];
-      for (int c = 0; c < 3; ++c) dR(r, c) = P.R[r][c].g[a];
-    }
-    const Vec3<S> w = vee<S>(dR * out.R.transpose());
-    out.Y.template block<3, 1>(0, a) = dp - w.cross(out.p);
-    out.Y.template block<3, 1>(3, a) = w;
+  out.dp.setZero();
+  out.Y.setZero();
+  for (int c = 0; c < 3; ++c) {
+    out.d2p[c].setZero();
+    out.dw[c].setZero();
   }
-  return out;
-}
-
-/// d(Y_a . W)/dx_b for a wrench W = (f, n) at the base origin held fixed (base frame):
-/// f . d2p_ab + (n - p x f) . dw_a/dx_b - (dp_b x f) . w_a, with
-/// dw_a/dx_b = vee(d2R_ab R^T + dR_a dR_b^T).
-template <typename S>
-Eigen::Matrix<S, kStrains, kStrains> twist_work_derivative(const PoseJet<S>& P, const FrameDerivatives<S>& F,
-                                                             const Vec3<S>& f, const Vec3<S>& n) noexcept {
-  Eigen::Matrix<S, kStrains, kStrains> K;
-  const Vec3<S> n_p = n - F.p.cross(f);
-  Mat3<S> dR[kStrains];
-  Vec3<S> dp[kStrains];
-  for (int a = 0; a < kStrains; ++a)
+  Mat3<S> dR[D];
+  for (int a = 0; a < D; ++a) {
     for (int r = 0; r < 3; ++r) {
-      dp[a][r] = P.p[r].g[a];
+      out.dp(r, a) = P.p[r].g[a];
       for (int c = 0; c < 3; ++c) dR[a](r, c) = P.R[r][c].g[a];
     }
-  for (int a = 0; a < kStrains; ++a)
-    for (int b = 0; b < kStrains; ++b) {
+    const Vec3<S> w = vee_of_product<S>(dR[a], out.R);
+    out.Y.template block<3, 1>(0, a) = out.dp.col(a) - w.cross(out.p);
+    out.Y.template block<3, 1>(3, a) = w;
+  }
+  for (int a = 0; a < D; ++a)
+    for (int b = a; b < D; ++b) {
       Mat3<S> d2R;
-      Vec3<S> d2p;
       for (int r = 0; r < 3; ++r) {
-        d2p[r] = P.p[r].h[a][b];
+        out.d2p[r](a, b) = out.d2p[r](b, a) = P.p[r].h[a][b];
         for (int c = 0; c < 3; ++c) d2R(r, c) = P.R[r][c].h[a][b];
       }
-      const Vec3<S> dw = vee<S>(d2R * F.R.transpose() + dR[a] * dR[b].transpose());
-      K(a, b) = f.dot(d2p) + n_p.dot(dw) - dp[b].cross(f).dot(F.Y.template block<3, 1>(3, a));
+      const Vec3<S> dw_ab = vee_of_product<S>(d2R, out.R) + vee_of_product<S>(dR[a], dR[b]);
+      // dw_b/dx_a differs from dw_a/dx_b by vee(dR_b dR_a^T - dR_a dR_b^T) = -2 vee(dR_a dR_b^T).
+      const Vec3<S> dw_ba = dw_ab - S(2) * vee_of_product<S>(dR[a], dR[b]);
+      for (int c = 0; c < 3; ++c) {
+        out.dw[c](a, b) = dw_ab[c];
+        out.dw[c](b, a) = dw_ba[c];
+      }
     }
-  return K;
+  return out;
 }
 
 }  // namespace statics

@@ -1,23 +1,26 @@
 #pragma once
 /// \file statics/equilibrium.hpp
 /// The virtual work of the order-0 statics and its derivative: for the strains x of every
-/// section (statics/constant_strain.hpp; u_x, u_y, u_z and, for extensible sections, eps),
+/// piece of every section (each section is Mechanics::pieces equal arcs of constant strain,
+/// statics/constant_strain.hpp; u_x, u_y, u_z and, for extensible sections, eps),
 /// the cable tensions tau [N] and the loads,
 ///   F(x) = dU/dx + J_l(x)^T tau - J_tip(x)^T w - sum_p J_p(x)^T m_p g = 0,
-/// U the elastic energy sum_i L_i / 2 (EI (u_x^2 + u_y^2) + GJ u_z^2 + EA eps^2), l the cable
+/// U the elastic energy sum_p L_p / 2 (EI (u_x^2 + u_y^2) + GJ u_z^2 + EA eps^2) over the
+/// pieces p (L_p their length, EI... their section's), l the cable
 /// lengths under continuous routing, w = (f, m) the tip wrench (base frame, at the tool
 /// point), m_p g the weight lumped at points p (below), and H = dF/dx, analytic: the elastic
 /// and cable Hessians, the derivative of the loads' generalised forces (the second
-/// derivatives of the sections' poses, by jets, and the chain's Lie brackets). H is
-/// symmetric unless a tip moment acts (a moment fixed in space is not conservative).
+/// derivatives of the pieces' poses, by jets, and the chain's Lie brackets, from the loads
+/// summed per piece: O(loads + pieces^2)). H is symmetric unless a tip moment acts (a moment
+/// fixed in space is not conservative).
 ///
 /// Cables: cable k at hole offset r_k in the disks runs through sections 1..its own, whose
-/// length over a section of constant strain is L |e3 (1 + eps) + u x r_k| (the hole's path
+/// length over a piece of constant strain is L_p |e3 (1 + eps) + u x r_k| (the hole's path
 /// p + R r_k has the tangent R (v + u x r_k), constant along the section); spacers add
 /// constant lengths. Weight: per section the trapezoidal rule over its disk_gaps gaps (the
 /// backbone's mass rho A h at each disk, half at the section's two ends) plus the disk mass
-/// at each of its disks (arc fractions k / disk_gaps, k = 1..disk_gaps); spacers are
-/// massless. All in the robot's base frame (the first section starts at the origin, along z).
+/// at each of its disks (arc fractions k / disk_gaps, k = 1..disk_gaps), each on the piece
+/// it falls in; spacers are massless. All in the robot's base frame (the first section starts at the origin, along z).
 ///
 /// Allocates nothing (StaticsData is sized once), never throws.
 
@@ -30,19 +33,23 @@
 namespace ccr {
 namespace statics {
 
-/// Strains x of a robot: 3 or 4 per section (Mechanics::offsets), capacity 4 N.
+/// Strains x of a robot: 3 or 4 per piece (Mechanics::offsets), capacity 4 kMaxPieces N.
 template <typename S, int N>
-using StrainVector = Eigen::Matrix<S, Dynamic, 1, Eigen::ColMajor, times(kStrains, N), 1>;
+using StrainVector = Eigen::Matrix<S, Dynamic, 1, Eigen::ColMajor, times(kStrains * kMaxPieces, N), 1>;
 /// A square matrix over the strains (H).
 template <typename S, int N>
-using StrainMatrix = Eigen::Matrix<S, Dynamic, Dynamic, Eigen::ColMajor, times(kStrains, N), times(kStrains, N)>;
+using StrainMatrix = Eigen::Matrix<S, Dynamic, Dynamic, Eigen::ColMajor, times(kStrains * kMaxPieces, N),
+                                   times(kStrains * kMaxPieces, N)>;
 /// cables x strains (J_l).
 template <typename S, int N>
-using StrainCableJacobian =
-    Eigen::Matrix<S, Dynamic, Dynamic, Eigen::ColMajor, times(kMaxCablesPerSection, N), times(kStrains, N)>;
+using StrainCableJacobian = Eigen::Matrix<S, Dynamic, Dynamic, Eigen::ColMajor, times(kMaxCablesPerSection, N),
+                                          times(kStrains * kMaxPieces, N)>;
 /// 6 x strains: a frame's twist (velocity, angular velocity; base frame) per strain.
 template <typename S, int N>
-using StrainTwistJacobian = Eigen::Matrix<S, 6, Dynamic, Eigen::ColMajor, 6, times(kStrains, N)>;
+using StrainTwistJacobian = Eigen::Matrix<S, 6, Dynamic, Eigen::ColMajor, 6, times(kStrains * kMaxPieces, N)>;
+/// Per-piece records.
+template <typename T, int N>
+using PieceArray = SectionArray<T, times(kMaxPieces, N)>;
 
 /// The tip wrench: a force and a moment at the tool point, in the base frame.
 template <typename S>
@@ -58,58 +65,94 @@ struct Frame {
   Vec3<S> p = Vec3<S>::Zero();
 };
 
+/// Point loads summed (base frame): the force F, its moment N about the base origin, the
+/// pure moments Mo (included in N) and T = sum f p^T over the point forces f at p.
+template <typename S>
+struct LoadSum {
+  Vec3<S> F = Vec3<S>::Zero(), N = Vec3<S>::Zero(), Mo = Vec3<S>::Zero();
+  Mat3<S> T = Mat3<S>::Zero();
+
+  void add(const Vec3<S>& p, const Vec3<S>& f, const Vec3<S>& mo) noexcept {
+    F += f;
+    N += p.cross(f) + mo;
+    Mo += mo;
+    T.noalias() += f * p.transpose();
+  }
+  void add(const LoadSum& o) noexcept {
+    F += o.F;
+    N += o.N;
+    Mo += o.Mo;
+    T += o.T;
+  }
+  bool empty() const noexcept { return F == Vec3<S>::Zero() && Mo == Vec3<S>::Zero(); }
+};
+
 /// Everything the equilibrium writes, sized once for a model and its mechanics.
 template <typename S, int N>
 struct StaticsData {
+  using Twist = Eigen::Matrix<S, 6, kStrains>;
   StrainVector<S, N> F;                 ///< the residual F(x): work per unit strain [N m^2 per 1/m of u, N m per eps]
   StrainMatrix<S, N> H;                 ///< dF/dx
   StrainCableJacobian<S, N> J_l;        ///< dl/dx, cables x strains [m per strain unit]
   StrainTwistJacobian<S, N> J_tip;      ///< the tool point's velocity and the tip's angular velocity per strain (base frame)
   Frame<S> tip;                         ///< the tool frame: its rotation and the tool point [m]
-  SectionArray<Frame<S>, N> base;       ///< each section's base frame
-  SectionArray<Frame<S>, N> end;        ///< each section's end-disk frame
-  SectionArray<PoseJet<S>, N> end_jet;  ///< each section's end frame as jets (local)
-  SectionArray<Eigen::Matrix<S, 6, kStrains>, N> Z;  ///< each section's end-frame twist per strain, base frame
-  SectionArray<Eigen::Matrix<S, 6, 1>, N> beyond;   ///< wrench (force, moment about the origin) of the loads at or beyond each section's end
+  PieceArray<Frame<S>, N> base;         ///< each piece's base frame
+  PieceArray<Frame<S>, N> end;          ///< each piece's end frame
+  PieceArray<FrameDerivatives<S>, N> local;  ///< each piece's end frame and its derivatives, in the piece's base frame
+  PieceArray<Twist, N> Z;               ///< each piece's end-frame twist per strain, base frame
+  PieceArray<LoadSum<S>, N> at_end;     ///< the loads carried by each piece's end frame (its end, the next section's base disk, the tip)
+  PieceArray<LoadSum<S>, N> inside;     ///< the loads inside each piece (moved by its own strains at their own arc)
+  PieceArray<LoadSum<S>, N> beyond;     ///< the loads at or beyond each piece's end
+  PieceArray<Eigen::Matrix<S, kStrains, 3>, N> turn;  ///< per piece d(its F)/d(a proximal twist's angular velocity), see evaluate_equilibrium
+  PieceArray<Eigen::Matrix<S, 3, kStrains>, N> move;  ///< per piece d(moment of the loads it moves)/d(its strains)
   Vec3<S> weight_force = Vec3<S>::Zero();   ///< total weight [N]
   Vec3<S> weight_moment = Vec3<S>::Zero();  ///< moment of the weight about the base origin [N m]
 
   StaticsData() = default;
   StaticsData(const Model<S, N>& model, const Mechanics<S, N>& mech) {
-    const int m = mech.size();
+    const int m = mech.size(), P = mech.piece_count();
     F.setZero(m);
     H.setZero(m, m);
     J_l.setZero(model.cable_count, m);
     J_tip.setZero(6, m);
-    ccr::detail::resize(base, model.n);
-    ccr::detail::resize(end, model.n);
-    ccr::detail::resize(end_jet, model.n);
-    ccr::detail::resize(Z, model.n);
-    ccr::detail::resize(beyond, model.n);
+    ccr::detail::resize(base, P);
+    ccr::detail::resize(end, P);
+    ccr::detail::resize(local, P);
+    ccr::detail::resize(Z, P);
+    ccr::detail::resize(at_end, P);
+    ccr::detail::resize(inside, P);
+    ccr::detail::resize(beyond, P);
+    ccr::detail::resize(turn, P);
+    ccr::detail::resize(move, P);
   }
 };
 
 namespace detail {
 
-/// The strains of section i as four numbers (eps = 0 for an inextensible section).
+/// The strains of piece p as four numbers (eps = 0 for an inextensible section).
 template <typename S, int N, typename V>
-void section_strains(const Mechanics<S, N>& mech, const V& x, int i, S* out) {
-  const int o = mech.offsets[i];
+void piece_strains(const Mechanics<S, N>& mech, const V& x, int p, S* out) {
+  const int o = mech.offsets[p];
   out[0] = x[o];
   out[1] = x[o + 1];
   out[2] = x[o + 2];
-  out[3] = mech.section_size(i) == 4 ? x[o + 3] : S(0);
+  out[3] = mech.piece_size(p) == 4 ? x[o + 3] : S(0);
 }
 
-/// A twist (velocity at the origin, angular velocity) from a section's base frame to the base frame.
+/// The FrameDerivatives at sigma of a piece of d (3 or 4) strains x.
+template <typename S>
+FrameDerivatives<S> piece_frame(const S* x, int d, S sigma) noexcept {
+  return d == 4 ? frame_derivatives<4>(x, sigma) : frame_derivatives<3>(x, sigma);
+}
+
+/// A twist (velocity at the origin, angular velocity) from a piece's base frame to the base frame.
 template <typename S>
 Eigen::Matrix<S, 6, kStrains> to_base(const Frame<S>& g, const Eigen::Matrix<S, 6, kStrains>& Y) {
   Eigen::Matrix<S, 6, kStrains> Z;
-  for (int a = 0; a < kStrains; ++a) {
-    const Vec3<S> w = g.R * Y.template block<3, 1>(3, a);
-    Z.template block<3, 1>(0, a) = g.R * Y.template block<3, 1>(0, a) + g.p.cross(w);
-    Z.template block<3, 1>(3, a) = w;
-  }
+  Z.template bottomRows<3>().noalias() = g.R * Y.template bottomRows<3>();
+  Z.template topRows<3>().noalias() = g.R * Y.template topRows<3>();
+  for (int a = 0; a < kStrains; ++a)
+    Z.template block<3, 1>(0, a) += g.p.cross(Vec3<S>(Z.template block<3, 1>(3, a)));
   return Z;
 }
 
@@ -119,71 +162,54 @@ Vec3<S> hole_tangent(const S* x, S rc, S rs) {
   return Vec3<S>(-x[2] * rs, x[2] * rc, S(1) + x[3] + x[0] * rs - x[1] * rc);
 }
 
-/// d a / d x (3 x 4) of hole_tangent.
+/// The change of the loads' wrench (force, moment about the origin) relative to frames that
+/// turn with angular velocity w while the loads stay fixed in space, per unit w (6 x 3):
+/// (-w x F, -tr(T) w + T w - w x Mo).
 template <typename S>
-Eigen::Matrix<S, 3, kStrains> hole_tangent_jacobian(S rc, S rs) {
-  Eigen::Matrix<S, 3, kStrains> A = Eigen::Matrix<S, 3, kStrains>::Zero();
-  A(2, 0) = rs;
-  A(2, 1) = -rc;
-  A(0, 2) = -rs;
-  A(1, 2) = rc;
-  A(2, 3) = S(1);
+Eigen::Matrix<S, 6, 3> relative_turn(const LoadSum<S>& L) {
+  Eigen::Matrix<S, 6, 3> A;
+  const Mat3<S> hatF = (Mat3<S>() << S(0), -L.F.z(), L.F.y(), L.F.z(), S(0), -L.F.x(), -L.F.y(), L.F.x(), S(0)).finished();
+  const Mat3<S> hatM =
+      (Mat3<S>() << S(0), -L.Mo.z(), L.Mo.y(), L.Mo.z(), S(0), -L.Mo.x(), -L.Mo.y(), L.Mo.x(), S(0)).finished();
+  A.template topRows<3>() = hatF;  // -w x F = F x w
+  A.template bottomRows<3>() = L.T + hatM - L.T.trace() * Mat3<S>::Identity();
   return A;
 }
 
-/// One point load: at point p (base frame) a force f and a moment mo, on section q at arc
-/// sigma with the point's twist Zq per strain of q (base frame). Adds its generalised force
-/// to F (minus: F holds -J^T w) and its derivative to H; the part of H through the twists
-/// of section q's own end frame (and of the frames before) is left to the caller's
-/// twist_work_derivative: at_end adds the wrench to `beyond` of q, else it is done here with
-/// the point's own jet.
-template <typename S, int N>
-void add_point_load(const Mechanics<S, N>& mech, StaticsData<S, N>& d, int q, const Eigen::Matrix<S, 6, kStrains>& Zq,
-                    const Vec3<S>& p, const Vec3<S>& f, const Vec3<S>& mo) {
-  Eigen::Matrix<S, 6, 1> W0;
-  W0 << f, mo + p.cross(f);
-  for (int i = 0; i <= q; ++i) {
-    const Eigen::Matrix<S, 6, kStrains>& Zr = i == q ? Zq : d.Z[i];
-    const int oi = mech.offsets[i], ni = mech.section_size(i);
-    for (int a = 0; a < ni; ++a) d.F[oi + a] -= Zr.col(a).dot(W0);
-    for (int j = 0; j <= q; ++j) {
-      const Eigen::Matrix<S, 6, kStrains>& Zc = j == q ? Zq : d.Z[j];
-      const int oj = mech.offsets[j], nj = mech.section_size(j);
-      for (int b = 0; b < nj; ++b) {
-        const Vec3<S> v = Zc.template block<3, 1>(0, b), w = Zc.template block<3, 1>(3, b);
-        Eigen::Matrix<S, 6, 1> dW;
-        if (j < i) {  // section j turns the load and the frames of section i alike: the load turns by -w relative to them
-          const Vec3<S> df = -w.cross(f);
-          dW << df, p.cross(df) - w.cross(mo);
-        } else {  // section j moves the point only
-          dW << Vec3<S>::Zero(), (v + w.cross(p)).cross(f);
-        }
-        for (int a = 0; a < ni; ++a) d.H(oi + a, oj + b) -= Zr.col(a).dot(dW);
-      }
-    }
-  }
+/// The change of the moment (about the origin) of point loads moved with twist (v, w), per
+/// strain of Z's columns (3 x 4): v x F + T^T w - tr(T) w.
+template <typename S>
+Eigen::Matrix<S, 3, kStrains> moved_moment(const LoadSum<S>& L, const Eigen::Matrix<S, 6, kStrains>& Z) {
+  Eigen::Matrix<S, 3, kStrains> out;
+  out.noalias() = L.T.transpose() * Z.template bottomRows<3>();
+  for (int b = 0; b < kStrains; ++b)
+    out.col(b) += Vec3<S>(Z.template block<3, 1>(0, b)).cross(L.F) - L.T.trace() * Z.template block<3, 1>(3, b);
+  return out;
 }
 
-/// The local (section base frame) form of a wrench W0 (force, moment about the base origin).
+/// The local (piece base frame) form of a wrench (force, moment about the base origin).
 template <typename S>
-void wrench_to_local(const Frame<S>& g, const Eigen::Matrix<S, 6, 1>& W0, Vec3<S>& f, Vec3<S>& n) {
-  const Vec3<S> F = W0.template head<3>();
+void wrench_to_local(const Frame<S>& g, const Vec3<S>& F, const Vec3<S>& N, Vec3<S>& f, Vec3<S>& n) {
   f = g.R.transpose() * F;
-  n = g.R.transpose() * (W0.template tail<3>() - g.p.cross(F));
+  n = g.R.transpose() * (N - g.p.cross(F));
 }
 
 }  // namespace detail
 
 /// Cable lengths [m] at strains x under continuous routing: per cable the sum over the
-/// sections it runs through of L_i |e3 (1 + eps) + u x r| and the spacers between them.
+/// pieces it runs through of L_p |e3 (1 + eps) + u x r| and the spacers between sections.
 template <typename S, int N, typename XV, typename LV>
 void strain_cable_lengths(const Model<S, N>& model, const Mechanics<S, N>& mech, const XV& x, LV& lengths) noexcept {
+  const int K = mech.pieces;
   for (int k = 0; k < model.cable_count; ++k) {
     S l = S(0);
     for (int i = 0; i <= model.cable_section[k]; ++i) {
-      S xi[kStrains];
-      detail::section_strains(mech, x, i, xi);
-      l += model.lengths[i] * detail::hole_tangent(xi, model.cable_rc[k], model.cable_rs[k]).norm();
+      const S Lp = model.lengths[i] / S(K);
+      for (int j = 0; j < K; ++j) {
+        S xp[kStrains];
+        detail::piece_strains(mech, x, i * K + j, xp);
+        l += Lp * detail::hole_tangent(xp, model.cable_rc[k], model.cable_rs[k]).norm();
+      }
       if (i < model.cable_section[k]) l += model.spacer_after[i];
     }
     lengths[k] = l;
@@ -193,136 +219,178 @@ void strain_cable_lengths(const Model<S, N>& model, const Mechanics<S, N>& mech,
 /// The residual F and its derivative H (see the file comment) at strains x, tensions tau
 /// [N] and the tip wrench and weight scaled by load_factor (1: the full load; the
 /// continuation of statics/forward.hpp steps it). Also fills J_l, J_tip and the frames.
+/// with_derivative false: H is left zero (F, J_l, J_tip and the frames only).
 /// Sizes: x mech.size(), tau model.cable_count (the caller checks them).
+///
+/// The loads' part, per piece i with strains a and end-frame twists Z_i = (v, w) (base
+/// frame), the loads B_i at or beyond its end and those inside it (each with its own twist
+/// Zq): F_i -= Z_i^T B_i + sum_q Zq^T W_q; H_ii from the second derivatives of the pieces'
+/// poses (FrameDerivatives::work_derivative) and from the loads its strains move; H_ij for
+/// j > i, -w_i . (the change of B_i's moment as piece j moves the loads beyond its base:
+/// `move`); for j < i, the loads turning relative to piece i's frames as piece j turns them
+/// all (detail::relative_turn, summed in `turn`).
 template <typename S, int N, typename XV, typename TV>
 void evaluate_equilibrium(const Model<S, N>& model, const Mechanics<S, N>& mech, const XV& x, const TV& tau,
-                          const TipWrench<S>& wrench, S load_factor, StaticsData<S, N>& d) noexcept {
+                          const TipWrench<S>& wrench, S load_factor, StaticsData<S, N>& d,
+                          bool with_derivative = true) noexcept {
   using Twist = Eigen::Matrix<S, 6, kStrains>;
-  const int n = model.n;
+  const int n = model.n, K = mech.pieces, P = mech.piece_count();
   d.F.setZero();
-  d.H.setZero();
+  if (with_derivative) d.H.setZero();
   d.J_l.setZero();
-  // The chain: every section's base and end frames and its end frame's twists.
+  // The chain: every piece's base and end frames and its end frame's twists; elasticity and cables.
   Frame<S> g;
-  for (int i = 0; i < n; ++i) {
-    S xi[kStrains];
-    detail::section_strains(mech, x, i, xi);
-    d.base[i] = g;
-    d.end_jet[i] = section_pose(xi, model.lengths[i]);
-    const FrameDerivatives<S> fd = frame_derivatives(d.end_jet[i]);
-    d.Z[i] = detail::to_base(g, fd.Y);
-    d.end[i].R = g.R * fd.R;
-    d.end[i].p = g.p + g.R * fd.p;
-    d.beyond[i].setZero();
-    g.R = d.end[i].R;
-    g.p = d.end[i].p + d.end[i].R.col(2) * model.spacer_after[i];
+  for (int p = 0; p < P; ++p) {
+    const int i = p / K, o = mech.offsets[p], np = mech.piece_size(p);
+    const S L = model.lengths[i] / S(K);
+    S xp[kStrains];
+    detail::piece_strains(mech, x, p, xp);
+    d.base[p] = g;
+    d.local[p] = detail::piece_frame(xp, np, L);
+    const FrameDerivatives<S>& fd = d.local[p];
+    d.Z[p] = detail::to_base(g, fd.Y);
+    d.end[p].R = g.R * fd.R;
+    d.end[p].p = g.p + g.R * fd.p;
+    d.at_end[p] = LoadSum<S>{};
+    d.inside[p] = LoadSum<S>{};
+    d.move[p].setZero();
+    d.turn[p].setZero();
+    g = d.end[p];
+    if (p % K == K - 1 && i + 1 < n) g.p += g.R.col(2) * model.spacer_after[i];
     // Elasticity.
-    const int o = mech.offsets[i];
-    const S L = model.lengths[i];
-    d.F[o] += L * mech.EI[i] * xi[0];
-    d.F[o + 1] += L * mech.EI[i] * xi[1];
-    d.F[o + 2] += L * mech.GJ[i] * xi[2];
-    d.H(o, o) += L * mech.EI[i];
-    d.H(o + 1, o + 1) += L * mech.EI[i];
-    d.H(o + 2, o + 2) += L * mech.GJ[i];
-    if (mech.section_size(i) == 4) {
-      d.F[o + 3] += L * mech.EA[i] * xi[3];
-      d.H(o + 3, o + 3) += L * mech.EA[i];
+    d.F[o] += L * mech.EI[i] * xp[0];
+    d.F[o + 1] += L * mech.EI[i] * xp[1];
+    d.F[o + 2] += L * mech.GJ[i] * xp[2];
+    if (np == 4) d.F[o + 3] += L * mech.EA[i] * xp[3];
+    if (with_derivative) {
+      d.H(o, o) += L * mech.EI[i];
+      d.H(o + 1, o + 1) += L * mech.EI[i];
+      d.H(o + 2, o + 2) += L * mech.GJ[i];
+      if (np == 4) d.H(o + 3, o + 3) += L * mech.EA[i];
     }
-    // Cables through the section: l = L |a|, dl = L A^T t, d2l = L / |a| A^T (I - t t^T) A.
-    const int ni = mech.section_size(i);
+    // Cables through the piece: l = L |a|, dl = L A^T t, d2l = L / |a| A^T (I - t t^T) A =
+    // L / |a| (A^T A - (A^T t) (A^T t)^T), A = da/dx (written out).
+    Eigen::Matrix<S, kStrains, kStrains> cable_hessian = Eigen::Matrix<S, kStrains, kStrains>::Zero();
     for (int k = 0; k < model.cable_count; ++k) {
       if (model.cable_section[k] < i) continue;
-      const Vec3<S> a = detail::hole_tangent(xi, model.cable_rc[k], model.cable_rs[k]);
-      const Eigen::Matrix<S, 3, kStrains> A = detail::hole_tangent_jacobian(model.cable_rc[k], model.cable_rs[k]);
+      const S rc = model.cable_rc[k], rs = model.cable_rs[k];
+      const Vec3<S> a = detail::hole_tangent(xp, rc, rs);
       const S len = a.norm();
       const Vec3<S> t = a / len;
-      const Eigen::Matrix<S, kStrains, 1> grad = L * (A.transpose() * t);
-      const Mat3<S> P = Mat3<S>::Identity() - t * t.transpose();
-      const Eigen::Matrix<S, kStrains, kStrains> hess = (L / len) * (A.transpose() * P * A);
-      d.J_l.row(k).segment(o, ni) = grad.head(ni).transpose();
-      d.F.segment(o, ni) += tau[k] * grad.head(ni);
-      d.H.block(o, o, ni, ni) += tau[k] * hess.topLeftCorner(ni, ni);
+      const Eigen::Matrix<S, kStrains, 1> At(rs * t.z(), -rc * t.z(), rc * t.y() - rs * t.x(), t.z());
+      for (int c = 0; c < np; ++c) {
+        d.J_l(k, o + c) = L * At[c];
+        d.F[o + c] += tau[k] * L * At[c];
+      }
+      if (with_derivative && tau[k] != S(0)) {
+        Eigen::Matrix<S, kStrains, kStrains> AtA;
+        AtA << rs * rs, -rs * rc, S(0), rs,  //
+            -rs * rc, rc * rc, S(0), -rc,    //
+            S(0), S(0), rs * rs + rc * rc, S(0),  //
+            rs, -rc, S(0), S(1);
+        cable_hessian.noalias() += (tau[k] * L / len) * (AtA - At * At.transpose());
+      }
     }
+    if (with_derivative) d.H.block(o, o, np, np) += cable_hessian.topLeftCorner(np, np);
   }
   // The tool frame and its Jacobian.
-  const Frame<S>& e = d.end[n - 1];
+  const Frame<S>& e = d.end[P - 1];
   d.tip.R = e.R * model.tool_rotation;
   d.tip.p = e.p + e.R * model.tool_offset;
-  for (int i = 0; i < n; ++i)
-    for (int a = 0; a < mech.section_size(i); ++a) {
-      const Vec3<S> v = d.Z[i].template block<3, 1>(0, a), w = d.Z[i].template block<3, 1>(3, a);
-      d.J_tip.template block<3, 1>(0, mech.offsets[i] + a) = v + w.cross(d.tip.p);
-      d.J_tip.template block<3, 1>(3, mech.offsets[i] + a) = w;
+  for (int p = 0; p < P; ++p)
+    for (int a = 0; a < mech.piece_size(p); ++a) {
+      const Vec3<S> v = d.Z[p].template block<3, 1>(0, a), w = d.Z[p].template block<3, 1>(3, a);
+      d.J_tip.template block<3, 1>(0, mech.offsets[p] + a) = v + w.cross(d.tip.p);
+      d.J_tip.template block<3, 1>(3, mech.offsets[p] + a) = w;
     }
-  // Loads at or beyond each section's end: the tip wrench, then the weight.
-  auto add_beyond = [&](int q, const Vec3<S>& p, const Vec3<S>& f, const Vec3<S>& mo) {
-    for (int i = 0; i <= q; ++i) {
-      d.beyond[i].template head<3>() += f;
-      d.beyond[i].template tail<3>() += mo + p.cross(f);
-    }
-  };
+  // The loads: the tip wrench at the last piece's end, then the weight.
   const Vec3<S> f_tip = load_factor * wrench.force, m_tip = load_factor * wrench.moment;
-  const Vec3<S> none = Vec3<S>::Zero();
-  const Twist still = Twist::Zero();
-  if (f_tip != Vec3<S>::Zero() || m_tip != Vec3<S>::Zero()) {
-    const Twist Zt = d.Z[n - 1];
-    detail::add_point_load(mech, d, n - 1, Zt, d.tip.p, f_tip, m_tip);
-    add_beyond(n - 1, d.tip.p, f_tip, m_tip);
-  }
+  if (f_tip != Vec3<S>::Zero() || m_tip != Vec3<S>::Zero()) d.at_end[P - 1].add(d.tip.p, f_tip, m_tip);
   d.weight_force.setZero();
   d.weight_moment.setZero();
   if (mech.has_weight() && load_factor != S(0)) {
-    const Vec3<S> g_acc = load_factor * mech.gravity;
+    const Vec3<S> g_acc = load_factor * mech.gravity, none = Vec3<S>::Zero();
     const int G = model.disk_gaps;
     for (int i = 0; i < n; ++i) {
-      S xi[kStrains];
-      detail::section_strains(mech, x, i, xi);
-      const S h = model.lengths[i] / S(G);
+      const S h = model.lengths[i] / S(G), L = model.lengths[i] / S(K);
       for (int k = 0; k <= G; ++k) {
         if (i == 0 && k == 0) continue;  // the base carries it
         const S mass = mech.mass_per_length[i] * h * (k == 0 || k == G ? S(0.5) : S(1)) +
                        (k > 0 ? mech.disk_mass[i] : S(0));
         if (mass == S(0)) continue;
         const Vec3<S> f = mass * g_acc;
-        Vec3<S> p;
-        if (k == 0) {  // the section's base: moved by the sections before only
-          p = d.base[i].p;
-          detail::add_point_load(mech, d, i, still, p, f, none);
-          if (i > 0) add_beyond(i - 1, p, f, none);
-        } else if (k == G) {
-          p = d.end[i].p;
-          detail::add_point_load(mech, d, i, d.Z[i], p, f, none);
-          add_beyond(i, p, f, none);
-        } else {
-          const PoseJet<S> P = section_pose(xi, h * S(k));
-          const FrameDerivatives<S> fd = frame_derivatives(P);
-          p = d.base[i].p + d.base[i].R * fd.p;
-          const Twist Zq = detail::to_base(d.base[i], fd.Y);
-          detail::add_point_load(mech, d, i, Zq, p, f, none);
-          if (i > 0) add_beyond(i - 1, p, f, none);
-          Eigen::Matrix<S, 6, 1> W0;
-          W0 << f, p.cross(f);
-          Vec3<S> fl, nl;
-          detail::wrench_to_local(d.base[i], W0, fl, nl);
-          const Eigen::Matrix<S, kStrains, kStrains> K = twist_work_derivative(P, fd, fl, nl);
-          const int o = mech.offsets[i], ni = mech.section_size(i);
-          d.H.block(o, o, ni, ni) -= K.topLeftCorner(ni, ni);
+        Vec3<S> pt;
+        if (k == 0 || (k * K) % G == 0) {  // on a piece's end frame (the section's base: the previous piece's)
+          const int q = k == 0 ? i * K - 1 : i * K + k * K / G - 1;
+          pt = k == 0 ? d.base[i * K].p : d.end[q].p;
+          d.at_end[q].add(pt, f, none);
+        } else {  // inside piece q at arc sigma: its own frame's derivatives
+          const int j = k * K / G, q = i * K + j, o = mech.offsets[q], nq = mech.piece_size(q);
+          S xq[kStrains];
+          detail::piece_strains(mech, x, q, xq);
+          const FrameDerivatives<S> fd = detail::piece_frame(xq, nq, h * S(k) - L * S(j));
+          const Frame<S>& b = d.base[q];
+          pt = b.p + b.R * fd.p;
+          const Twist Zq = detail::to_base(b, fd.Y);
+          Eigen::Matrix<S, 6, 1> W;
+          W << f, pt.cross(f);
+          d.F.segment(o, nq) -= (Zq.transpose() * W).head(nq);
+          if (with_derivative) {
+            LoadSum<S> one;
+            one.add(pt, f, none);
+            Vec3<S> fl, nl;
+            detail::wrench_to_local(b, one.F, one.N, fl, nl);
+            const Eigen::Matrix<S, 3, kStrains> moved = detail::moved_moment(one, Zq);
+            d.H.block(o, o, nq, nq) -= fd.work_derivative(fl, nl).topLeftCorner(nq, nq);
+            d.H.block(o, o, nq, nq).noalias() -= (Zq.template bottomRows<3>().transpose() * moved).topLeftCorner(nq, nq);
+            d.move[q] += moved;
+            d.turn[q].noalias() += Zq.transpose() * detail::relative_turn(one);
+          }
+          d.inside[q].add(pt, f, none);
         }
         d.weight_force += f;
-        d.weight_moment += p.cross(f);
+        d.weight_moment += pt.cross(f);
       }
     }
   }
-  // The loads at or beyond each section's end through the second derivative of its end frame.
-  for (int i = 0; i < n; ++i) {
-    if (d.beyond[i] == Eigen::Matrix<S, 6, 1>::Zero()) continue;
+  // The loads at or beyond each piece's end, from the tip down.
+  for (int p = P - 1; p >= 0; --p) {
+    d.beyond[p] = d.at_end[p];
+    if (p + 1 < P) {
+      d.beyond[p].add(d.beyond[p + 1]);
+      d.beyond[p].add(d.inside[p + 1]);
+    }
+  }
+  for (int p = 0; p < P; ++p) {
+    const LoadSum<S>& B = d.beyond[p];
+    if (B.empty()) continue;
+    const int o = mech.offsets[p], np = mech.piece_size(p);
+    const Twist& Zp = d.Z[p];
+    Eigen::Matrix<S, 6, 1> W;
+    W << B.F, B.N;
+    d.F.segment(o, np) -= (Zp.transpose() * W).head(np);
+    if (!with_derivative) continue;
     Vec3<S> fl, nl;
-    detail::wrench_to_local(d.base[i], d.beyond[i], fl, nl);
-    const FrameDerivatives<S> fd = frame_derivatives(d.end_jet[i]);
-    const Eigen::Matrix<S, kStrains, kStrains> K = twist_work_derivative(d.end_jet[i], fd, fl, nl);
-    const int o = mech.offsets[i], ni = mech.section_size(i);
-    d.H.block(o, o, ni, ni) -= K.topLeftCorner(ni, ni);
+    detail::wrench_to_local(d.base[p], B.F, B.N, fl, nl);
+    const Eigen::Matrix<S, 3, kStrains> moved = detail::moved_moment(B, Zp);
+    d.H.block(o, o, np, np) -= d.local[p].work_derivative(fl, nl).topLeftCorner(np, np);
+    d.H.block(o, o, np, np).noalias() -= (Zp.template bottomRows<3>().transpose() * moved).topLeftCorner(np, np);
+    d.move[p] += moved;
+    d.turn[p].noalias() += Zp.transpose() * detail::relative_turn(B);
+  }
+  if (!with_derivative) return;
+  // Between pieces: j > i moves the loads beyond j's base; j < i turns the loads relative to i.
+  for (int i = 0; i < P; ++i) {
+    const int oi = mech.offsets[i], ni = mech.piece_size(i);
+    for (int j = 0; j < P; ++j) {
+      if (j == i) continue;
+      const int oj = mech.offsets[j], nj = mech.piece_size(j);
+      if (j > i)
+        d.H.block(oi, oj, ni, nj).noalias() -=
+            (d.Z[i].template bottomRows<3>().transpose() * d.move[j]).topLeftCorner(ni, nj);
+      else
+        d.H.block(oi, oj, ni, nj).noalias() -= (d.turn[i] * d.Z[j].template bottomRows<3>()).topLeftCorner(ni, nj);
+    }
   }
 }
 

@@ -11,9 +11,7 @@
 #include <cstdint>
 #include <string>
 
-#include <Eigen/Cholesky>
-#include <Eigen/LU>
-
+#include "ccr/detail/small_dense.hpp"
 #include "ccr/statics/equilibrium.hpp"
 
 namespace ccr {
@@ -41,12 +39,16 @@ constexpr const char* to_string(StaticsStatus s) noexcept {
 /// Options of the forward statics.
 template <typename S>
 struct StaticsOptions {
-  int max_iterations = 40;       ///< Newton iterations per solve, over all load steps (the cap)
-  int iterations_per_step = 12;  ///< Newton iterations of one load step before it is halved
+  /// Newton iterations per solve, over all load steps (the cap; from the straight guess the
+  /// benchmark robot's sweep needs at most 6, warm-started along a 1 kHz path 2)
+  int max_iterations = 12;
+  int iterations_per_step = 8;   ///< Newton iterations of one load step before it is halved
   int load_steps = 4;            ///< the continuation's first step is 1 / load_steps of the load
-  /// Converged when a Newton step turns no section's end by more than this [rad] (|dx_i| L_i).
+  /// Converged when the residual, as the turn of a piece's end it would give on the piece's
+  /// elastic stiffness alone, is below this [rad] for every piece: L_p |(F_x / (L_p EI),
+  /// F_y / (L_p EI), F_z / (L_p GJ), F_eps / (L_p EA))|.
   S tolerance = std::is_same<S, float>::value ? S(2e-5) : S(1e-11);
-  S max_rotation_step = S(0.5);  ///< a Newton step turns no section's end by more [rad] (longer steps are shortened)
+  S max_rotation_step = S(0.5);  ///< a Newton step turns no piece's end by more [rad] (longer steps are shortened)
 };
 
 /// Validates options (set-up): max_iterations >= 1, iterations_per_step >= 1, load_steps
@@ -71,16 +73,16 @@ template <typename S>
 struct StaticsReport {
   StaticsStatus status = StaticsStatus::converged;
   int iterations = 0;      ///< Newton iterations used (<= max_iterations)
-  int evaluations = 0;     ///< evaluations of F and H (<= max_iterations + 1)
-  int load_steps = 0;      ///< load steps taken by the continuation (0: the full load from the warm start)
+  int evaluations = 0;     ///< evaluations of F and H: one per iteration, one more per Newton run (the first and each load step), one at the end (<= 2 max_iterations + 2)
+  int load_steps = 0;      ///< load steps taken by the continuation (0: the full load from the warm start; <= max_iterations)
   S load_factor = S(0);    ///< the load at which x is in equilibrium (1: the full load)
 };
 
-/// The closed form without tip wrench and weight: per section u_x = -sum tau_k r_y,k / EI,
-/// u_y = sum tau_k r_x,k / EI, u_z = 0 and eps = -sum tau_k / EA (extensible), the sums over
-/// the cables through the section (hole (r_x, r_y) in the disk); the exact equilibrium of
-/// the order-0 model (with u_z = 0 every hole's tangent is the backbone's, so dl/du is
-/// constant). invalid_input (x unchanged) for a tension negative or not finite, a wrong
+/// The closed form without tip wrench and weight: per section (each of its pieces alike) u_x
+/// = -sum tau_k r_y,k / EI, u_y = sum tau_k r_x,k / EI, u_z = 0 and eps = -sum tau_k / EA
+/// (extensible), the sums over the cables through the section (hole (r_x, r_y) in the
+/// disk); the exact equilibrium of the model (with u_z = 0 every hole's tangent is the
+/// backbone's, so dl/du is constant). invalid_input (x unchanged) for a tension negative or not finite, a wrong
 /// size, or a hole that would cross the backbone's axis (1 + eps + u x r along z <= 0).
 template <typename S, int N, typename TV>
 StaticsStatus no_load_strains(const Model<S, N>& model, const Mechanics<S, N>& mech, const TV& tau,
@@ -99,7 +101,7 @@ StaticsStatus no_load_strains(const Model<S, N>& model, const Mechanics<S, N>& m
     }
     ux = -mx / mech.EI[i];
     uy = my / mech.EI[i];
-    eps = mech.section_size(i) == 4 ? -sum / mech.EA[i] : S(0);
+    eps = mech.piece_size(i * mech.pieces) == 4 ? -sum / mech.EA[i] : S(0);
     bool ok = true;
     for (int k = 0; k < model.cable_count; ++k)
       ok = ok && (model.cable_section[k] < i || S(1) + eps + ux * model.cable_rs[k] - uy * model.cable_rc[k] > S(0));
@@ -110,11 +112,13 @@ StaticsStatus no_load_strains(const Model<S, N>& model, const Mechanics<S, N>& m
     if (!section(i, ux, uy, eps)) return StaticsStatus::invalid_input;
   for (int i = 0; i < model.n; ++i) {
     section(i, ux, uy, eps);
-    const int o = mech.offsets[i];
-    x[o] = ux;
-    x[o + 1] = uy;
-    x[o + 2] = S(0);
-    if (mech.section_size(i) == 4) x[o + 3] = eps;
+    for (int p = i * mech.pieces; p < (i + 1) * mech.pieces; ++p) {
+      const int o = mech.offsets[p];
+      x[o] = ux;
+      x[o + 1] = uy;
+      x[o + 2] = S(0);
+      if (mech.piece_size(p) == 4) x[o + 3] = eps;
+    }
   }
   return StaticsStatus::converged;
 }
@@ -127,8 +131,8 @@ class StaticsSolver {
   using Vector = StrainVector<S, N>;
 
   StaticsSolver(const Model<S, N>& model, const Mechanics<S, N>& mech, const StaticsOptions<S>& options = {})
-      : model_(model), mech_(mech), options_(options), data_(model, mech), lu_(mech.size()), llt_(mech.size()),
-        trial_(mech.size()), step_(mech.size()), start_(mech.size()), last_x_(mech.size()), sym_(mech.size(), mech.size()) {}
+      : model_(model), mech_(mech), options_(options), data_(model, mech), lu_(mech.size()), trial_(mech.size()), step_(mech.size()), start_(mech.size()), last_x_(mech.size()), last_tau_(model.cable_count), dtau_(model.cable_count),
+        sym_(mech.size(), mech.size()) {}
 
   /// The equilibrium for tensions tau [N] (one per cable, >= 0) and the tip wrench, with
   /// the mechanics' gravity. x: in, the warm start (the last solution; any strains, e.g.
@@ -145,8 +149,12 @@ class StaticsSolver {
     for (int k = 0; k < model_.cable_count; ++k)
       if (!(tau[k] >= S(0)) || !std::isfinite(tau[k])) return report_.status;
     bool done = false;
+    const bool predict = at_full_load_ && x == last_x_;
+    if (!predict) lu_fresh_ = false;
     if (ccr::detail::all_finite(x)) {
       trial_ = x;
+      if (predict) predict_step(tau, wrench);
+      lu_fresh_ = false;
       done = newton(tau, wrench, S(1), trial_, options_.iterations_per_step);
     }
     if (done) {
@@ -156,11 +164,14 @@ class StaticsSolver {
       Vector& start = start_;
       no_load_strains(model_, mech_, tau, start);
       S lambda = S(0), dlambda = S(1) / S(options_.load_steps);
-      while (report_.iterations < options_.max_iterations && lambda < S(1) && dlambda > S(1e-6)) {
+      bool at_start = false;  // data_ holds the evaluation at start
+      while (report_.iterations < options_.max_iterations && report_.load_steps < options_.max_iterations &&
+             lambda < S(1) && dlambda > S(1e-6)) {
         const S target = std::min(S(1), lambda + dlambda);
         trial_ = start;
         ++report_.load_steps;
-        if (newton(tau, wrench, target, trial_, options_.iterations_per_step)) {
+        at_start = newton(tau, wrench, target, trial_, options_.iterations_per_step);
+        if (at_start) {
           start = trial_;
           lambda = target;
           dlambda *= S(2);
@@ -171,33 +182,38 @@ class StaticsSolver {
       x = start;
       report_.load_factor = lambda;
       done = lambda == S(1);
+      if (!at_start) evaluate(tau, wrench, lambda, x);
     }
-    evaluate(tau, wrench, report_.load_factor, x);
-    lu_.compute(data_.H);
+    at_full_load_ = done;
+    last_tau_ = tau;
+    last_wrench_ = wrench;
     if (!done) return report_.status = StaticsStatus::cap_reached;
-    sym_ = (data_.H + data_.H.transpose()) / S(2);
-    llt_.compute(sym_);
-    return report_.status = llt_.info() == Eigen::Success ? StaticsStatus::converged : StaticsStatus::unstable;
+    return report_.status = ccr::detail::symmetric_part_positive_definite(data_.H, sym_) ? StaticsStatus::converged
+                                                                                      : StaticsStatus::unstable;
   }
 
   /// F, H, J_l, J_tip and the frames at the last answer (its load_factor).
   const StaticsData<S, N>& data() const noexcept { return data_; }
   /// What the last solve did.
   const StaticsReport<S>& report() const noexcept { return report_; }
-  /// The cap on Newton iterations per solve, and on evaluations (max_iterations + 1).
+  /// The cap on Newton iterations per solve, and on evaluations (2 max_iterations + 2).
   int max_iterations() const noexcept { return options_.max_iterations; }
-  int max_evaluations() const noexcept { return options_.max_iterations + 1; }
+  int max_evaluations() const noexcept { return 2 * options_.max_iterations + 2; }
 
   /// dx/dtau = -H^-1 J_l^T at the last answer (strains x cables).
   template <typename Out>
   void tension_sensitivity(Out& dx_dtau) const noexcept {
-    dx_dtau = lu_.solve(data_.J_l.transpose());  // solved in place (a negated solve would need a temporary)
+    factor();
+    dx_dtau = data_.J_l.transpose();
+    lu_.solve_in_place(dx_dtau);
     dx_dtau = -dx_dtau;
   }
   /// dx/dw = H^-1 J_tip^T at the last answer (strains x 6; w = (force, moment), base frame).
   template <typename Out>
   void wrench_sensitivity(Out& dx_dw) const noexcept {
-    dx_dw = lu_.solve(data_.J_tip.transpose());
+    factor();
+    dx_dw = data_.J_tip.transpose();
+    lu_.solve_in_place(dx_dw);
   }
 
   /// The backbone's wrench on the base at the last answer (force [N], moment about the
@@ -211,7 +227,7 @@ class StaticsSolver {
     Vec3<S> n = lf * wrench.force + data_.weight_force;
     Vec3<S> m = lf * (wrench.moment + data_.tip.p.cross(wrench.force)) + data_.weight_moment;
     S x0[kStrains];
-    detail::section_strains(mech_, last_x_, 0, x0);
+    detail::piece_strains(mech_, last_x_, 0, x0);
     for (int k = 0; k < model_.cable_count; ++k) {
       const Vec3<S> a = detail::hole_tangent(x0, model_.cable_rc[k], model_.cable_rs[k]);
       const Vec3<S> pull = tau[k] * a / a.norm();
@@ -231,28 +247,80 @@ class StaticsSolver {
     ++report_.evaluations;
   }
 
+  /// H's LU at the last answer, for the sensitivities (once per answer).
+  void factor() const noexcept {
+    if (lu_fresh_) return;
+    lu_.compute(data_.H);
+    lu_fresh_ = true;
+  }
+
+  /// When x is the last answer at the full load: one step with that answer's H to the new
+  /// load (F at fixed x is linear in the tensions and the tip wrench: F + J_l^T dtau -
+  /// J_tip^T dw), from trial_ (= x), counted as an iteration. It leaves the Newton that
+  /// follows a residual of the load's change squared.
+  template <typename TV>
+  void predict_step(const TV& tau, const TipWrench<S>& wrench) noexcept {
+    Eigen::Matrix<S, 6, 1> dw;
+    dw << wrench.force - last_wrench_.force, wrench.moment - last_wrench_.moment;
+    dtau_ = tau;
+    dtau_ -= last_tau_;
+    step_ = -data_.F;
+    step_.noalias() -= data_.J_l.transpose() * dtau_;
+    step_.noalias() += data_.J_tip.transpose() * dw;
+    factor();
+    lu_.solve_in_place(step_);
+    ++report_.iterations;
+    if (!ccr::detail::all_finite(step_)) return;
+    const S turn = largest_turn(step_);
+    if (turn > options_.max_rotation_step)
+      trial_ += (options_.max_rotation_step / turn) * step_;
+    else
+      trial_ += step_;
+  }
+
+  /// The largest turn of a piece's end [rad] a step of the strains gives (|dx_p| L_p).
+  S largest_turn(const Vector& step) const noexcept {
+    S turn = S(0);
+    for (int p = 0; p < mech_.piece_count(); ++p)
+      turn = std::max(turn, step.segment(mech_.offsets[p], mech_.piece_size(p)).norm() *
+                                model_.lengths[mech_.section_of(p)] / S(mech_.pieces));
+    return turn;
+  }
+
+  /// The largest turn of a piece's end the residual F would give on the pieces' elastic
+  /// stiffness alone [rad] (StaticsOptions::tolerance).
+  S residual_turn() const noexcept {
+    S most = S(0);
+    for (int p = 0; p < mech_.piece_count(); ++p) {
+      const int i = mech_.section_of(p), o = mech_.offsets[p];
+      const S a = data_.F[o] / mech_.EI[i], b = data_.F[o + 1] / mech_.EI[i], c = data_.F[o + 2] / mech_.GJ[i];
+      const S e = mech_.piece_size(p) == 4 ? data_.F[o + 3] / mech_.EA[i] : S(0);
+      most = std::max(most, a * a + b * b + c * c + e * e);
+    }
+    return std::sqrt(most);
+  }
+
   /// Newton at load lambda from x, at most `budget` iterations (and the solve's cap): true
-  /// when a full step shorter than the tolerance was taken.
+  /// when the residual at x is below the tolerance (data_ then holds x's evaluation).
   template <typename TV>
   bool newton(const TV& tau, const TipWrench<S>& wrench, S lambda, Vector& x, int budget) noexcept {
-    for (int it = 0; it < budget && report_.iterations < options_.max_iterations; ++it) {
+    for (int it = 0;; ++it) {
       evaluate(tau, wrench, lambda, x);
+      const S residual = residual_turn();
+      if (!std::isfinite(residual)) return false;
+      if (residual < options_.tolerance) return true;
+      if (it == budget || report_.iterations >= options_.max_iterations) return false;
       lu_.compute(data_.H);
-      step_ = lu_.solve(data_.F);  // in place; the Newton step is its negative
-      step_ = -step_;
+      step_ = -data_.F;
+      lu_.solve_in_place(step_);
       ++report_.iterations;
       if (!ccr::detail::all_finite(step_)) return false;
-      S turn = S(0);
-      for (int i = 0; i < model_.n; ++i)
-        turn = std::max(turn, step_.segment(mech_.offsets[i], mech_.section_size(i)).norm() * model_.lengths[i]);
-      if (turn > options_.max_rotation_step) {
+      const S turn = largest_turn(step_);
+      if (turn > options_.max_rotation_step)
         x += (options_.max_rotation_step / turn) * step_;
-        continue;
-      }
-      x += step_;
-      if (turn < options_.tolerance) return true;
+      else
+        x += step_;
     }
-    return false;
   }
 
   const Model<S, N>& model_;
@@ -260,9 +328,12 @@ class StaticsSolver {
   StaticsOptions<S> options_;
   StaticsData<S, N> data_;
   StaticsReport<S> report_;
-  Eigen::PartialPivLU<StrainMatrix<S, N>> lu_;
-  Eigen::LLT<StrainMatrix<S, N>> llt_;
+  mutable ccr::detail::SmallLU<StrainMatrix<S, N>> lu_;
+  mutable bool lu_fresh_ = false;
   Vector trial_, step_, start_, last_x_;
+  bool at_full_load_ = false;         // the last answer is the equilibrium at the full load
+  CableVector<S, N> last_tau_, dtau_;  // its tensions and tip wrench; the change of the tensions
+  TipWrench<S> last_wrench_;
   StrainMatrix<S, N> sym_;
 };
 

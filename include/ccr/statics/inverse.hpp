@@ -78,7 +78,7 @@ class InverseStatics {
     if (x.size() != mech_.size() || tau.size() != c || !ccr::detail::all_finite(x) || !wrench.force.allFinite() ||
         !wrench.moment.allFinite())
       return report_.status = TensionStatus::invalid_input;
-    evaluate_equilibrium(model_, mech_, x, zero_, wrench, S(1), data_);
+    evaluate_equilibrium(model_, mech_, x, zero_, wrench, S(1), data_, false);  // F and J_l, not H
     const auto& A = data_.J_l;  // cables x strains: the equilibrium is A^T tau = b
     b_ = -data_.F;
     Q_.noalias() = A * A.transpose();

@@ -16,60 +16,35 @@
 
 #include "ccr/model.hpp"
 #include "ccr/statics/constant_strain.hpp"
+#include "ccr/statics/mechanics_spec.hpp"
 #include "ccr/validation.hpp"
 
 namespace ccr {
 namespace statics {
 
-/// The backbone of one section. Its stiffness is either the material's (youngs_modulus > 0,
-/// with shear_modulus > 0 or poisson_ratio, and the tube's radii) or given directly
-/// (bending_stiffness, torsional_stiffness and, for an extensible section, axial_stiffness),
-/// not both.
-template <typename S>
-struct SectionMechanics {
-  S youngs_modulus = S(0);       ///< E [Pa]; 0: the stiffnesses are given directly
-  S shear_modulus = S(0);        ///< G [Pa]; 0: from poisson_ratio, G = E / (2 (1 + nu))
-  S poisson_ratio = S(0.3);      ///< nu, in (-1, 0.5] (used when shear_modulus is 0)
-  S outer_radius = S(0);         ///< the backbone tube's outer radius [m] (with youngs_modulus)
-  S inner_radius = S(0);         ///< its inner radius [m], 0 for a solid rod
-  S bending_stiffness = S(0);    ///< EI [N m^2] (without youngs_modulus)
-  S torsional_stiffness = S(0);  ///< GJ [N m^2] (without youngs_modulus)
-  S axial_stiffness = S(0);      ///< EA [N] (without youngs_modulus; extensible sections)
-  S mass_per_length = S(0);      ///< the backbone's mass per length rho A [kg/m]
-  S disk_mass = S(0);            ///< mass of each of the section's disk_gaps disks [kg]
-  bool extensible = false;       ///< the axial strain eps is a variable (else the section is inextensible)
-};
-
-/// A cable's tension range [N]: tau_min the pretension floor that keeps it taut.
-template <typename S>
-struct TensionRange {
-  S tau_min = S(0);
-  S tau_max = std::numeric_limits<S>::infinity();
-};
-
-/// Set-up description of the robot's mechanics.
-template <typename S>
-struct MechanicsSpec {
-  std::vector<SectionMechanics<S>> sections;  ///< one per section
-  Vec3<S> gravity = Vec3<S>::Zero();          ///< gravitational acceleration in the base frame [m/s^2]
-  std::vector<TensionRange<S>> tensions;      ///< none ([0, inf) for every cable), one for every cable, or one per cable
-};
-
-/// The resolved mechanics (filled by make_mechanics only), read by the statics.
+/// The resolved mechanics (filled by make_mechanics only), read by the statics. The strains
+/// x are piece by piece, section by section: piece p = i pieces + j is piece j (from the
+/// base) of section i, of length lengths[i] / pieces.
 template <typename S, int N>
 struct Mechanics {
   int n = 0;                                ///< sections
+  int pieces = 1;                           ///< constant-strain pieces per section
   SectionVector<S, N> EI, GJ, EA;           ///< stiffnesses [N m^2, N m^2, N]
   SectionVector<S, N> mass_per_length;      ///< [kg/m]
   SectionVector<S, N> disk_mass;            ///< [kg]
-  Eigen::Matrix<int, (N == Dynamic ? Dynamic : N + 1), 1> offsets;  ///< first strain of section i in x; offsets[n] = size of x
+  /// First strain of piece p in x; offsets[piece_count()] = size of x.
+  Eigen::Matrix<int, Dynamic, 1, Eigen::ColMajor, (N == Dynamic ? Dynamic : N * kMaxPieces + 1), 1> offsets;
   Vec3<S> gravity = Vec3<S>::Zero();        ///< [m/s^2], base frame
   CableVector<S, N> tau_min, tau_max;       ///< tension range per cable [N]
 
-  /// Number of strains (unknowns) of the statics: 3 per section, 4 for extensible ones.
-  int size() const { return offsets[n]; }
-  /// Strains of section i: 3 (u_x, u_y, u_z) or 4 (and eps).
-  int section_size(int i) const { return offsets[i + 1] - offsets[i]; }
+  /// Number of strains (unknowns) of the statics: 3 per piece, 4 for extensible sections.
+  int size() const { return offsets[n * pieces]; }
+  /// Pieces of the robot, n pieces.
+  int piece_count() const { return n * pieces; }
+  /// The section piece p belongs to.
+  int section_of(int p) const { return p / pieces; }
+  /// Strains of piece p: 3 (u_x, u_y, u_z) or 4 (and eps).
+  int piece_size(int p) const { return offsets[p + 1] - offsets[p]; }
   /// True when the robot has weight to carry.
   bool has_weight() const {
     return gravity != Vec3<S>::Zero() && (mass_per_length.sum() > S(0) || disk_mass.sum() > S(0));
@@ -90,7 +65,7 @@ bool positive_finite(S x) {
 /// given directly, or youngs_modulus = 0 with bending_stiffness > 0, torsional_stiffness > 0
 /// and (extensible) axial_stiffness > 0; mass_per_length, disk_mass finite and >= 0; gravity
 /// finite; tensions none, one or one per cable, each 0 <= tau_min <= tau_max (tau_max may
-/// be infinite). On failure mech is left unchanged.
+/// be infinite); pieces in 1..kMaxPieces. On failure mech is left unchanged.
 template <typename S, int N>
 BuildResult make_mechanics(const Model<S, N>& model, const MechanicsSpec<S>& spec, Mechanics<S, N>& mech) {
   using ccr::detail::num;
@@ -105,14 +80,17 @@ BuildResult make_mechanics(const Model<S, N>& model, const MechanicsSpec<S>& spe
   if (model.cable_model != CableModel::continuous)
     return violation({"cables.model"}, "the statics models continuous routing only (give \"continuous\")",
                      to_string(model.cable_model));
+  if (spec.pieces < 1 || spec.pieces > kMaxPieces)
+    return violation({"mechanics.pieces"}, "must be in 1.." + to_string(kMaxPieces), to_string(spec.pieces));
   Mechanics<S, N> m;
   m.n = n;
+  m.pieces = spec.pieces;
   m.EI.resize(n);
   m.GJ.resize(n);
   m.EA.resize(n);
   m.mass_per_length.resize(n);
   m.disk_mass.resize(n);
-  m.offsets.resize(n + 1);
+  m.offsets.resize(n * spec.pieces + 1);
   m.offsets[0] = 0;
   for (int i = 0; i < n; ++i) {
     const SectionMechanics<S>& s = spec.sections[static_cast<std::size_t>(i)];
@@ -166,7 +144,10 @@ BuildResult make_mechanics(const Model<S, N>& model, const MechanicsSpec<S>& spe
       return violation({"mechanics.sections", at, ".disk_mass"}, "must be finite and >= 0 kg", num(s.disk_mass));
     m.mass_per_length[i] = s.mass_per_length;
     m.disk_mass[i] = s.disk_mass;
-    m.offsets[i + 1] = m.offsets[i] + (s.extensible ? 4 : 3);
+    for (int j = 0; j < spec.pieces; ++j) {
+      const int p = i * spec.pieces + j;
+      m.offsets[p + 1] = m.offsets[p] + (s.extensible ? 4 : 3);
+    }
   }
   if (!spec.gravity.allFinite()) return violation({"mechanics.gravity"}, "must be finite");
   m.gravity = spec.gravity;

@@ -1,7 +1,7 @@
 """pyccr.design: which robot does the task. A design space (numbers of sections, their
 lengths, hole radius, disk count, bending limit, spacers) and targets (points with a
-tolerance, approach directions, an entry port, a sigma_min floor, a cable-travel ceiling)
-as data; the evaluation of one design by IK from seeded starts; a seeded, resumable
+tolerance, a region as a box or point cloud, approach directions, an entry port, a
+sigma_min floor, a cable-travel ceiling, the workspace volume when asked) as data; the evaluation of one design by IK from seeded starts; a seeded, resumable
 NSGA-II search (optuna) for the Pareto front of cost against coverage, evaluated on Dask
 distributed (docs/design.md).
 
@@ -14,8 +14,8 @@ imports none of this.
 
 from .candidate import Design
 from .evaluate import Evaluation, evaluate, evaluate_batch
-from .problem import DesignError, DesignSpace, Problem, SearchSettings, Targets, load_design
+from .problem import DesignError, DesignSpace, Problem, Region, SearchSettings, Targets, load_design
 from .search import Record, pareto_front, run_in_process, search
 
-__all__ = ["Design", "DesignError", "DesignSpace", "Evaluation", "Problem", "Record", "SearchSettings", "Targets",
+__all__ = ["Design", "DesignError", "DesignSpace", "Evaluation", "Problem", "Record", "Region", "SearchSettings", "Targets",
            "evaluate", "evaluate_batch", "load_design", "pareto_front", "run_in_process", "search"]

@@ -30,8 +30,9 @@ class Evaluation:
     the worst position error [m], the worst approach-direction error [rad], the smallest
     sigma_min of the tip position Jacobian [m/rad], the largest cable travel |Delta L| [m]
     (all nan when no point is reached). cost, total_length [m], motors: the design's cost.
-    reached: one flag per point; q: the configuration reaching each reached point (None
-    for the others)."""
+    reached: one flag per task point (the points, then the region's); q: the configuration
+    reaching each reached point (None for the others). volume: the design's workspace
+    volume [m^3] when the targets ask for it (Targets.volume_samples), else nan."""
 
     coverage: float
     position_error: float
@@ -43,6 +44,7 @@ class Evaluation:
     motors: int
     reached: List[bool]
     q: List[Optional[List[float]]]
+    volume: float = math.nan
 
     def to_json(self) -> Dict[str, Any]:
         return asdict(self)
@@ -77,13 +79,14 @@ def requirements_met(robot, targets: Targets, q: np.ndarray, k: int) -> Optional
     """The values at q (position error [m], direction error [rad], sigma_min [m/rad], cable
     travel [m]) if the robot at q meets every requirement of point k, else None."""
     f = robot.forward(q)
-    position_error = float(np.linalg.norm(f.tip_position - targets.points[k]))
+    position_error = float(np.linalg.norm(f.tip_position - targets.task_points[k]))
     if not position_error <= targets.tolerance:
         return None
     direction_error = 0.0
-    if targets.directions is not None:
+    direction = targets.direction(k)
+    if direction is not None:
         z = f.tip_rotation[:, 2]
-        direction_error = float(math.acos(min(1.0, max(-1.0, float(np.dot(z, targets.directions[k]))))))
+        direction_error = float(math.acos(min(1.0, max(-1.0, float(np.dot(z, direction))))))
         if not direction_error <= targets.angle_tolerance:
             return None
     if targets.port is not None:
@@ -99,10 +102,18 @@ def requirements_met(robot, targets: Targets, q: np.ndarray, k: int) -> Optional
     return dict(position_error=position_error, direction_error=direction_error, sigma_min=sigma, cable_travel=travel)
 
 
+def workspace_volume(robot, targets: Targets, seed: int) -> float:
+    """The volume [m^3] of the robot's workspace within its limits: Robot.workspace's
+    Richardson-corrected voxel volume from targets.volume_samples Halton samples (shifted by
+    seed) and voxels of targets.volume_voxel, on this thread (docs/workspace.md gives its error)."""
+    result = robot.workspace(targets.volume_samples, seed=seed, voxel=targets.volume_voxel, keep=0, threads=1)
+    return float(result["corrected_volume"])
+
+
 def evaluate(problem: Problem, design: Design, seed: int = 0) -> Evaluation:
-    """Evaluates design on problem.targets: per point, solve_to from targets.seeds starts
-    (the direction task when the point has an approach direction) until one start meets
-    every requirement."""
+    """Evaluates design on problem.targets: per task point, solve_to from targets.seeds
+    starts (the direction task when the point has an approach direction) until one start
+    meets every requirement; the workspace volume when the targets ask for it."""
     import pyccr
 
     targets = problem.targets
@@ -112,14 +123,14 @@ def evaluate(problem: Problem, design: Design, seed: int = 0) -> Evaluation:
     reached: List[bool] = []
     qs: List[Optional[List[float]]] = []
     values: List[Dict[str, float]] = []
-    for k, point in enumerate(targets.points):
-        if targets.directions is None:
+    for k, point in enumerate(targets.task_points):
+        direction = targets.direction(k)
+        if direction is None:
             if position_solver is None:
                 position_solver = pyccr.Solver(robot, "position", ik_tolerance=tolerance, **IK_OPTIONS)
             solver = position_solver
         else:
-            solver = pyccr.Solver(robot, "direction", target_direction=targets.directions[k],
-                                  ik_tolerance=tolerance, **IK_OPTIONS)
+            solver = pyccr.Solver(robot, "direction", target_direction=direction, ik_tolerance=tolerance, **IK_OPTIONS)
         starts = seed_configurations(robot, design.beta_max, targets.seeds, np.random.default_rng((seed, k)))
         found = None
         for q0 in starts:
@@ -135,10 +146,11 @@ def evaluate(problem: Problem, design: Design, seed: int = 0) -> Evaluation:
     def worst(key: str, pick) -> float:
         return float(pick([v[key] for v in values])) if values else math.nan
 
-    return Evaluation(coverage=len(values) / len(targets.points), position_error=worst("position_error", max),
+    volume = workspace_volume(robot, targets, seed) if targets.volume_samples > 0 else math.nan
+    return Evaluation(coverage=len(values) / len(targets.task_points), position_error=worst("position_error", max),
                       direction_error=worst("direction_error", max), sigma_min=worst("sigma_min", min),
                       cable_travel=worst("cable_travel", max), cost=design.cost(problem.space),
-                      total_length=design.total_length, motors=design.motors, reached=reached, q=qs)
+                      total_length=design.total_length, motors=design.motors, reached=reached, q=qs, volume=volume)
 
 
 def evaluate_batch(problem: Problem, designs: Sequence[Design], seed: int = 0) -> List[Evaluation]:

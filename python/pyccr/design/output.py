@@ -22,7 +22,7 @@ PAPER_SOLVER = dict(task="position", dt=1e-3, gain=10.0, damping_mode="constant"
 SEGMENT_TIME = 1.0
 
 _EVALUATION_COLUMNS = ["coverage", "cost", "total_length_m", "motors", "position_error_m", "direction_error_rad",
-                       "sigma_min_mprad", "cable_travel_m"]
+                       "sigma_min_mprad", "cable_travel_m", "volume_m3"]
 
 
 def _write(path: Path, data) -> Path:
@@ -43,7 +43,8 @@ def records_csv(problem: Problem, records: Sequence[Record]) -> str:
         e = r.evaluation
         writer.writerow([r.trial] + [repr(v) if isinstance(v, float) else v for v in r.design.row(n_max).values()] +
                         [repr(e.coverage), repr(e.cost), repr(e.total_length), e.motors, repr(e.position_error),
-                         repr(e.direction_error), repr(e.sigma_min), repr(e.cable_travel)])
+                         repr(e.direction_error), repr(e.sigma_min), repr(e.cable_travel),
+                         repr(e.volume) if math.isfinite(e.volume) else ""])
     return text.getvalue()
 
 
@@ -78,7 +79,7 @@ def scenario_toml(problem: Problem, record: Record) -> Optional[str]:
               f"disk_gaps = {d.disk_gaps}", "", "[limits]", f"beta_max = {d.beta_max!r}"]
     if math.isfinite(problem.targets.cable_travel):
         lines.append(f"cable_travel = {problem.targets.cable_travel!r}")
-    points = [[float(x) for x in problem.targets.points[k]] for k in reached]
+    points = [[float(x) for x in problem.targets.task_points[k]] for k in reached]
     lines += ["", "[path]", 'type = "waypoints"', f"times = {_toml_value([SEGMENT_TIME * i for i in range(len(points))])}",
               "points = [" + ", ".join(_toml_value(p) for p in points) + "]", "", "[solver]"]
     lines += [f"{k} = {_toml_value(v)}" for k, v in PAPER_SOLVER.items()]
@@ -119,8 +120,8 @@ def plot_front(records: Sequence[Record], front: Sequence[Record], choice: Recor
 
 
 def plot_design(problem: Problem, record: Record, path: Path, poses: int = 4) -> Path:
-    """The design's backbone at up to `poses` of the points it reaches, the targets (reached
-    filled), their approach directions and the entry port, in 3D."""
+    """The design's backbone at up to `poses` of the points it reaches, the task points
+    (reached filled, the region's smaller), their approach directions and the entry port, in 3D."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -136,15 +137,17 @@ def plot_design(problem: Problem, record: Record, path: Path, poses: int = 4) ->
     for k in shown:
         b = robot.backbone(record.evaluation.q[k], per_section=16)[:, :3, 3]
         ax.plot(b[:, 0], b[:, 1], b[:, 2], lw=2.5)
-    p = targets.points
+    p = targets.task_points
     ok = np.array(record.evaluation.reached, dtype=bool)
-    ax.scatter(p[ok, 0], p[ok, 1], p[ok, 2], c="C2", s=25, label="reached")
+    size = np.where(np.arange(len(p)) < len(targets.points), 25, 8)
+    ax.scatter(p[ok, 0], p[ok, 1], p[ok, 2], c="C2", s=size[ok], label="reached")
     if (~ok).any():
-        ax.scatter(p[~ok, 0], p[~ok, 1], p[~ok, 2], c="C3", marker="x", s=30, label="not reached")
-    if targets.directions is not None:
+        ax.scatter(p[~ok, 0], p[~ok, 1], p[~ok, 2], c="C3", marker="x", s=size[~ok] * 1.2, label="not reached")
+    if targets.task_directions is not None:
         scale = 0.15 * max(float(np.ptp(p, axis=0).max()), 0.02)
-        d = targets.directions * scale
-        ax.quiver(p[:, 0], p[:, 1], p[:, 2], d[:, 0], d[:, 1], d[:, 2], color="0.4", lw=0.8)
+        has = np.isfinite(targets.task_directions).all(axis=1)
+        d = targets.task_directions[has] * scale
+        ax.quiver(p[has, 0], p[has, 1], p[has, 2], d[:, 0], d[:, 1], d[:, 2], color="0.4", lw=0.8)
     if targets.port is not None:
         ax.scatter(*targets.port, c="k", marker="s", s=40, label="entry port")
     ax.scatter([0], [0], [0], c="k", marker="^", s=40, label="base")

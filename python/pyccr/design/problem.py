@@ -78,6 +78,31 @@ def _points(value: Any, name: str) -> np.ndarray:
     return np.array(rows, dtype=float)
 
 
+def _cloud_file(path: Path, name: str) -> np.ndarray:
+    """The points of a CSV file: rows x, y, z [m] (commas; one header line of names allowed)."""
+    try:
+        lines = path.read_text(encoding="utf-8").splitlines()
+    except (OSError, UnicodeDecodeError) as e:
+        raise DesignError(f"{name}: cannot read {path}: {getattr(e, 'strerror', None) or e}") from None
+    rows = []
+    for number, line in enumerate(lines, start=1):
+        fields = [f.strip() for f in line.split(",")]
+        if not line.strip():
+            continue
+        try:
+            values = [float(f) for f in fields]
+        except ValueError:
+            if number == 1 and not rows:
+                continue  # a header
+            raise DesignError(f"{name}: {path}: line {number}: expected three numbers x, y, z [m], got {line!r}") from None
+        if len(values) != 3:
+            raise DesignError(f"{name}: {path}: line {number}: expected three numbers x, y, z [m], got {line!r}")
+        rows.append(values)
+    if not rows:
+        raise DesignError(f"{name}: {path}: no points")
+    return _points(rows, f"{name} ({path})")
+
+
 def _keys(table: Mapping[str, Any], name: str, allowed: Sequence[str]) -> None:
     if not isinstance(table, Mapping):
         raise DesignError(f"{name}: expected a table, got {table!r}")
@@ -140,18 +165,74 @@ class DesignSpace:
         return n * self.length[1] + (n - 1) * self.spacer[1]
 
 
+#: The most points a region may hold: each costs one IK per seed per design.
+MAX_REGION_POINTS = 10000
+
+
+@dataclass(frozen=True)
+class Region:
+    """A region of the task, as target points without an approach direction: a box
+    [lo, hi] [m] (world frame) sampled at the centres of a grid of about `count` equal
+    cells (as many cells along each axis as its share of the box's extent; a flat box, lo
+    = hi along an axis, gives one layer), or a point cloud (N, 3) [m]. The fraction of its
+    points a design reaches estimates the fraction of the region it reaches."""
+
+    box: Optional[Tuple[Tuple[float, float, float], Tuple[float, float, float]]] = None
+    count: int = 64
+    cloud: Optional[np.ndarray] = None
+
+    def __post_init__(self) -> None:
+        if (self.box is None) == (self.cloud is None):
+            raise DesignError("targets.region: give a box or a cloud (one of them)")
+        if self.cloud is not None:
+            cloud = _points(self.cloud, "targets.region.cloud")
+            if len(cloud) > MAX_REGION_POINTS:
+                raise DesignError(f"targets.region.cloud: {len(cloud)} points, at most {MAX_REGION_POINTS}")
+            object.__setattr__(self, "cloud", cloud)
+            object.__setattr__(self, "points", cloud)
+            return
+        if not isinstance(self.box, (list, tuple, np.ndarray)) or len(self.box) != 2:
+            raise DesignError(f"targets.region.box: expected [[x, y, z] (lo), [x, y, z] (hi)], got {self.box!r}")
+        lo, hi = _points(self.box, "targets.region.box")
+        for a, axis in enumerate("xyz"):
+            if lo[a] > hi[a]:
+                raise DesignError(f"targets.region.box: lo {axis} {float(lo[a])!r} > hi {axis} {float(hi[a])!r}")
+        object.__setattr__(self, "box", (tuple(lo), tuple(hi)))
+        if isinstance(self.count, bool) or not isinstance(self.count, (int, np.integer)) or \
+                not 1 <= self.count <= MAX_REGION_POINTS:
+            raise DesignError(f"targets.region.points: must be an integer in 1..{MAX_REGION_POINTS}, got {self.count!r}")
+        extent = hi - lo
+        spread = extent > 0.0
+        cells = np.ones(3, dtype=int)
+        if spread.any():
+            # Cells of edge h with prod(extent / h) = count along the spread axes.
+            h = (float(np.prod(extent[spread])) / self.count) ** (1.0 / int(spread.sum()))
+            cells[spread] = np.maximum(1, np.rint(extent[spread] / h)).astype(int)
+        if int(np.prod(cells)) > MAX_REGION_POINTS:
+            raise DesignError(f"targets.region.points: the grid has {int(np.prod(cells))} cells, at most {MAX_REGION_POINTS}")
+        axes = [lo[a] + (np.arange(cells[a]) + 0.5) / cells[a] * extent[a] for a in range(3)]
+        grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+        object.__setattr__(self, "points", grid)
+
+
 @dataclass(frozen=True)
 class Targets:
     """What the robot must do.
 
     points (K, 3) [m] with a position tolerance [m]; optionally directions (K, 3): the
     tool's z axis (the approach direction) at each point, within angle_tolerance [rad];
-    an entry port [m] the backbone must pass within port_tolerance [m] of (a trocar);
-    a floor on sigma_min of the tip position Jacobian [m/rad]; a ceiling on every
-    cable's travel |Delta L| [m]; the IK seeds per point.
+    a region (a box or a point cloud: more points, without directions; points or a region
+    or both); an entry port [m] the backbone must pass within port_tolerance [m] of (a
+    trocar); a floor on sigma_min of the tip position Jacobian [m/rad]; a ceiling on every
+    cable's travel |Delta L| [m]; the IK seeds per point; volume_samples > 0 asks each
+    evaluation for the design's workspace volume (Robot.workspace with that many samples
+    and voxels of volume_voxel [m]).
+
+    task_points (K + R, 3): the points then the region's; task_directions: None without
+    directions, else (K + R, 3) with nan rows where a point has none (the region's).
     """
 
-    points: np.ndarray
+    points: Optional[np.ndarray] = None
     tolerance: float = 1e-3
     directions: Optional[np.ndarray] = None
     angle_tolerance: float = math.radians(10.0)
@@ -160,9 +241,16 @@ class Targets:
     sigma_min_floor: float = 0.0
     cable_travel: float = math.inf
     seeds: int = 4
+    region: Optional[Region] = None
+    volume_samples: int = 0
+    volume_voxel: float = 4e-3
 
     def __post_init__(self) -> None:
-        points = _points(self.points, "targets.points")
+        if self.points is None and self.region is None:
+            raise DesignError("targets.points: missing (at least one [x, y, z], or a targets.region)")
+        if self.region is not None and not isinstance(self.region, Region):
+            raise DesignError(f"targets.region: expected a Region, got {self.region!r}")
+        points = _points(self.points, "targets.points") if self.points is not None else np.zeros((0, 3))
         object.__setattr__(self, "points", points)
         if _number(self.tolerance, "targets.tolerance") <= 0.0:
             raise DesignError(f"targets.tolerance: must be > 0, got {self.tolerance!r}")
@@ -190,6 +278,23 @@ class Targets:
             raise DesignError(f"targets.cable_travel: must be > 0 (or inf), got {self.cable_travel!r}")
         if isinstance(self.seeds, bool) or not isinstance(self.seeds, int) or not 1 <= self.seeds <= 100:
             raise DesignError(f"targets.seeds: must be an integer in 1..100, got {self.seeds!r}")
+        if isinstance(self.volume_samples, bool) or not isinstance(self.volume_samples, int) or \
+                not 0 <= self.volume_samples <= 10**8:
+            raise DesignError(f"targets.volume.samples: must be an integer in 0..10^8, got {self.volume_samples!r}")
+        if not _number(self.volume_voxel, "targets.volume.voxel") > 0.0:
+            raise DesignError(f"targets.volume.voxel: must be > 0 [m], got {self.volume_voxel!r}")
+        region = self.region.points if self.region is not None else np.zeros((0, 3))
+        object.__setattr__(self, "task_points", np.vstack([points, region]))
+        directions = None
+        if self.directions is not None:
+            directions = np.vstack([self.directions, np.full((len(region), 3), math.nan)])
+        object.__setattr__(self, "task_directions", directions)
+
+    def direction(self, k: int) -> Optional[np.ndarray]:
+        """The approach direction of task point k (a unit vector), or None."""
+        if self.task_directions is None or not np.isfinite(self.task_directions[k]).all():
+            return None
+        return self.task_directions[k]
 
 
 @dataclass(frozen=True)
@@ -203,10 +308,12 @@ class Problem:
 
     def __post_init__(self) -> None:
         reach = self.space.max_reach
-        for i, p in enumerate(self.targets.points):
+        k = len(self.targets.points)
+        for i, p in enumerate(self.targets.task_points):
             r = float(np.linalg.norm(p))
             if r > reach:
-                raise DesignError(f"targets.points[{i}]: {r:.6g} m from the base, beyond the reach of every design "
+                where = f"targets.points[{i}]" if i < k else f"targets.region point {i - k} {[float(x) for x in p]}"
+                raise DesignError(f"{where}: {r:.6g} m from the base, beyond the reach of every design "
                                   f"(at most {reach:.6g} m: design.sections, design.length, design.spacer)")
         if self.targets.port is not None and float(np.linalg.norm(self.targets.port)) > reach:
             raise DesignError(f"targets.port: {float(np.linalg.norm(self.targets.port)):.6g} m from the base, beyond "
@@ -215,7 +322,7 @@ class Problem:
 
 _DESIGN_KEYS = ("sections", "chart", "length", "hole_radius", "disk_gaps", "beta_max", "beta_max_deg", "spacer", "cost")
 _TARGET_KEYS = ("points", "tolerance", "directions", "angle_tolerance", "angle_tolerance_deg", "port",
-                "port_tolerance", "sigma_min", "cable_travel", "seeds")
+                "port_tolerance", "sigma_min", "cable_travel", "seeds", "region", "volume")
 _SEARCH_KEYS = ("designs", "population", "seed")
 
 
@@ -246,8 +353,25 @@ def _degrees(table: Mapping[str, Any], key: str, name: str):
     return table.get(key)
 
 
-def problem_from_dict(data: Mapping[str, Any]) -> Tuple[Problem, SearchSettings]:
-    """The problem and search settings of a design file's tables (a tomllib dict)."""
+def _region(table: Any, base: Path) -> Region:
+    """targets.region: {box = [lo, hi], points = N} or {cloud = [[x, y, z], ...] or "file.csv"}
+    (a file relative to base, the design file's folder)."""
+    _keys(table, "targets.region", ("box", "points", "cloud"))
+    if "cloud" in table:
+        if "box" in table or "points" in table:
+            raise DesignError("targets.region: give box (and points) or cloud, not both")
+        cloud = table["cloud"]
+        if isinstance(cloud, str):
+            cloud = _cloud_file(base / cloud, "targets.region.cloud")
+        return Region(cloud=cloud)
+    if "box" not in table:
+        raise DesignError("targets.region: give box = [[x, y, z], [x, y, z]] (and points = N) or cloud")
+    return Region(box=table["box"], count=table.get("points", Region.count))
+
+
+def problem_from_dict(data: Mapping[str, Any], base: Union[str, Path] = ".") -> Tuple[Problem, SearchSettings]:
+    """The problem and search settings of a design file's tables (a tomllib dict); files it
+    names (a region's cloud) relative to base."""
     _keys(data, "design file", ("name", "description", "design", "targets", "search"))
     if "design" not in data:
         raise DesignError("design: missing table [design]")
@@ -271,10 +395,18 @@ def problem_from_dict(data: Mapping[str, Any]) -> Tuple[Problem, SearchSettings]
     if "per_meter" in cost:
         space_args["cost_per_meter"] = cost["per_meter"]
     space = DesignSpace(**space_args)
-    if "points" not in t:
-        raise DesignError("targets.points: missing (at least one [x, y, z])")
     target_args: Dict[str, Any] = {k: t[k] for k in ("points", "tolerance", "directions", "port", "port_tolerance",
                                                     "cable_travel", "seeds") if k in t}
+    if "region" in t:
+        target_args["region"] = _region(t["region"], Path(base))
+    if "volume" in t:
+        volume = t["volume"]
+        _keys(volume, "targets.volume", ("samples", "voxel"))
+        if "samples" not in volume:
+            raise DesignError("targets.volume.samples: missing (the workspace samples per design)")
+        target_args["volume_samples"] = volume["samples"]
+        if "voxel" in volume:
+            target_args["volume_voxel"] = volume["voxel"]
     angle = _degrees(t, "angle_tolerance", "targets")
     if angle is not None:
         target_args["angle_tolerance"] = angle
@@ -299,6 +431,6 @@ def load_design(source: Union[str, Path, Mapping[str, Any]]) -> Tuple[Problem, S
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
         raise DesignError(f"{path}: not TOML: {e}") from None
     try:
-        return problem_from_dict(data)
+        return problem_from_dict(data, path.parent)
     except DesignError as e:
         raise DesignError(f"{path}: {e}") from None
