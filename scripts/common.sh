@@ -4,7 +4,7 @@
 CCR_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 CCR_JOBS="${CCR_JOBS:-$(nproc)}"
 CCR_RELEASE_DIR="$CCR_ROOT/build/release"
-CCR_RELEASE_ARGS=(-DCMAKE_BUILD_TYPE=Release -DCCR_BUILD_PYTHON=OFF -DCCR_BUILD_TESTS=ON -DCCR_BUILD_BENCH=ON)
+CCR_RELEASE_ARGS=(-DCMAKE_BUILD_TYPE=Release -DCCR_BUILD_PYTHON=OFF -DCCR_BUILD_TESTS=ON -DCCR_BUILD_BENCH=ON -DCCR_TEST_SET=unsanitized)
 # The main job's configuration of the same tree: no tests or benchmarks, so it needs
 # neither Catch2 nor valgrind (scripts/deps.sh run).
 CCR_RUN_ARGS=(-DCMAKE_BUILD_TYPE=Release -DCCR_BUILD_PYTHON=OFF -DCCR_BUILD_TESTS=OFF -DCCR_BUILD_BENCH=OFF)

@@ -116,11 +116,35 @@ ccr_add_catch_test(test_alloc_counter_selftest support/test_alloc_counter_selfte
 # ClikSolver<double, 3>'s step, which test_clik runs sanitized. Both run in the release
 # build; here they cost compile and run time for no check of the library (docs/testing.md).
 set(CCR_TEST_NOT_SANITIZED test_statics_references test_baseline)
+# Units that run in both builds: test_batch compares the batch kernels' AVX2 variant with the
+# SSE2 one bit for bit, and the AVX2 variant exists only outside the sanitizer build
+# (CCR_BATCH_NO_DISPATCH above; batch_avx2_calls below reads that binary).
+set(CCR_TEST_ALSO_UNSANITIZED test_batch)
+
+# CCR_TEST_SET: which Catch2 units this tree builds. "all" (the default): every unit. "unsanitized":
+# only those the sanitizer build leaves out or cannot check (the two lists above), for a run whose
+# sanitizer build runs the rest, as scripts/test.sh's release stage (each unit is compiled once per
+# run, in the build that checks the most: its memory and undefined behaviour as well as its numbers;
+# docs/testing.md). The other tests of this file (realtime, chart mask, downstream, README snippets)
+# are in both.
+set(CCR_TEST_SET "all" CACHE STRING "Catch2 units to build: all, or unsanitized (those a sanitizer build leaves out)")
+set_property(CACHE CCR_TEST_SET PROPERTY STRINGS all unsanitized)
+if(NOT CCR_TEST_SET MATCHES "^(all|unsanitized)$")
+  message(FATAL_ERROR "CCR_TEST_SET is '${CCR_TEST_SET}': it must be 'all' or 'unsanitized'")
+endif()
+if(CCR_TEST_SET STREQUAL "unsanitized" AND CCR_SANITIZE)
+  message(FATAL_ERROR "CCR_TEST_SET=unsanitized with CCR_SANITIZE=ON selects the units a sanitizer "
+                      "build cannot check: use CCR_TEST_SET=all there")
+endif()
 file(GLOB CCR_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 list(SORT CCR_TEST_SOURCES)
 foreach(src IN LISTS CCR_TEST_SOURCES)
   get_filename_component(name "${src}" NAME_WE)
   if(CCR_SANITIZE AND name IN_LIST CCR_TEST_NOT_SANITIZED)
+    continue()
+  endif()
+  if(CCR_TEST_SET STREQUAL "unsanitized" AND NOT name IN_LIST CCR_TEST_NOT_SANITIZED
+     AND NOT name IN_LIST CCR_TEST_ALSO_UNSANITIZED)
     continue()
   endif()
   ccr_add_catch_test(${name} "${src}")
