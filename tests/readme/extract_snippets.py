@@ -24,6 +24,7 @@ As a module (e.g. from a pytest test that runs the Python snippets)::
 from __future__ import annotations
 
 import argparse
+import concurrent.futures
 import json
 import os
 import re
@@ -116,11 +117,16 @@ def _compile_and_run(cpp_snippets, config: dict, outdir: Path) -> int:
     defines = [f"-D{d}" for d in _clean(config.get("definitions"))]
     libs = _clean(config.get("libraries"))
     failures = 0
+    commands = [[cxx, *flags, *defines, *includes, *system, str(src), "-o", str(outdir / src.stem), *libs]
+                for src, _ in cpp_snippets]
     for src, line in cpp_snippets:
-        exe = outdir / src.stem
-        cmd = [cxx, *flags, *defines, *includes, *system, str(src), "-o", str(exe), *libs]
         print(f"[readme] compiling cpp snippet at README line {line}: {src.name}", flush=True)
-        res = subprocess.run(cmd, capture_output=True, text=True)
+    # The compiles at once (a few snippets, one compiler each): the test's time is one
+    # snippet's compile, not their sum; they are run one by one, in README order.
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, len(commands))) as pool:
+        results = list(pool.map(lambda cmd: subprocess.run(cmd, capture_output=True, text=True), commands))
+    for (src, line), cmd, res in zip(cpp_snippets, commands, results):
+        exe = outdir / src.stem
         if res.returncode != 0:
             failures += 1
             print(" ".join(cmd))
