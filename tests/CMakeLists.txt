@@ -167,6 +167,13 @@ target_compile_definitions(chart_mask PRIVATE "CCR_ENABLED_CHARTS=CCR_CHART(pape
 add_test(NAME chart_mask COMMAND chart_mask)
 set_tests_properties(chart_mask PROPERTIES TIMEOUT 900)
 
+# travel_switch: CCR_CABLE_TRAVEL = 0, the cable travel left out (docs/embedded.md); as chart_mask.
+add_executable(travel_switch "${CMAKE_CURRENT_SOURCE_DIR}/realtime/travel_switch.cpp")
+target_link_libraries(travel_switch PRIVATE ccr::ccr)
+target_compile_definitions(travel_switch PRIVATE "CCR_CABLE_TRAVEL=0")
+add_test(NAME travel_switch COMMAND travel_switch)
+set_tests_properties(travel_switch PROPERTIES TIMEOUT 900)
+
 # ---------------------------------------------------------------------------
 # downstream_find_package: install this build tree to a temporary prefix,
 # then configure, build and run tests/downstream against it.

@@ -120,7 +120,8 @@ class ActiveSet {
         for (int c = 0; c < d; ++c) scratch_[o + c] = candidate_gradient_(c, k);
         add_dense(scratch_);
       }
-      for (int k = 0; k < cable_candidates_; ++k) {
+      // (No cable candidates without the cable travel, CCR_CABLE_TRAVEL = 0: left out.)
+      for (int k = 0; kCableTravel && k < cable_candidates_; ++k) {
         if (candidate_cable_[k] < 0) continue;  // already an axis
         const int j = candidate_cable_[k];
         travel.gradient(model, kin, cables, j, cables.delta[j] < S(0) ? S(-1) : S(1), scratch_);

@@ -118,14 +118,14 @@ class ClikSolver {
   /// the limits are enforced with a finite cable travel, travel_sweeps for the projection
   /// (at most travel_sweeps - 1 corrections) plus travel_halvings + 1 for the shortened step.
   int max_evaluations_per_step() const noexcept {
-    return 4 + (options_.enforce_limits && travel_limited_ ? options_.travel_sweeps + options_.travel_halvings + 1 : 0);
+    return 4 + (options_.enforce_limits && travel_on() ? options_.travel_sweeps + options_.travel_halvings + 1 : 0);
   }
   /// Most Cholesky solves one step can make: per RK4 stage one, and with enforced limits up
   /// to active_set_passes clamps more (active_set_passes = 0 means m, the joint count); with a
   /// finite cable travel also up to active_set_passes per projection correction.
   int max_solves_per_step() const noexcept {
     if (!options_.enforce_limits) return 4;
-    return 4 * (1 + active_set_passes_) + (travel_limited_ ? (options_.travel_sweeps - 1) * active_set_passes_ : 0);
+    return 4 * (1 + active_set_passes_) + (travel_on() ? (options_.travel_sweeps - 1) * active_set_passes_ : 0);
   }
 
   /// Forgets the stall history used to detect unreachable targets.
@@ -235,7 +235,7 @@ class ClikSolver {
       status = detail::forward_kinematics_in<L>(*model_, kin_, q);
       kin_.status = status;
       if (status == Status::invalid_input) return status;
-      if (travel_limited_) travel_.lengths(*model_, kin_, cables_);
+      if (travel_on()) travel_.lengths(*model_, kin_, cables_);
     }
     evaluate_task<L>(*model_, kin_, desired_, orientation_, task_);
     TaskVector v;
@@ -263,6 +263,10 @@ class ClikSolver {
     if (!detail::all_finite(fixed<M>(qdot))) return Status::invalid_input;
     return status;
   }
+
+  /// travel_limited_, false at compile time without the cable travel (CCR_CABLE_TRAVEL = 0),
+  /// so that the travel's code is left out of such a build.
+  bool travel_on() const noexcept { return kCableTravel && travel_limited_; }
 
   /// s with near_singular added when the step (or rate) found the task singular.
   Status with_task_singularity(Status s) const {
@@ -311,7 +315,7 @@ class ClikSolver {
       q = start_;
       return Status::invalid_input;
     }
-    if (options_.enforce_limits && travel_limited_) {
+    if (options_.enforce_limits && travel_on()) {
       if (cable_excess(*model_, cables_) > S(1e-9) * model_->cable_travel) {
         // The projection did not converge within its sweeps: keep the travel by a shorter step.
         travel_.shorten(*model_, kin_, cables_, start_, q, options_.travel_halvings, counts_.evaluations);
@@ -332,7 +336,7 @@ class ClikSolver {
   bool project_to_all_limits(Joints& q) {
     kin_at_end_ = false;
     const bool changed = project_to_limits(*model_, q);
-    const bool moved = travel_limited_ && travel_.project(*model_, kin_, cables_, q, options_.travel_sweeps,
+    const bool moved = travel_on() && travel_.project(*model_, kin_, cables_, q, options_.travel_sweeps,
                                                           active_set_passes_, counts_.evaluations, counts_.solves);
     return moved || changed;
   }

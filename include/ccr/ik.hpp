@@ -41,7 +41,7 @@ struct ClikAccess {
   static bool evaluate_at(Solver& s, const typename Solver::Joints& q) {
     s.kin_at_end_ = false;
     if (forward_kinematics(*s.model_, s.kin_, q) == Status::invalid_input) return false;
-    if (s.travel_limited_) s.travel_.lengths(*s.model_, s.kin_, s.cables_);
+    if (s.travel_on()) s.travel_.lengths(*s.model_, s.kin_, s.cables_);
     evaluate_task(*s.model_, s.kin_, s.desired_, s.orientation_, s.task_);
     return true;
   }

@@ -91,10 +91,11 @@ CCR_FLATTEN void for_each_section_limit(const Model<S, N>& model, const Kinemati
   });
 }
 
-/// True when the model has a finite cable travel and cables to keep within it.
+/// True when the model has a finite cable travel and cables to keep within it (false at
+/// compile time in a build without the cable travel, CCR_CABLE_TRAVEL = 0).
 template <typename S, int N>
 bool travel_limited(const Model<S, N>& model) {
-  return std::isfinite(model.cable_travel) && model.cable_count > 0;
+  return kCableTravel && std::isfinite(model.cable_travel) && model.cable_count > 0;
 }
 
 /// Calls visit(j, g, sign) for every cable j at cables (cable_lengths done) with

@@ -300,7 +300,8 @@ std::pair<int, int> first_shared_hole(const std::vector<CableSpec<S>>& cables, S
 /// finite, at most kMaxCablesPerSection * N for fixed N, no two cables in one hole
 /// unless shared_holes; discrete model: disk_gaps >= 1, 0 <= disk_thickness < L0 / disk_gaps;
 /// limits: none or one per section, beta_max > 0, kappa_max > 0, 0 <= s_min < s_max
-/// (s_min = 0 means 1 % of L0); cable_travel > 0; spool_radii none, one or one per cable
+/// (s_min = 0 means 1 % of L0); cable_travel > 0 (and infinite in a build without the cable
+/// travel, CCR_CABLE_TRAVEL = 0); spool_radii none, one or one per cable
 /// (and cables to wind), each finite and > 0. On failure model is left unchanged.
 template <typename S, int N>
 BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
@@ -438,6 +439,9 @@ BuildResult make_model(const RobotSpec<S>& spec, Model<S, N>& model) {
   }
   if (std::isnan(spec.cable_travel) || !(spec.cable_travel > S(0)))
     return violation({"limits.cable_travel"}, "must be > 0 m");
+  if (!kCableTravel && isfinite(spec.cable_travel))
+    return violation({"limits.cable_travel"}, "this build leaves the cable travel out (CCR_CABLE_TRAVEL = 0, ccr/detail/config.hpp)",
+                     num(spec.cable_travel));
   if (!spec.spool_radii.empty() && cables == 0)
     return violation({"cables.spool_radius"}, "the robot has no cables to wind");
   if (spec.spool_radii.size() > 1 && static_cast<int>(spec.spool_radii.size()) != cables)

@@ -17,6 +17,20 @@
 #define CCR_ENABLED_CHARTS (::ccr::kAllChartBits)
 #endif
 
+/// CCR_CABLE_TRAVEL 0 leaves the cable-travel limit (limits.cable_travel: the projection of
+/// cable_travel.hpp, its limit push and its active-set rows) out of the build: make_model
+/// refuses a finite cable_travel with a message naming the switch, and the solver's travel
+/// code is never reached, so it is not linked. 1 (the default): compiled in. A firmware whose
+/// cables have no travel limit sets it to 0 (examples/cortex_m: 5.6 KiB of the Cortex-M4F
+/// image, docs/embedded.md). A preprocessor number; ccr::kCableTravel is its C++ constant.
+#ifndef CCR_CABLE_TRAVEL
+#define CCR_CABLE_TRAVEL 1
+#endif
+namespace ccr {
+/// True when the cable-travel limit is compiled in (CCR_CABLE_TRAVEL).
+inline constexpr bool kCableTravel = (CCR_CABLE_TRAVEL) != 0;
+}  // namespace ccr
+
 /// CCR_NO_FORCED_INLINE (define it before including ccr) turns CCR_ALWAYS_INLINE and
 /// CCR_FLATTEN below into plain `inline` and nothing: the same results on targets without
 /// FMA contraction (x86-64 SSE2), slower code, and a third of the compile time and two
