@@ -25,41 +25,42 @@ cross_tools() {
 FW_SRC="$CCR_ROOT/examples/cortex_m"
 FW_DIR="$CCR_ROOT/build/fw"
 # The images: name, toolchain file, QEMU machine, scalar, optimisation, code budget [KiB],
-# and how they are configured: "defaults" with the toolchain file alone (what a newcomer
-# runs first: examples/cortex_m/CMakeLists.txt's per-board defaults, which must equal the
-# values listed), "options" with the three options given. The -Os float image on the M4F
+# stack [KiB], and how they are configured: "defaults" with the toolchain file alone (what a
+# newcomer runs first: examples/cortex_m/CMakeLists.txt's per-board defaults, which must equal
+# the values listed), "options" with the four options given. The -Os float image on the M4F
 # carries the code budget: DESIGN's 64 KiB for n = 3, float, one chart (docs/embedded.md);
 # outgrowing the region fails the link.
 FW_IMAGES=(
-  "m7 arm-cortex-m7 mps2-an500 double -O2 96 defaults"
-  "m4f arm-cortex-m4f mps2-an386 float -O2 96 options"
-  "m4f-os arm-cortex-m4f mps2-an386 float -Os 68 defaults"
+  "m7 arm-cortex-m7 mps2-an500 double -O2 96 32 defaults"
+  "m4f arm-cortex-m4f mps2-an386 float -O2 96 16 options"
+  "m4f-os arm-cortex-m4f mps2-an386 float -Os 64 16 defaults"
 )
 
 # fw_cache_value DIR NAME: a variable's value in a build tree's CMakeCache.txt.
 fw_cache_value() { sed -n "s/^$2:[A-Z]*=//p" "$1/CMakeCache.txt"; }
-# fw_configured DIR: its scalar, optimisation and code budget, as "float -Os 64".
+# fw_configured DIR: its scalar, optimisation, code budget and stack, as "float -Os 64 16".
 fw_configured() {
-  echo "$(fw_cache_value "$1" CCR_FW_SCALAR) $(fw_cache_value "$1" CCR_FW_OPT) $(fw_cache_value "$1" CCR_FW_CODE_BUDGET_KIB)"
+  echo "$(fw_cache_value "$1" CCR_FW_SCALAR) $(fw_cache_value "$1" CCR_FW_OPT) $(fw_cache_value "$1" CCR_FW_CODE_BUDGET_KIB)" \
+    "$(fw_cache_value "$1" CCR_FW_STACK_KIB)"
 }
 
 firmware() {
   cross_tools arm-none-eabi-g++ arm-none-eabi-size qemu-system-arm || return 0
-  local spec name tc machine scalar opt budget how
+  local spec name tc machine scalar opt budget stack how
   for spec in "${FW_IMAGES[@]}"; do
-    read -r name tc machine scalar opt budget how <<<"$spec"
+    read -r name tc machine scalar opt budget stack how <<<"$spec"
     local args=(-DCMAKE_BUILD_TYPE= "-DCMAKE_TOOLCHAIN_FILE=$CCR_ROOT/cmake/$tc.cmake")
     [[ $how == defaults ]] ||
-      args+=("-DCCR_FW_SCALAR=$scalar" "-DCCR_FW_OPT=$opt" "-DCCR_FW_CODE_BUDGET_KIB=$budget")
+      args+=("-DCCR_FW_SCALAR=$scalar" "-DCCR_FW_OPT=$opt" "-DCCR_FW_CODE_BUDGET_KIB=$budget" "-DCCR_FW_STACK_KIB=$stack")
     # A tree configured before the defaults changed keeps the old ones in its cache: afresh.
-    if [[ $how == defaults && -f "$FW_DIR/$name/CMakeCache.txt" && $(fw_configured "$FW_DIR/$name") != "$scalar $opt $budget" ]]; then
+    if [[ $how == defaults && -f "$FW_DIR/$name/CMakeCache.txt" && $(fw_configured "$FW_DIR/$name") != "$scalar $opt $budget $stack" ]]; then
       rm -rf "${FW_DIR:?}/$name"
     fi
     ccr_configure_source "$FW_SRC" "$FW_DIR/$name" "${args[@]}"
     local got
     got=$(fw_configured "$FW_DIR/$name")
-    if [[ $got != "$scalar $opt $budget" ]]; then
-      echo "firmware: $name is configured as '$got', expected '$scalar $opt $budget' ($how)" >&2
+    if [[ $got != "$scalar $opt $budget $stack" ]]; then
+      echo "firmware: $name is configured as '$got', expected '$scalar $opt $budget $stack' ($how)" >&2
       return 1
     fi
   done
@@ -108,13 +109,16 @@ firmware() {
 firmware_footprint() {
   echo
   echo "footprint ($(qemu-system-arm --version | sed -n 1p), $(arm-none-eabi-gcc --version | sed -n 1p))"
-  local spec name tc machine scalar opt budget
+  local spec name tc machine scalar opt budget stack
   for spec in "${FW_IMAGES[@]}"; do
-    read -r name tc machine scalar opt budget _ <<<"$spec"
+    read -r name tc machine scalar opt budget stack _ <<<"$spec"
     local elf="$FW_DIR/$name/ccr_firmware.elf" out="$FW_DIR/$name.out"
-    echo "  $name ($machine, $scalar, $opt, CODE region $budget KiB):"
+    echo "  $name ($machine, $scalar, $opt, CODE region $budget KiB, stack $stack KiB):"
     arm-none-eabi-size "$elf" | sed 's/^/    /'
-    echo "    step stack: $(grep '^stack_step_bytes' "$out" | cut -d' ' -f2) bytes measured (painted stack, deepest of the run's steps)"
+    echo "    step stack: $(grep '^stack_step_bytes' "$out" | cut -d' ' -f2) bytes measured (painted stack, deepest of the run's steps;" \
+      "$(grep '^stack_step_bytes' "$out" | cut -d' ' -f4) bytes free below the loop's frame)"
+    echo "    run()'s frame (the model, the solver, its workspace): $(grep -h 'firmware.cpp.*run()' \
+      "$FW_DIR/$name"/CMakeFiles/ccr_firmware.dir/firmware.cpp.su | cut -f2) bytes (-fstack-usage)"
     echo "    step instructions: $(grep '^instructions_per_step' "$out" | cut -d' ' -f2-5) (QEMU -icount shift=0, SysTick)"
     echo "    largest frames of the step (-fstack-usage, bytes):"
     grep -h -E 'Run<S>::step|ClikSolver|forward_kinematics_in|evaluate_task|project_to_limits|secondary_objective|ActiveSet|add_limit_push|damped_solve|sincos' \

@@ -7,7 +7,7 @@
 #   cmake --build build/fw-m4f          # ccr_firmware.elf, its map and its .su files
 #
 # The defaults fit the toolchain file's board: the M7 runs double at -O2 in 96 KiB of code,
-# the M4F float at -Os in 68 KiB (DESIGN asks 64: docs/embedded.md); scripts/test_cross.sh builds both with these
+# the M4F float at -Os in the 64 KiB of DESIGN's budget; scripts/test_cross.sh builds both with these
 # defaults alone. Other choices are CCR_FW_SCALAR, CCR_FW_OPT, CCR_FW_CODE_BUDGET_KIB.
 #
 # Configured without a cross toolchain, it builds host_reference instead: the same run on
@@ -26,10 +26,13 @@ if(CCR_ARM_CPU_FLAGS MATCHES "cortex-m7")
   set(ccr_fw_default_scalar double)
   set(ccr_fw_default_opt -O2)
   set(ccr_fw_default_code_kib 96)
+  # run()'s frame holds the model, the solver and its workspace: 20,344 B in double at -O2
+  # (-fstack-usage), more than a 16 KiB stack (docs/embedded.md).
+  set(ccr_fw_default_stack_kib 32)
 elseif(CCR_ARM_CPU_FLAGS MATCHES "cortex-m4")
   set(ccr_fw_default_scalar float)
   set(ccr_fw_default_opt -Os)
-  set(ccr_fw_default_code_kib 68)  # DESIGN asks 64 KiB: 2 KiB over since the statics and travel merges (docs/embedded.md)
+  set(ccr_fw_default_code_kib 64)  # DESIGN's budget for n = 3, float, one chart
 else()
   set(ccr_fw_default_scalar float)
   set(ccr_fw_default_opt -O2)
@@ -40,9 +43,14 @@ set_property(CACHE CCR_FW_SCALAR PROPERTY STRINGS float double)
 set(CCR_FW_OPT "${ccr_fw_default_opt}" CACHE STRING "Optimisation flags (-O2, -Os; more flags separated by spaces)")
 set(CCR_FW_CHARTS "CCR_CHART(paper)" CACHE STRING
     "CCR_ENABLED_CHARTS: the charts compiled in (an OR of CCR_CHART(kind) bits, ccr/detail/config.hpp)")
+set(CCR_FW_CABLE_TRAVEL "0" CACHE STRING
+    "CCR_CABLE_TRAVEL: 1 compiles the cable-travel limit in (the paper's robot has none; 0 leaves its code out)")
 set(CCR_FW_CODE_BUDGET_KIB "${ccr_fw_default_code_kib}" CACHE STRING
     "Length of the linker script's CODE region [KiB]: the code budget")
-set(CCR_FW_STACK_KIB "16" CACHE STRING "Stack [KiB]")
+if(NOT DEFINED ccr_fw_default_stack_kib)
+  set(ccr_fw_default_stack_kib 16)
+endif()
+set(CCR_FW_STACK_KIB "${ccr_fw_default_stack_kib}" CACHE STRING "Stack [KiB]")
 set(CCR_FW_HEAP_KIB "64" CACHE STRING "Heap for set-up [KiB]")
 
 set(CMAKE_CXX_STANDARD 17)
@@ -55,7 +63,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 separate_arguments(CCR_FW_OPT_LIST UNIX_COMMAND "${CCR_FW_OPT}")
 set(CCR_FW_COMMON_OPTIONS ${CCR_FW_OPT_LIST} -DNDEBUG -fno-exceptions -fno-rtti -fno-math-errno
     -Wall -Wextra -Wdouble-promotion -Werror=double-promotion)
-set(CCR_FW_COMMON_DEFINITIONS "CCR_ENABLED_CHARTS=(${CCR_FW_CHARTS})")
+set(CCR_FW_COMMON_DEFINITIONS "CCR_ENABLED_CHARTS=(${CCR_FW_CHARTS})" "CCR_CABLE_TRAVEL=${CCR_FW_CABLE_TRAVEL}")
 
 if(NOT CMAKE_CROSSCOMPILING)
   add_executable(host_reference host_reference.cpp)

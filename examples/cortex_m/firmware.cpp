@@ -90,18 +90,26 @@ long long sincos_instructions(double per_tick) {
 constexpr std::uint32_t kPaint = 0xC5C5C5C5u;
 
 /// Paints the free stack below the caller (from __stack_limit to just below this frame);
-/// returns this frame's stack pointer.
+/// returns this frame's stack pointer, or 0 when it is not above __stack_limit (plus the 64
+/// bytes left unpainted): the frames above have overflowed the stack into the heap, and
+/// there is nothing to measure. (The M7's run() frame, 20,344 B in double at -O2, once
+/// outgrew a 16 KiB stack so: the lowest painted word then lay above the frame, and
+/// `from - p` wrapped to 2^32 - 3,968.)
 __attribute__((noinline)) std::uintptr_t paint_stack() {
   std::uintptr_t sp;
   __asm__ volatile("mov %0, sp" : "=r"(sp));
+  const auto limit = reinterpret_cast<std::uintptr_t>(__stack_limit);
+  if (sp <= limit + 64) return 0;
   for (std::uint32_t* p = __stack_limit; reinterpret_cast<std::uintptr_t>(p) + 64 < sp; ++p) *p = kPaint;
   return sp;
 }
 
-/// Bytes of stack used below `from` since paint_stack().
+/// Bytes of stack used below `from` (paint_stack()'s non-zero result) since paint_stack():
+/// from `from` down to the lowest word that is no longer the paint, at most
+/// from - __stack_limit (every painted word overwritten: the stack overflowed).
 std::size_t stack_used_below(std::uintptr_t from) {
   const std::uint32_t* p = __stack_limit;
-  while (*p == kPaint) ++p;
+  while (reinterpret_cast<std::uintptr_t>(p) < from && *p == kPaint) ++p;
   return from - reinterpret_cast<std::uintptr_t>(p);
 }
 
@@ -113,6 +121,15 @@ bool chart_mask_refuses_exponential() {
   ccr::Model<S, 3> model;
   const ccr::BuildResult b = ccr::make_model(spec, model);
   return b.status == ccr::Status::invalid_input && b.message.find("CCR_ENABLED_CHARTS") != std::string::npos;
+}
+
+/// The cable-travel switch (CCR_CABLE_TRAVEL = 0): make_model must refuse a finite travel.
+bool travel_switch_refuses_travel() {
+  ccr::RobotSpec<S> spec = ccr::paper_robot<S>();
+  spec.cable_travel = S(0.1);
+  ccr::Model<S, 3> model;
+  const ccr::BuildResult b = ccr::make_model(spec, model);
+  return b.status == ccr::Status::invalid_input && b.message.find("CCR_CABLE_TRAVEL") != std::string::npos;
 }
 
 int run() {
@@ -129,6 +146,7 @@ int run() {
   }
   if (!ccr::chart_enabled(ccr::Chart::exponential))
     report::Line(out).text("chart_mask ").text(chart_mask_refuses_exponential() ? "ok" : "FAILED");
+  report::Line(out).text("travel_switch ").text(ccr::kCableTravel ? "compiled_in" : travel_switch_refuses_travel() ? "ok" : "FAILED");
   paper_run::Run<S> run(model);
   const ccr::Status ik = run.start();
   report::Line(out).text("ik ").text(ccr::to_string(ik)).text(" iterations ").integer(run.ik_iterations);
@@ -138,6 +156,10 @@ int run() {
 
   // ---- the control loop: no heap from here on ----
   const std::uintptr_t loop_sp = paint_stack();
+  if (loop_sp == 0) {
+    report::Line(out).text("TRAP: the stack overflowed before the control loop (raise CCR_FW_STACK_KIB)");
+    return 1;
+  }
   std::uint64_t total = 0, worst = 0;
   for (long k = 0; k < paper_run::kSteps; ++k) {
     const std::uint32_t t0 = clock_now();
@@ -154,7 +176,10 @@ int run() {
 
   paper_run::report_run(out, run);
   report::Line(out).text("heap_calls setup ").integer(setup_calls).text(" after ").integer(heap_calls - setup_calls);
-  report::Line(out).text("stack_step_bytes ").integer(static_cast<long long>(stack));
+  // The step's depth and the stack that was free below the loop's frame: the first is below
+  // the second unless the steps overflowed the stack (check_firmware.py checks it).
+  const auto free_bytes = static_cast<long long>(loop_sp - reinterpret_cast<std::uintptr_t>(__stack_limit));
+  report::Line(out).text("stack_step_bytes ").integer(static_cast<long long>(stack)).text(" free ").integer(free_bytes);
   // Instructions per step (the solver's step only), from ticks x instructions per tick (per
   // tick rounded to an integer: the clock's ratio); the largest is within one tick.
   const long long ipt = static_cast<long long>(per_tick + 0.5);

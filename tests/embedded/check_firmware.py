@@ -4,9 +4,10 @@ reference (host_reference: the same run built for the host, in float and in doub
 
   check_firmware.py --host host.out m7.out m4f.out ...
 
-Each target output must show: set-up ok, the chart mask refusing a chart left out, the IK
-to the path's start converged, every step taken (paper_run::kSteps), no heap call after
-set-up, and "done" (AArch32 semihosting passes no exit status, so the output is the
+Each target output must show: set-up ok, the chart mask refusing a chart left out (and the
+cable travel, when CCR_CABLE_TRAVEL = 0 leaves it out), the IK to the path's start
+converged, every step taken (paper_run::kSteps), no heap call after set-up, the step's
+painted stack above 0 and below the stack free under the loop's frame, and "done" (AArch32 semihosting passes no exit status, so the output is the
 verdict). Its final tip and its largest tracking error must agree with the host run in the
 same scalar: to 1e-12 m in double; in float within 10 times the host's own float-versus-
 double difference of that quantity. Prints one line per check; exit status 1 on a failure.
@@ -74,6 +75,9 @@ def main():
         scalar, b = next(iter(blocks.items()))
         check(b.get("setup", "").startswith("ok"), "set-up ok: " + b.get("setup", "(missing)"))
         check(b.get("chart_mask") == "ok", "make_model refuses a chart left out of CCR_ENABLED_CHARTS")
+        # CCR_CABLE_TRAVEL = 0 (the example's default): make_model refuses a finite travel.
+        check(b.get("travel_switch") in ("ok", "compiled_in"),
+              "make_model refuses a cable travel left out by CCR_CABLE_TRAVEL = 0: " + b.get("travel_switch", "(missing)"))
         ik = b.get("ik", "(missing)")
         check(ik.split()[0] in ("ok", "limit_active"), "IK to the path's start: " + ik)
         steps = b.get("steps", "(missing)").split()
@@ -84,6 +88,13 @@ def main():
         check(len(heap) == 4 and int(heap[1]) > 0, "the wrapped allocator counted set-up's heap calls")
         check(len(heap) == 4 and heap[3] == "0", "no heap call after set-up: " + " ".join(heap))
         check("done" in b, "the run finished (done)")
+        # The painted stack (firmware.cpp): the deepest step's stack below the loop's frame,
+        # at least one word and less than the stack that was free there (every painted word
+        # overwritten, or a figure beyond it, means the stack overflowed).
+        stack = b.get("stack_step_bytes", "").split()
+        ok = len(stack) == 3 and stack[1] == "free" and all(x.isdigit() for x in stack[::2])
+        check(ok and 0 < int(stack[0]) < int(stack[2]),
+              "the step's painted stack within the stack free below the loop: " + b.get("stack_step_bytes", "(missing)"))
         if not all(k in b for k in ("tip_x", "tip_y", "tip_z", "max_error")):
             check(False, "tip and max_error printed")
             continue
