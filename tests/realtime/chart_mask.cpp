@@ -6,21 +6,15 @@
 // chart works as before. Plain main (no Catch2): exit code 0 on success.
 #include <ccr/ccr.hpp>
 
-#include <cstdio>
+#include "plain_check.hpp"
+
 #include <string>
 
 namespace {
 
 static_assert(CCR_ENABLED_CHARTS == CCR_CHART(paper), "tests/realtime/chart_mask.cpp is built with -DCCR_ENABLED_CHARTS='CCR_CHART(paper)'");
 
-int failures = 0;
-
-void check(bool ok, const char* what) {
-  if (!ok) {
-    std::printf("chart_mask: FAILED: %s\n", what);
-    ++failures;
-  }
-}
+using plain_check::check;
 
 using ccr::Chart;
 using ccr::Status;
@@ -42,6 +36,7 @@ int paper_only(Chart chart) {
 }  // namespace
 
 int main() {
+  plain_check::program = "chart_mask";
   check(paper_only(Chart::paper) == 1, "dispatch_chart calls f for the paper chart");
   for (const Chart c : {Chart::inextensible, Chart::exponential, Chart::exponential_extensible})
     check(paper_only(c) == -1, "dispatch_chart returns the fallback for a chart left out");
@@ -82,7 +77,5 @@ int main() {
   check(ccr::set_section_from_chart(Chart::paper, q.data(), 0.3, 0.3, st) == Status::ok,
         "set_section_from_chart (run-time chart) evaluates the paper chart");
 
-  if (failures != 0) return 1;
-  std::printf("chart_mask: ok\n");
-  return 0;
+  return plain_check::finish();
 }

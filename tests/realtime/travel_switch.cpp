@@ -5,28 +5,23 @@
 // code 0 on success.
 #include <ccr/ccr.hpp>
 
+#include "plain_check.hpp"
+
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 namespace {
 
 static_assert(!ccr::kCableTravel, "tests/realtime/travel_switch.cpp is built with -DCCR_CABLE_TRAVEL=0");
 
-int failures = 0;
-
-void check(bool ok, const char* what) {
-  if (!ok) {
-    std::printf("travel_switch: FAILED: %s\n", what);
-    ++failures;
-  }
-}
+using plain_check::check;
 
 using ccr::Status;
 
 }  // namespace
 
 int main() {
+  plain_check::program = "travel_switch";
   ccr::RobotSpec<double> spec = ccr::paper_robot<double>();
   ccr::Model<double, 3> model;
   check(ccr::make_model(spec, model).status == Status::ok, "make_model builds the paper robot (no cable travel)");
@@ -67,7 +62,5 @@ int main() {
         "100 steps track the path to 0.1 mm");
   check(solver.last_step().binding_cable == -1, "no cable binds");
 
-  if (failures != 0) return 1;
-  std::printf("travel_switch: ok\n");
-  return 0;
+  return plain_check::finish();
 }
