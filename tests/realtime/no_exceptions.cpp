@@ -6,10 +6,15 @@
 // the O(n) cable products), disk_frames with the hole positions, and checks that every result is
 // finite and that known values hold:
 // the straight robot's tip is at (0, 0, 1.5) in the exponential chart, and a bent paper-chart tip
-// equals the paper's chain (eqs. 8-9) evaluated here with plain rotation matrices.
+// equals the paper's chain (eqs. 8-9) evaluated here with plain rotation matrices. The statics
+// (ccr/statics: forward by Newton, the no-load closed form, the inverse with cables that only
+// pull) on tdcr-modeling's two-section benchmark robot: the Newton answer without a tip load
+// equals the closed form, and the inverse's tensions give back the loaded shape.
 // Exit code 0 on success; otherwise non-zero with the reason printed.
-// Plain main (no Catch2); includes only <ccr/ccr.hpp> and standard headers.
+// Plain main (no Catch2); includes only <ccr/ccr.hpp>, the statics headers and standard headers.
 #include <ccr/ccr.hpp>
+#include <ccr/statics/forward.hpp>
+#include <ccr/statics/inverse.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -177,11 +182,62 @@ void check_model(const char* label) {
     fail("the direction task lost its turning target", label);
 }
 
+/// The statics on tdcr-modeling's benchmark robot (two sections of 0.2 m, NiTi rod of 0.7 mm
+/// radius, three cables per section at 10 mm), Model<S, Dynamic>.
+void check_statics() {
+  namespace st = ccr::statics;
+  const S pi = S(3.14159265358979323846);
+  ccr::RobotSpec<S> spec;
+  spec.lengths = {S(0.2), S(0.2)};
+  spec.chart = ccr::Chart::exponential;
+  spec.disk_gaps = 10;
+  spec.shared_holes = true;  // each section's cables in the same holes (tdcr-modeling's robot)
+  for (int j = 1; j <= 2; ++j)
+    for (S deg : {S(90), S(-30), S(210)}) spec.cables.push_back({j, S(0.01), deg * pi / S(180)});
+  st::SectionMechanics<S> rod;
+  rod.youngs_modulus = S(54e9);
+  rod.outer_radius = S(0.7e-3);
+  spec.mechanics.sections = {rod, rod};
+  ccr::Model<S, ccr::Dynamic> model;
+  const ccr::BuildResult built = ccr::make_model(spec, model);
+  if (built.status != ccr::Status::ok) return fail("make_model(benchmark robot) failed", built.message);
+  st::Mechanics<S, ccr::Dynamic> mech;
+  const ccr::BuildResult mb = st::make_mechanics(model, spec.mechanics, mech);
+  if (mb.status != ccr::Status::ok) return fail("make_mechanics failed", mb.message);
+
+  using X = st::StrainVector<S, ccr::Dynamic>;
+  ccr::CableVector<S, ccr::Dynamic> tau(6), back(6);
+  tau << S(2), S(0), S(0.5), S(1), S(0), S(0);
+  st::StaticsSolver<S, ccr::Dynamic> solver(model, mech);
+  // Without a tip load the shape is the closed form's (constant curvature per section).
+  X x = X::Zero(mech.size()), closed(mech.size());
+  if (solver.solve(tau, st::TipWrench<S>{}, x) != st::StaticsStatus::converged) fail("no-load statics did not converge");
+  if (st::no_load_strains(model, mech, tau, closed) != st::StaticsStatus::converged) fail("the closed form failed");
+  const S scale = S(1) + closed.cwiseAbs().maxCoeff();
+  if (!finite(x) || !((x - closed).cwiseAbs().maxCoeff() <= S(1e3) * kTol * scale))
+    fail("Newton without a tip load is not the closed form");
+  // With a tip force: the inverse's tensions at that shape give it back.
+  st::TipWrench<S> w;
+  w.force = ccr::Vec3<S>(S(0.05), S(-0.02), S(0));
+  if (solver.solve(tau, w, x) != st::StaticsStatus::converged || !finite(x)) return fail("loaded statics did not converge");
+  st::InverseStatics<S, ccr::Dynamic> inverse(model, mech);
+  if (inverse.solve(x, w, back) != st::TensionStatus::ok || !finite(back) || back.minCoeff() < S(0))
+    return fail("the inverse statics found no tensions that only pull");
+  X again = X::Zero(mech.size());
+  if (solver.solve(back, w, again) != st::StaticsStatus::converged ||
+      !((again - x).cwiseAbs().maxCoeff() <= S(1e3) * kTol * scale))
+    fail("the inverse's tensions do not give the shape back");
+  // Bad input is a status, not an exception.
+  tau[0] = S(-1);
+  if (solver.solve(tau, w, x) != st::StaticsStatus::invalid_input) fail("a negative tension was accepted");
+}
+
 }  // namespace
 
 int main() {
   check_model<3>("Model<S, 3>");
   check_model<ccr::Dynamic>("Model<S, Dynamic>");
+  check_statics();
   if (failures != 0) {
     std::printf("realtime_no_exceptions (%s): %d check(s) failed\n", kScalarName, failures);
     return 1;
