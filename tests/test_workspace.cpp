@@ -317,6 +317,30 @@ TEST_CASE("the voxel volume of one extensible section against its solid of revol
   CHECK(std::abs(w.corrected_volume - V) < 0.7 * (w.volume - V));
   const ccr::WorkspaceSummary coarse = explore(model, options(ccr::Sampling::halton, 1500000, 2 * o.voxel, 2));
   CHECK(coarse.volume == w.coarse_volume);
+  // The voxels of 4 mm the samples have not reached yet: the extrapolation in the samples,
+  // from the corrected volume at half of them (a run of half the samples: the same points).
+  const ccr::WorkspaceSummary half = explore(model, options(ccr::Sampling::halton, 750000, o.voxel, 2));
+  CHECK(w.half_corrected_volume == half.corrected_volume);
+  CHECK(w.extrapolated_volume == Approx(w.corrected_volume + (w.corrected_volume - half.corrected_volume) / (std::cbrt(2.0) - 1)));
+  INFO("extrapolated " << w.extrapolated_volume << " m^3, needed " << w.samples_needed);
+  CHECK(w.saturated);
+  CHECK(w.samples_needed == o.samples);
+  CHECK(std::abs(w.extrapolated_volume - V) < 0.01 * V);
+  // The same with the sections' volume element as the density: within 1 % as well.
+  ccr::WorkspaceOptions<double> even = o;
+  even.density = ccr::Density::volume;
+  const ccr::WorkspaceSummary e = explore(model, even);
+  INFO("volume density: raw " << e.volume << ", corrected " << e.corrected_volume << ", extrapolated " << e.extrapolated_volume);
+  CHECK(e.saturated);
+  CHECK(std::abs(e.extrapolated_volume - V) < 0.01 * V);
+  // Too few samples: the voxels are not filled, the extrapolation is far off, and the
+  // summary says so with the samples it would need.
+  const ccr::WorkspaceSummary few = explore(model, options(ccr::Sampling::halton, 20000, o.voxel, 2));
+  INFO("20000 samples: corrected " << few.corrected_volume << ", extrapolated " << few.extrapolated_volume << ", needed "
+                                   << few.samples_needed);
+  CHECK(std::abs(few.corrected_volume - V) > 0.3 * V);
+  CHECK_FALSE(few.saturated);
+  CHECK(few.samples_needed > 10 * few.samples);
 }
 
 TEST_CASE("the corrected volume of an inextensible section's surface goes to zero", "[workspace]") {
@@ -336,6 +360,84 @@ TEST_CASE("the corrected volume of an inextensible section's surface goes to zer
   CHECK(std::abs(at4.corrected_volume) <= 0.01 * V_solid);
   CHECK(std::abs(at2.corrected_volume) <= 0.01 * V_solid);
   CHECK(at2.volume < 0.6 * at4.volume);  // the raw estimate halves with h
+  // The extrapolation in the samples as well: still at most 1 % of the solid's volume.
+  INFO("extrapolated " << at4.extrapolated_volume << " (4 mm), " << at2.extrapolated_volume << " (2 mm)");
+  CHECK(std::abs(at4.extrapolated_volume) <= 0.01 * V_solid);
+  CHECK(std::abs(at2.extrapolated_volume) <= 0.01 * V_solid);
+  CHECK(at4.saturated);
+}
+
+TEST_CASE("Density::volume draws s and beta by each section's volume element", "[workspace]") {
+  // The density of (s, beta) is |det dp / d(s, beta, theta)| of the section's own tip
+  // p = (s / beta) ((1 - cos beta) cos theta, (1 - cos beta) sin theta, sin beta), here by
+  // central differences (planar: the in-plane (x, z) by (s, beta)); its s part is s^2 (s),
+  // so its beta part is det / s^2 (det / s) at s = 1. The unit point's coordinate must be
+  // the cumulative of that density at the sampled value, over its range.
+  auto tip = [](double s, double beta, double theta) {
+    const double b = std::abs(beta) < 1e-12 ? 1e-12 : beta;
+    return Eigen::Vector3d(s / b * (1 - std::cos(b)) * std::cos(theta), s / b * (1 - std::cos(b)) * std::sin(theta),
+                           s / b * std::sin(b));
+  };
+  auto density = [&](double beta, bool planar) {  // |det| at s = 1, theta = 0.3
+    const double e = 1e-6;
+    Eigen::Matrix3d J;
+    J.col(0) = (tip(1 + e, beta, 0.3) - tip(1 - e, beta, 0.3)) / (2 * e);
+    J.col(1) = (tip(1, beta + e, 0.3) - tip(1, beta - e, 0.3)) / (2 * e);
+    J.col(2) = (tip(1, beta, 0.3 + e) - tip(1, beta, 0.3 - e)) / (2 * e);
+    if (!planar) return std::abs(J.determinant());
+    const Eigen::Vector3d r(std::cos(0.3), std::sin(0.3), 0);  // in-plane: radial and z
+    Eigen::Matrix2d P;
+    P << r.dot(J.col(0)), r.dot(J.col(1)), J(2, 0), J(2, 1);
+    return std::abs(P.determinant());
+  };
+  auto cumulative = [&](double beta, bool planar) {
+    return simpson([&](double b) { return density(b, planar); }, 0, std::abs(beta));
+  };
+  const Model model = ccr_test::build<ccr::Dynamic>(
+      limited({Chart::exponential_extensible, Chart::planar_extensible, Chart::prismatic}, ccr::AngleConvention::absolute));
+  const ccr::ConfigurationSampler<double, ccr::Dynamic> sampler(model, ccr::Sampling::halton, 60, 3, {}, ccr::Density::volume);
+  CHECK(sampler.density() == ccr::Density::volume);
+  const int D = sampler.dimensions(), m = model.dof();
+  std::vector<double> Q(static_cast<std::size_t>(sampler.size() * m)), u(static_cast<std::size_t>(D));
+  sampler.configurations(0, sampler.size(), Q.data());
+  ccr::KinematicsData<double, ccr::Dynamic> kin(model);
+  for (long k = 0; k < sampler.size(); ++k) {
+    REQUIRE(ccr::forward_kinematics(model, kin, Eigen::Map<const Eigen::VectorXd>(Q.data() + k * m, m)) !=
+            ccr::Status::invalid_input);
+    sampler.unit_point(k, u.data());
+    const double s1 = model.s_min[0], s2 = model.s_max[0], t1 = model.s_min[1], t2 = model.s_max[1];
+    // Section 1 (any plane): u = (a, t, c).
+    const ccr::SectionState<double>& a = kin.sections[0];
+    const double hi1 = std::min(1.1, (1 - 1e-6) / 0.008 * a.s);
+    CHECK((std::pow(a.s, 3) - std::pow(s1, 3)) / (std::pow(s2, 3) - std::pow(s1, 3)) == Approx(u[2]).margin(1e-9));
+    CHECK(cumulative(a.beta, false) / cumulative(hi1, false) == Approx(u[0]).margin(1e-4));
+    // Section 2 (a fixed plane at 0.7 rad): u = (a, c), the sign from a < 1/2.
+    const ccr::SectionState<double>& b = kin.sections[1];
+    const double bend = b.u * std::cos(0.7) + b.v * std::sin(0.7), hi2 = std::min(1.1, (1 - 1e-6) / 0.008 * b.s);
+    CHECK((b.s * b.s - t1 * t1) / (t2 * t2 - t1 * t1) == Approx(u[4]).margin(1e-9));
+    CHECK((bend < 0) == (u[3] < 0.5));
+    CHECK(cumulative(bend, true) / cumulative(hi2, true) == Approx(std::abs(2 * u[3] - 1)).margin(1e-4));
+    // Section 3 (straight): s uniform, as a line's length element.
+    CHECK(kin.sections[2].s == Approx(model.s_min[2] + u[5] * (model.s_max[2] - model.s_min[2])).epsilon(1e-12));
+  }
+  // So one section's tip is uniform in its solid of revolution (the test above): the share
+  // of the tips at polar angle below 1/2 is that of the solid's volume there.
+  const Model one = one_section(Chart::exponential_extensible, 0.12, 0.2, 2.0);
+  const long K = 100000;
+  const ccr::ConfigurationSampler<double, ccr::Dynamic> even(one, ccr::Sampling::halton, K, 0, {}, ccr::Density::volume);
+  std::vector<double> q(static_cast<std::size_t>(K * one.dof()));
+  even.configurations(0, K, q.data());
+  long below = 0;
+  ccr::KinematicsData<double, ccr::Dynamic> k1(one);
+  for (long k = 0; k < K; ++k) {
+    ccr::forward_kinematics(one, k1, Eigen::Map<const Eigen::VectorXd>(q.data() + k * one.dof(), one.dof()));
+    const Eigen::Vector3d p = k1.tip_position() - one.base_position;
+    below += std::atan2(std::hypot(p.x(), p.y()), p.z()) < 0.5 ? 1 : 0;
+  }
+  auto shell = [&](double phi_max) {
+    return simpson([&](double phi) { return std::sin(phi) * std::pow(sinc(phi), 3); }, 0, phi_max);
+  };
+  CHECK(double(below) / K == Approx(shell(0.5) / shell(1.0)).margin(0.003));
 }
 
 TEST_CASE("dexterity and cable travel against central differences and the single calls", "[workspace]") {

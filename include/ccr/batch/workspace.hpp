@@ -16,7 +16,10 @@
 /// [-beta_hi, beta_hi] in its fixed plane; a straight one (prismatic) only stretches. The section's chart variables follow from
 /// (s, beta cos theta, beta sin theta) through its kind's from_natural, in the robot's
 /// angle convention. So the samples lie within the model's hard limits and are uniform in
-/// (s, beta, theta), not in the chart's variables (nor in Cartesian space).
+/// (s, beta, theta), not in the chart's variables (nor in Cartesian space). With
+/// Density::volume, s and beta are drawn instead with the density of each section's own
+/// tip volume element (ConfigurationSampler says which), so that one section's tip is
+/// uniform in its reachable solid.
 
 #include <algorithm>
 #include <array>
@@ -40,6 +43,16 @@ enum class Sampling {
   uniform,  ///< independent uniform draws from a seed (counter-based: sample k does not depend on the chunking)
   halton,   ///< the Halton sequence (one prime base per sampled parameter), shifted modulo 1 by the seed (0: unshifted)
   grid,     ///< a full grid, floor(samples^(1/D)) cell midpoints per parameter (D parameters)
+};
+
+/// The density the parameters of each section are drawn with (on top of Sampling's points).
+enum class Density {
+  parameters,  ///< uniform in (s, beta, theta): the tips crowd the base axis
+  /// per section, proportional to the volume element |det d p / d (s, beta, theta)| of the
+  /// section's own tip p (in its base frame): s^2 sin^4(beta / 2) / (beta / 2)^3, planar
+  /// s sinc^2(beta / 2), straight 1; theta uniform. One section's tip is then uniform in its
+  /// solid of revolution (its curvature limit aside), and each section's tip in a chain is.
+  volume,
 };
 
 /// The bending range sampled in one section: an explicit box replaces the model's
@@ -181,9 +194,11 @@ class ConfigurationSampler {
   /// seed, the Halton shift (0: none); box: as sampling_ranges. Throws ccr::Error for an
   /// infinite range or samples < 1.
   ConfigurationSampler(const Model<S, N>& model, Sampling method, long samples, std::uint64_t seed = 0,
-                       const std::vector<SampleRange<S>>& box = {})
-      : model_(&model), method_(method), seed_(seed), ranges_(sampling_ranges(model, box)) {
+                       const std::vector<SampleRange<S>>& box = {}, Density density = Density::parameters)
+      : model_(&model), method_(method), seed_(seed), ranges_(sampling_ranges(model, box)), density_(density) {
     if (samples < 1) throw Error(Status::invalid_input, "samples = " + std::to_string(samples) + ": must be >= 1");
+    if (density == Density::volume)
+      for (int i = 0; i < model.n; ++i) bend_cdf_.push_back(bending_cdf(section_bending(model.charts[i]), ranges_[std::size_t(i)].beta_max));
     for (int i = 0; i < model.n; ++i)
       dims_ += sampled_bending_dimensions(section_bending(model.charts[i])) + (is_extensible(model.charts[i]) ? 1 : 0);
     size_ = samples;
@@ -208,6 +223,8 @@ class ConfigurationSampler {
   long per_dimension() const { return method_ == Sampling::grid ? per_dim_ : 0; }
   /// The sampled range of each section.
   const std::vector<SampleRange<S>>& ranges() const { return ranges_; }
+  /// The density the parameters are drawn with.
+  Density density() const { return density_; }
 
   /// u_k in [0, 1)^D into u (D values).
   void unit_point(long k, double* u) const {
@@ -259,9 +276,11 @@ class ConfigurationSampler {
         constexpr bool fixed_plane = K::kBending == Bending::fixed_plane, bends = K::kBending != Bending::none;
         const S a = bends ? S(u[d++]) : S(0);
         const S t = K::kBending == Bending::any_plane ? S(u[d++]) : S(0);
-        const S s = K::kExtensible ? r.s_min + S(u[d++]) * (r.s_max - r.s_min) : model.lengths[i];
+        const S s = K::kExtensible ? arc_length(K::kBending, r, u[d++]) : model.lengths[i];
         const S hi = bends ? std::min(r.beta_max, curvature_limit(model, i) * s) : S(0);
-        const S beta = fixed_plane ? (S(2) * a - S(1)) * hi : a * hi;
+        const S beta = density_ == Density::parameters ? (fixed_plane ? (S(2) * a - S(1)) * hi : a * hi)
+                       : fixed_plane ? (a < S(0.5) ? -S(1) : S(1)) * S(bend(i, std::abs(2 * double(a) - 1), double(hi)))
+                                     : S(bend(i, double(a), double(hi)));
         // A straight section passes the previous plane angle on (relative angles count from it).
         const S theta = fixed_plane ? model.plane_angle[i] : bends ? S(2) * pi * t - pi : theta_prev;
         const bool relative = model.angles == AngleConvention::relative && K::kThetaColumn >= 0;
@@ -278,10 +297,57 @@ class ConfigurationSampler {
   }
 
  private:
+  /// Intervals of the tabulated bending density (Density::volume).
+  static constexpr int kCdfIntervals = 1024;
+
+  /// The cumulative bending density of Density::volume, g = sin^4(beta / 2) / (beta / 2)^3
+  /// (any plane) or sinc^2(beta / 2) (a fixed plane, of |beta|), by the trapezoidal rule at
+  /// kCdfIntervals + 1 equally spaced beta in [0, beta_max] (empty for a straight section).
+  static std::vector<double> bending_cdf(Bending bending, double beta_max) {
+    std::vector<double> G;
+    if (bending == Bending::none) return G;
+    auto g = [&](double b) {
+      const double x = b / 2, sinc = x == 0 ? 1.0 : std::sin(x) / x;
+      return bending == Bending::any_plane ? sinc * sinc * sinc * std::sin(x) : sinc * sinc;
+    };
+    const double step = beta_max / kCdfIntervals;
+    G.assign(kCdfIntervals + 1, 0.0);
+    for (int j = 1; j <= kCdfIntervals; ++j) G[std::size_t(j)] = G[std::size_t(j - 1)] + step * (g(step * (j - 1)) + g(step * j)) / 2;
+    return G;
+  }
+
+  /// The arc length at unit coordinate c: uniform in [s_min, s_max] (Density::parameters),
+  /// or with density s^2 (any plane), s (a fixed plane) or 1 (straight) (Density::volume).
+  S arc_length(Bending bending, const SampleRange<S>& r, double c) const {
+    const double lo = double(r.s_min), hi = double(r.s_max);
+    if (density_ == Density::parameters || bending == Bending::none) return S(lo + c * (hi - lo));
+    if (bending == Bending::fixed_plane) return S(std::sqrt(lo * lo + c * (hi * hi - lo * lo)));
+    return S(std::cbrt(lo * lo * lo + c * (hi * hi * hi - lo * lo * lo)));
+  }
+
+  /// The |beta| in [0, hi] of section i at unit coordinate a of its tabulated density
+  /// (Density::volume): the piecewise-linear cumulative G inverted at a G(hi).
+  double bend(int i, double a, double hi) const {
+    const std::vector<double>& G = bend_cdf_[std::size_t(i)];
+    const double step = double(ranges_[std::size_t(i)].beta_max) / kCdfIntervals;
+    if (!(step > 0) || !(hi > 0)) return 0.0;
+    auto at = [&](double b) {  // G at b in [0, beta_max], linear between the nodes
+      const int j = std::min(kCdfIntervals - 1, int(b / step));
+      return G[std::size_t(j)] + (b - step * j) / step * (G[std::size_t(j + 1)] - G[std::size_t(j)]);
+    };
+    const double target = a * at(std::min(hi, step * kCdfIntervals));
+    const long j = std::max(0L, long(std::upper_bound(G.begin(), G.end(), target) - G.begin()) - 1);
+    if (j >= kCdfIntervals) return std::min(hi, step * kCdfIntervals);
+    const double dG = G[std::size_t(j + 1)] - G[std::size_t(j)];
+    return std::min(hi, step * (double(j) + (dG > 0 ? (target - G[std::size_t(j)]) / dG : 0.0)));
+  }
+
   const Model<S, N>* model_;
   Sampling method_;
   std::uint64_t seed_;
   std::vector<SampleRange<S>> ranges_;
+  Density density_;
+  std::vector<std::vector<double>> bend_cdf_;  // per section (Density::volume)
   int dims_ = 0;
   long size_ = 0;
   long per_dim_ = 0;
@@ -422,6 +488,7 @@ std::vector<S> workspace_column_scale(const Model<S, N>& model) {
 template <typename S>
 struct WorkspaceOptions {
   Sampling sampling = Sampling::halton;  ///< how configurations are drawn
+  Density density = Density::parameters; ///< with which density each section's parameters are drawn
   long samples = 100000;                 ///< configurations (grid: rounded down to g^D)
   std::uint64_t seed = 0;                ///< uniform: the seed; halton: the shift (0: none)
   std::vector<SampleRange<S>> box;       ///< per section, or empty: the model's limits
@@ -467,6 +534,23 @@ struct WorkspaceSummary {
   /// the boundary voxels' excess (proportional to the voxel edge once the samples fill the
   /// set; docs/workspace.md states what remains).
   double corrected_volume = 0;
+  /// corrected_volume after the first samples / 2 samples [m^3] (voxel > 0).
+  double half_corrected_volume = 0;
+  /// corrected_volume + (corrected_volume - half_corrected_volume) / (2^(1/3) - 1) [m^3]:
+  /// the extrapolation in the samples as well, for the voxels of edge h they have not
+  /// reached yet, whose volume shrinks like samples^(-1/3) (the voxels a set's boundary
+  /// cuts in a corner: docs/workspace.md, which gives its measured error). NaN when the
+  /// callback stopped before the half.
+  double extrapolated_volume = 0;
+  /// extrapolated_volume - corrected_volume <= kSaturation volume: the samples fill the
+  /// voxels well enough for the extrapolation (docs/workspace.md: within about 1 % then, on
+  /// the closed forms); false: too few samples, extrapolated_volume is not to be trusted.
+  bool saturated = false;
+  /// The samples for saturated, from the samples^(-1/3) law: samples (step / (kSaturation
+  /// volume))^3, step = extrapolated_volume - corrected_volume (samples when saturated).
+  double samples_needed = 0;
+  /// The largest extrapolation step, as a share of the raw volume, that counts as saturated.
+  static constexpr double kSaturation = 0.1;
   /// (samples so far, volume [m^3]) after 1000, 2000, 4000, ... samples and at the end: the
   /// estimate's convergence as samples grow (voxel > 0).
   std::vector<std::pair<long, double>> convergence;
@@ -483,7 +567,8 @@ struct WorkspaceSummary {
 /// cables, too many voxels).
 template <typename S, int N, typename OnChunk>
 WorkspaceSummary explore_workspace(const Model<S, N>& model, const WorkspaceOptions<S>& options, OnChunk&& on_chunk) {
-  const ConfigurationSampler<S, N> sampler(model, options.sampling, options.samples, options.seed, options.box);
+  const ConfigurationSampler<S, N> sampler(model, options.sampling, options.samples, options.seed, options.box,
+                                           options.density);
   if (options.cables && model.cable_count == 0) throw Error(Status::invalid_input, "cables: the model has no cables");
   if (options.chunk < 1) throw Error(Status::invalid_input, "chunk = " + std::to_string(options.chunk) + ": must be >= 1");
   const int m = model.dof(), k = model.cable_count;
@@ -542,8 +627,16 @@ WorkspaceSummary explore_workspace(const Model<S, N>& model, const WorkspaceOpti
     voxels.reset(new VoxelSet(options.voxel, options.max_voxels, model.base_position.template cast<double>()));
   WorkspaceSummary summary;
   long next_checkpoint = 1000;
+  const long half = sampler.size() / 2;  // where half_corrected_volume is taken
+  bool half_taken = false;
+  auto take_half = [&] {
+    summary.half_corrected_volume = 2 * voxels->volume() - voxels->coarse_volume();
+    half_taken = true;
+  };
+  if (voxels && half == 0) take_half();
   for (long begin = 0; begin < sampler.size();) {
-    const long count = std::min({chunk, sampler.size() - begin, voxels ? next_checkpoint - begin : chunk});
+    const long count = std::min({chunk, sampler.size() - begin, voxels ? next_checkpoint - begin : chunk,
+                                 voxels && begin < half ? half - begin : chunk});
     sampler.configurations(begin, count, Q.data(), twin ? Qt.data() : nullptr, twin ? status.data() : nullptr);
     evaluator.evaluate(twin ? Qt.data() : Q.data(), count, out, finish);
     for (long r = 0; r < count; ++r) {
@@ -569,6 +662,7 @@ WorkspaceSummary explore_workspace(const Model<S, N>& model, const WorkspaceOpti
     c.travel = options.cables ? travel.data() : nullptr;
     begin += count;
     summary.samples = begin;
+    if (voxels && begin == half) take_half();
     if (voxels && (begin == next_checkpoint || begin == sampler.size())) {
       summary.convergence.emplace_back(begin, voxels->volume());
       if (begin == next_checkpoint) next_checkpoint *= 2;
@@ -583,6 +677,13 @@ WorkspaceSummary explore_workspace(const Model<S, N>& model, const WorkspaceOpti
     summary.volume = voxels->volume();
     summary.coarse_volume = voxels->coarse_volume();
     summary.corrected_volume = 2 * summary.volume - summary.coarse_volume;
+    const double step = (summary.corrected_volume - summary.half_corrected_volume) / (std::cbrt(2.0) - 1);
+    summary.extrapolated_volume = half_taken ? summary.corrected_volume + step : std::numeric_limits<double>::quiet_NaN();
+    const double allowed = WorkspaceSummary::kSaturation * summary.volume;
+    summary.saturated = half_taken && summary.volume > 0 && std::abs(step) <= allowed;
+    summary.samples_needed = summary.saturated || !half_taken ? double(summary.samples)
+                             : summary.volume > 0 ? double(summary.samples) * std::pow(std::abs(step) / allowed, 3)
+                                                  : std::numeric_limits<double>::infinity();
   }
   return summary;
 }
