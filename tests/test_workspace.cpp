@@ -340,7 +340,13 @@ TEST_CASE("the voxel volume of one extensible section against its solid of revol
                                    << few.samples_needed);
   CHECK(std::abs(few.corrected_volume - V) > 0.3 * V);
   CHECK_FALSE(few.saturated);
-  CHECK(few.samples_needed > 10 * few.samples);
+  CHECK(few.samples_needed >= 2 * few.samples);
+  ccr::WorkspaceOptions<double> few_even = even;
+  few_even.samples = 20000;  // here the corrected volume at 10,000 and 20,000 samples is as far below 0
+  const ccr::WorkspaceSummary fe = explore(model, few_even);
+  INFO("20000 samples, volume density: corrected " << fe.corrected_volume << ", half " << fe.half_corrected_volume);
+  CHECK(fe.corrected_volume < -0.3 * V);
+  CHECK_FALSE(fe.saturated);
 }
 
 TEST_CASE("the corrected volume of an inextensible section's surface goes to zero", "[workspace]") {
@@ -364,6 +370,7 @@ TEST_CASE("the corrected volume of an inextensible section's surface goes to zer
   INFO("extrapolated " << at4.extrapolated_volume << " (4 mm), " << at2.extrapolated_volume << " (2 mm)");
   CHECK(std::abs(at4.extrapolated_volume) <= 0.01 * V_solid);
   CHECK(std::abs(at2.extrapolated_volume) <= 0.01 * V_solid);
+  CHECK(std::abs(at2.extrapolated_volume) < 0.5 * std::abs(at4.extrapolated_volume));  // going to 0 with h
   CHECK(at4.saturated);
 }
 

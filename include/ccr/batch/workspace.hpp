@@ -542,12 +542,16 @@ struct WorkspaceSummary {
   /// cuts in a corner: docs/workspace.md, which gives its measured error). NaN when the
   /// callback stopped before the half.
   double extrapolated_volume = 0;
-  /// extrapolated_volume - corrected_volume <= kSaturation volume: the samples fill the
+  /// |extrapolated_volume - corrected_volume| <= kSaturation volume, and neither
+  /// corrected_volume nor half_corrected_volume below -kSaturation volume (fewer than half
+  /// the voxels of edge h under the occupied ones of 2 h reached): the samples fill the
   /// voxels well enough for the extrapolation (docs/workspace.md: within about 1 % then, on
-  /// the closed forms); false: too few samples, extrapolated_volume is not to be trusted.
+  /// the closed forms); false: too few samples, none of the volumes is to be trusted.
   bool saturated = false;
-  /// The samples for saturated, from the samples^(-1/3) law: samples (step / (kSaturation
-  /// volume))^3, step = extrapolated_volume - corrected_volume (samples when saturated).
+  /// A guide to the samples for saturated: samples when saturated, else samples times the
+  /// larger of 2 and |extrapolated_volume - corrected_volume| / (kSaturation volume) (the
+  /// shortfall's 1 / samples decay while the voxels fill; its samples^(-1/3) tail comes
+  /// later, so a run with it may ask for more again). Infinite when no voxel is occupied.
   double samples_needed = 0;
   /// The largest extrapolation step, as a share of the raw volume, that counts as saturated.
   static constexpr double kSaturation = 0.1;
@@ -680,9 +684,10 @@ WorkspaceSummary explore_workspace(const Model<S, N>& model, const WorkspaceOpti
     const double step = (summary.corrected_volume - summary.half_corrected_volume) / (std::cbrt(2.0) - 1);
     summary.extrapolated_volume = half_taken ? summary.corrected_volume + step : std::numeric_limits<double>::quiet_NaN();
     const double allowed = WorkspaceSummary::kSaturation * summary.volume;
-    summary.saturated = half_taken && summary.volume > 0 && std::abs(step) <= allowed;
+    summary.saturated = half_taken && summary.volume > 0 && std::abs(step) <= allowed &&
+                        summary.corrected_volume >= -allowed && summary.half_corrected_volume >= -allowed;
     summary.samples_needed = summary.saturated || !half_taken ? double(summary.samples)
-                             : summary.volume > 0 ? double(summary.samples) * std::pow(std::abs(step) / allowed, 3)
+                             : summary.volume > 0 ? double(summary.samples) * std::max(2.0, std::abs(step) / allowed)
                                                   : std::numeric_limits<double>::infinity();
   }
   return summary;
