@@ -341,6 +341,8 @@ TEST_CASE("the voxel volume of one extensible section against its solid of revol
   CHECK(std::abs(few.corrected_volume - V) > 0.3 * V);
   CHECK_FALSE(few.saturated);
   CHECK(few.samples_needed >= 2 * few.samples);
+  CHECK(few.samples_needed >= 20 * few.coarse_volume / std::pow(o.voxel, 3));  // 20 per voxel under the coarse ones
+  CHECK(few.samples_needed <= w.samples);  // which 1.5 x 10^6 samples are enough for
   ccr::WorkspaceOptions<double> few_even = even;
   few_even.samples = 20000;  // here the corrected volume at 10,000 and 20,000 samples is as far below 0
   const ccr::WorkspaceSummary fe = explore(model, few_even);

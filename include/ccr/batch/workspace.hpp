@@ -548,13 +548,18 @@ struct WorkspaceSummary {
   /// voxels well enough for the extrapolation (docs/workspace.md: within about 1 % then, on
   /// the closed forms); false: too few samples, none of the volumes is to be trusted.
   bool saturated = false;
-  /// A guide to the samples for saturated: samples when saturated, else samples times the
-  /// larger of 2 and |extrapolated_volume - corrected_volume| / (kSaturation volume) (the
-  /// shortfall's 1 / samples decay while the voxels fill; its samples^(-1/3) tail comes
-  /// later, so a run with it may ask for more again). Infinite when no voxel is occupied.
+  /// A guide to the samples for saturated: samples when saturated, else the largest of
+  /// 2 samples, samples |extrapolated_volume - corrected_volume| / (kSaturation volume)
+  /// (the shortfall's 1 / samples decay while the voxels fill; its samples^(-1/3) tail
+  /// comes later) and kSamplesPerVoxel per voxel of edge h under the occupied ones of 2 h
+  /// (coarse_volume / voxel^3); a run with it may ask for more again. Infinite when no
+  /// voxel is occupied.
   double samples_needed = 0;
   /// The largest extrapolation step, as a share of the raw volume, that counts as saturated.
   static constexpr double kSaturation = 0.1;
+  /// Samples per voxel below which samples_needed does not go (one extensible section's
+  /// solid saturates at about 20 per voxel: docs/workspace.md).
+  static constexpr double kSamplesPerVoxel = 20;
   /// (samples so far, volume [m^3]) after 1000, 2000, 4000, ... samples and at the end: the
   /// estimate's convergence as samples grow (voxel > 0).
   std::vector<std::pair<long, double>> convergence;
@@ -686,9 +691,12 @@ WorkspaceSummary explore_workspace(const Model<S, N>& model, const WorkspaceOpti
     const double allowed = WorkspaceSummary::kSaturation * summary.volume;
     summary.saturated = half_taken && summary.volume > 0 && std::abs(step) <= allowed &&
                         summary.corrected_volume >= -allowed && summary.half_corrected_volume >= -allowed;
+    const double h3 = options.voxel * options.voxel * options.voxel;
     summary.samples_needed = summary.saturated || !half_taken ? double(summary.samples)
-                             : summary.volume > 0 ? double(summary.samples) * std::max(2.0, std::abs(step) / allowed)
-                                                  : std::numeric_limits<double>::infinity();
+                             : summary.volume > 0
+                                 ? std::max({2.0 * double(summary.samples), double(summary.samples) * std::abs(step) / allowed,
+                                             WorkspaceSummary::kSamplesPerVoxel * summary.coarse_volume / h3})
+                                 : std::numeric_limits<double>::infinity();
   }
   return summary;
 }
