@@ -4,6 +4,7 @@
 
 #include <ccr/batch/workspace.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -14,14 +15,40 @@ namespace pyccr {
 
 namespace {
 
-ccr::Sampling sampling_arg(py::handle obj) {
-  const std::string rule = "must be 'uniform', 'halton' or 'grid'";
-  if (!py::isinstance<py::str>(obj)) fail("sampling = " + py::repr(obj).cast<std::string>() + ": " + rule);
+/// One of a few named values: obj must be a str among names (CcrError naming the argument
+/// and the names otherwise).
+template <typename E, std::size_t K>
+E choice_arg(py::handle obj, const std::string& arg, const std::array<std::pair<const char*, E>, K>& names) {
+  std::string rule = "must be ";
+  for (std::size_t i = 0; i < K; ++i)
+    rule += std::string(i == 0 ? "" : i + 1 == K ? " or " : ", ") + "'" + names[i].first + "'";
+  if (!py::isinstance<py::str>(obj)) fail(arg + " = " + py::repr(obj).cast<std::string>() + ": " + rule);
   const std::string name = obj.cast<std::string>();
-  if (name == "uniform") return ccr::Sampling::uniform;
-  if (name == "halton") return ccr::Sampling::halton;
-  if (name == "grid") return ccr::Sampling::grid;
-  fail("sampling = '" + name + "': " + rule);
+  for (const auto& n : names)
+    if (name == n.first) return n.second;
+  fail(arg + " = '" + name + "': " + rule);
+}
+
+ccr::Sampling sampling_arg(py::handle obj) {
+  return choice_arg<ccr::Sampling, 3>(
+      obj, "sampling", {{{"uniform", ccr::Sampling::uniform}, {"halton", ccr::Sampling::halton}, {"grid", ccr::Sampling::grid}}});
+}
+
+ccr::Density density_arg(py::handle obj) {
+  return choice_arg<ccr::Density, 2>(obj, "density",
+                                     {{{"parameters", ccr::Density::parameters}, {"volume", ccr::Density::volume}}});
+}
+
+/// The warning Robot.workspace gives when the samples do not fill the voxels
+/// (WorkspaceSummary::saturated false): what changed, and the samples the law predicts.
+std::string unsaturated_note(const ccr::WorkspaceSummary& s, double voxel) {
+  char text[400];
+  std::snprintf(text, sizeof text,
+                "volume: %ld samples do not fill the voxels of %g m: corrected_volume is %.3g m^3 after them and "
+                "%.3g m^3 after half of them, so extrapolated_volume (%.3g m^3) is not to be trusted; about %.2g "
+                "samples are needed, or a larger voxel",
+                s.samples, voxel, s.corrected_volume, s.half_corrected_volume, s.extrapolated_volume, s.samples_needed);
+  return text;
 }
 
 /// box: None or (n, 3) rows (beta_max [rad], s_min [m], s_max [m]).
@@ -76,11 +103,12 @@ void bind_workspace(py::module_& m) {
   robot.def(
       "workspace",
       [](const Robot& self, py::object samples_obj, py::object sampling_obj, py::object seed_obj, py::object box_obj,
-         py::object voxel_obj, py::object max_voxels_obj, py::object dexterity_obj, py::object cables_obj,
+         py::object voxel_obj, py::object max_voxels_obj, py::object density_obj, py::object dexterity_obj, py::object cables_obj,
          py::object configurations_obj, py::object keep_obj, py::object chunk_obj, py::object threads_obj, py::object progress) {
         ccr::WorkspaceOptions<double> o;
         o.samples = count_arg(samples_obj, "samples", 1);
         o.sampling = sampling_arg(sampling_obj);
+        o.density = density_arg(density_obj);
         o.seed = integer_arg(seed_obj, "seed", py::int_(0), py::int_(~0ULL), "0..2^64 - 1").cast<std::uint64_t>();
         o.box = box_arg(self, box_obj);
         if (!voxel_obj.is_none()) {
@@ -107,7 +135,7 @@ void bind_workspace(py::module_& m) {
         std::vector<ccr::SampleRange<double>> ranges;
         const long total = self.visit([&](const auto& model) {
           const ccr::ConfigurationSampler<double, sections_of<decltype(model)>> sampler(model, o.sampling, o.samples,
-                                                                                         o.seed, o.box);
+                                                                                         o.seed, o.box, o.density);
           ranges = sampler.ranges();
           return sampler.size();
         });
@@ -187,6 +215,14 @@ void bind_workspace(py::module_& m) {
           d["volume"] = summary.volume;
           d["coarse_volume"] = summary.coarse_volume;
           d["corrected_volume"] = summary.corrected_volume;
+          d["half_corrected_volume"] = summary.half_corrected_volume;
+          d["extrapolated_volume"] = summary.extrapolated_volume;
+          d["saturated"] = summary.saturated;
+          d["samples_needed"] = summary.samples_needed;
+          if (!summary.saturated && !summary.stopped) {
+            const std::string note = unsaturated_note(summary, o.voxel);
+            if (PyErr_WarnEx(PyExc_UserWarning, note.c_str(), 1) != 0) throw py::error_already_set();
+          }
           py::array_t<double> conv({static_cast<py::ssize_t>(summary.convergence.size()), py::ssize_t(2)});
           for (std::size_t j = 0; j < summary.convergence.size(); ++j) {
             conv.mutable_data()[2 * j] = double(summary.convergence[j].first);
@@ -198,6 +234,7 @@ void bind_workspace(py::module_& m) {
       },
       py::arg("samples"), py::kw_only(), py::arg("sampling") = "halton", py::arg("seed") = 0,
       py::arg("box") = py::none(), py::arg("voxel") = py::none(), py::arg("max_voxels") = 1L << 24,
+      py::arg("density") = "parameters",
       py::arg("dexterity") = false, py::arg("cables") = false, py::arg("configurations") = false,
       py::arg("keep") = py::none(), py::arg("chunk") = 1L << 16, py::arg("threads") = py::none(),
       py::arg("progress") = py::none(),
@@ -212,7 +249,13 @@ infinite beta_max or s_max raises CcrError naming it) or (n, 3) rows (beta_max [
 s_max [m]) per section. voxel [m]: the edge of the voxels whose occupancy estimates the
 reachable volume (at most max_voxels occupied, else CcrError), and the same with voxels of
 2 voxel, whose Richardson extrapolation corrected_volume = 2 volume - coarse_volume removes
-the boundary voxels' excess (docs/workspace.md: its error against closed forms). dexterity: sigma_min and
+the boundary voxels' excess once the samples fill the voxels; extrapolated_volume extrapolates
+it in the samples too, from half_corrected_volume (after half of them), for the voxels not yet
+reached (their volume shrinks like samples^(-1/3)); saturated says whether the samples are
+enough for that (else a UserWarning naming samples_needed); docs/workspace.md gives their errors
+against closed forms. density: 'parameters' (uniform in s, beta, theta) or 'volume' (each
+section's s and beta by its own tip's volume element: one section's tip uniform in its solid).
+dexterity: sigma_min and
 manipulability sqrt(det(J J^T)) of the position Jacobian in the exponential charts'
 variables, (u, v) = beta (cos theta, sin theta) [rad] and s / L0 per section, whatever the
 robot's chart [m per rad, m^3 per rad^3]; cables: the largest |Delta L| [m].
@@ -223,7 +266,8 @@ samples (every stride-th, keep of them; default min(samples, 10^6)); samples (ev
 status_counts (6,), lo / hi (bounding box [m]), box (n, 3): the rows (beta_max [rad], s_min [m],
 s_max [m]) sampled (the given box, or the limits with beta_max capped by the curvature limit
 kappa_lim s_max), stopped; with voxel: voxels, volume,
-coarse_volume, corrected_volume [m^3] and convergence (rows: samples so far, volume).
+coarse_volume, corrected_volume, half_corrected_volume, extrapolated_volume [m^3], saturated,
+samples_needed and convergence (rows: samples so far, volume).
 progress: True (a text bar on stderr) or a callable(done, total) returning None or True to go
 on, False to stop. Counts (samples, keep, chunk, max_voxels) are integers up to 2^53, seed up
 to 2^64 - 1. A bending range the limits leave infinite (no box) is sampled up to the

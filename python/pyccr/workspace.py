@@ -10,15 +10,20 @@ grid (bounded memory for any --samples), and writes into DIR:
 
 - ``summary.csv``: one row per quantity (quantity, value, unit): samples, the ranges
   sampled per section (beta_max, s_min, s_max), voxel edge, occupied voxels, volume, the
-  volume with voxels twice as large and the two extrapolated (corrected_volume), bounding box, status counts, percentiles of sigma_min, manipulability and cable travel;
+  volume with voxels twice as large and the two extrapolated (corrected_volume), that after
+  half of the samples and the extrapolation in the samples as well (extrapolated_volume),
+  whether the samples fill the voxels (saturated) and the samples needed for it, bounding box, status counts, percentiles of sigma_min, manipulability and cable travel;
 - ``convergence.csv``: the volume estimate as samples grow (samples, volume_m3);
 - ``workspace.npz``: the kept samples (points, status, sigma_min, manipulability, travel),
   which ``pyccr.plot.plot_workspace`` draws without the compiled extension;
 - the figures of ``pyccr.plot.plot_workspace``: x-z and x-y slices, coloured by each value,
   and a 3D view.
 
-A progress line goes to stderr, and a note when a section's bending range is infinite in the
-scenario (then sampled up to its curvature limit, kappa_lim s_max). Bad input: one message naming the file, option or field,
+``--density volume`` draws each section's arc length and bend by its own tip's volume
+element instead of uniformly (docs/workspace.md compares the two). A progress line goes to
+stderr, a note when a section's bending range is infinite in the scenario (then sampled up to
+its curvature limit, kappa_lim s_max), and a note when the samples do not fill the voxels
+(naming the samples needed). Bad input: one message naming the file, option or field,
 exit status 1.
 """
 
@@ -83,7 +88,7 @@ def check_options(args: argparse.Namespace) -> None:
 
 
 #: Robot.workspace's arguments that name a command-line option of the same meaning.
-_OPTIONS = ("samples", "seed", "voxel", "max_voxels", "keep", "threads")
+_OPTIONS = ("samples", "seed", "voxel", "max_voxels", "keep", "threads", "density")
 
 
 def option_message(message: str) -> str:
@@ -105,12 +110,26 @@ def bending_note(caught: Sequence[warnings.WarningMessage]) -> Optional[str]:
     return None
 
 
+def volume_note(caught: Sequence[warnings.WarningMessage]) -> Optional[str]:
+    """The note for stderr from Robot.workspace's warning that the samples do not fill the
+    voxels (saturated false), naming --samples and --voxel."""
+    for w in caught:
+        text = str(w.message)
+        if text.startswith("volume: "):
+            return "note: " + text.replace("samples are needed, or a larger voxel",
+                                           "samples are needed (--samples), or a larger --voxel")
+    return None
+
+
 def summary_rows(ws: Dict[str, np.ndarray]) -> List[tuple]:
     """(quantity, value, unit) rows of a Robot.workspace result."""
     rows = [("samples", ws["samples"], "1")]
     if "volume" in ws:
         rows += [("voxel", ws["voxel"], "m"), ("voxels", ws["voxels"], "1"), ("volume", ws["volume"], "m^3"),
-                 ("coarse_volume", ws["coarse_volume"], "m^3"), ("corrected_volume", ws["corrected_volume"], "m^3")]
+                 ("coarse_volume", ws["coarse_volume"], "m^3"), ("corrected_volume", ws["corrected_volume"], "m^3"),
+                 ("half_corrected_volume", ws["half_corrected_volume"], "m^3"),
+                 ("extrapolated_volume", ws["extrapolated_volume"], "m^3"), ("saturated", int(ws["saturated"]), "1"),
+                 ("samples_needed", ws["samples_needed"], "1")]
     for i, (beta_max, s_min, s_max) in enumerate(ws.get("box", ())):
         rows += [(f"section{i + 1}_beta_max", beta_max, "rad"), (f"section{i + 1}_s_min", s_min, "m"),
                  (f"section{i + 1}_s_max", s_max, "m")]
@@ -164,6 +183,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     parser.add_argument("--samples", type=int, default=1_000_000, help="configurations sampled (default 10^6)")
     parser.add_argument("--out", type=Path, default=Path("workspace"), help="folder for the outputs (default: workspace)")
     parser.add_argument("--sampling", choices=["halton", "uniform", "grid"], default="halton")
+    parser.add_argument("--density", default="parameters",
+                        help="parameters (default): uniform in (s, beta, theta); volume: s and beta by each section's "
+                             "volume element")
     parser.add_argument("--seed", type=int, default=0, help="uniform: the seed; halton: the shift (default 0)")
     parser.add_argument("--voxel", type=float, default=0.01, help="voxel edge [m] (default 0.01)")
     parser.add_argument("--max-voxels", type=int, default=1 << 24, help="occupied voxels allowed (default 2^24)")
@@ -192,16 +214,16 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         robot = pyccr.load_scenario(str(args.scenario)).robot
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            ws = robot.workspace(args.samples, sampling=args.sampling, seed=args.seed,
+            ws = robot.workspace(args.samples, sampling=args.sampling, density=args.density, seed=args.seed,
                                  box=_box(robot, args.beta_max, args.stretch), voxel=args.voxel,
                                  max_voxels=args.max_voxels, dexterity=True, cables=robot.cable_count > 0,
                                  keep=args.keep, threads=args.threads, progress=ProgressBar("workspace"))
     except pyccr.CcrError as e:
         print(f"pyccr.workspace: {args.scenario}: {option_message(str(e))}", file=sys.stderr)
         return 1
-    note = bending_note(caught)
-    if note:
-        print(f"pyccr.workspace: {args.scenario}: {note}", file=sys.stderr)
+    for note in (bending_note(caught), volume_note(caught)):
+        if note:
+            print(f"pyccr.workspace: {args.scenario}: {note}", file=sys.stderr)
     try:
         written = write_outputs(ws, args.out)
         if not args.no_figures:

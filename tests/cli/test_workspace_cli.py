@@ -44,6 +44,11 @@ def test_a_short_run_writes_summary_convergence_arrays_and_figures(tmp_path):
         conv = list(csv.DictReader(f))
     assert conv[0]["samples"] == "1000" and conv[-1]["samples"] == "20000"
     assert float(conv[-1]["volume_m3"]) == rows["volume"][0]
+    # 20,000 samples do not fill 0.05 m voxels of a 4 m reach: noted, and the summary says so.
+    assert rows["saturated"] == (0, "1") and rows["samples_needed"][0] > 20000
+    assert rows["corrected_volume"][0] == pytest.approx(2 * rows["volume"][0] - rows["coarse_volume"][0], rel=1e-12)
+    assert "note: volume: 20000 samples do not fill the voxels of 0.05 m" in res.stderr, res.stderr
+    assert "samples are needed (--samples), or a larger --voxel" in res.stderr
 
 
 def test_an_infinite_bending_range_is_noted_and_reported(tmp_path):
@@ -60,9 +65,9 @@ def test_an_infinite_bending_range_is_noted_and_reported(tmp_path):
         assert rows[f"section{i}_beta_max"] == (pytest.approx(beta, rel=2e-6), "rad")
         assert rows[f"section{i}_s_min"] == (pytest.approx(0.2 * L, rel=1e-15), "m")
         assert rows[f"section{i}_s_max"] == (pytest.approx(3.0 * L, rel=1e-15), "m")
-    # Bounded by --beta-max: no note, and the bound is what was sampled.
+    # Bounded by --beta-max: no note of it, and the bound is what was sampled.
     res = run(ROOT / "scenarios" / "spacer.toml", "--samples", 300, "--out", tmp_path, "--no-figures", "--beta-max", 1.5)
-    assert res.returncode == 0 and "note:" not in res.stderr, res.stderr
+    assert res.returncode == 0 and "limits.beta_max" not in res.stderr, res.stderr
     with open(tmp_path / "summary.csv") as f:
         rows = {r["quantity"]: float(r["value"]) for r in csv.DictReader(f)}
     assert [rows[f"section{i}_beta_max"] for i in (1, 2, 3)] == [1.5, 1.5, 1.5]
@@ -128,6 +133,7 @@ def test_outputs_replace_only_regular_files(tmp_path):
     (("--keep", -1, "--no-figures"), "--keep: must be an integer in 0..2^53, got -1"),
     (("--voxel", 1e300), "--voxel = "),
     (("--threads", 0), "--threads: must be an integer in 1..1024, got 0"),
+    (("--density", "even"), "--density = 'even': must be 'parameters' or 'volume'"),
 ])
 def test_bad_options_exit_1_naming_them(tmp_path, options, message):
     res = run(ROOT / "scenarios" / "spacer.toml", "--samples", 300, "--out", tmp_path / "o", *options)

@@ -75,7 +75,9 @@ def test_keep_takes_every_stride_th_sample():
 
 def test_volume_and_its_convergence():
     robot = limited_robot()
-    ws = robot.workspace(20000, voxel=0.05)
+    with pytest.warns(UserWarning, match="volume: 20000 samples do not fill the voxels of 0.05 m"):
+        ws = robot.workspace(20000, voxel=0.05)
+    assert not ws["saturated"] and ws["samples_needed"] > 20000
     assert ws["voxels"] > 0 and ws["volume"] == pytest.approx(ws["voxels"] * 0.05**3)
     conv = ws["convergence"]
     assert conv[0, 0] == 1000 and conv[-1, 0] == 20000 and conv[-1, 1] == ws["volume"]
@@ -167,6 +169,8 @@ def test_plot_workspace_from_arrays_and_without_the_extension(tmp_path):
     (dict(voxel=1e300), r"voxel = .*: must be > 0 and <= 1e90 m"),
     (dict(voxel=0.0), r"voxel = .*: must be > 0 and <= 1e90 m"),
     (dict(sampling=3), r"sampling = 3: must be 'uniform', 'halton' or 'grid'"),
+    (dict(density="even"), r"density = 'even': must be 'parameters' or 'volume'"),
+    (dict(density=None), r"density = None: must be 'parameters' or 'volume'"),
     (dict(dexterity="yes"), r"dexterity: expected True or False, got 'yes'"),
     (dict(cables=1), r"cables: expected True or False, got 1"),
     (dict(configurations=None), r"configurations: expected True or False, got None"),
@@ -213,3 +217,42 @@ def test_the_coarse_volume_is_that_of_voxels_twice_as_large():
     assert fine["coarse_volume"] == coarse["volume"]
     assert fine["corrected_volume"] == pytest.approx(2 * fine["volume"] - coarse["volume"], rel=1e-15)
     assert coarse["volume"] > fine["volume"] > fine["corrected_volume"]
+
+
+def solid_of_revolution(s1, s2, B):
+    """One section, s in [s1, s2], beta in [0, B], any plane: its tip lies at distance
+    s sinc(beta / 2) from the base at polar angle beta / 2, so it fills the solid
+    phi in [0, B / 2], d in [s1 sinc(phi), s2 sinc(phi)]: volume 2 pi / 3 (s2^3 - s1^3) times
+    the integral of sin(phi) sinc(phi)^3 (trapezoidal rule, 20,000 intervals)."""
+    phi = np.linspace(0.0, B / 2, 20001)
+    f = np.sin(phi) * np.sinc(phi / np.pi) ** 3
+    return 2 * np.pi / 3 * (s2**3 - s1**3) * float(np.sum((f[1:] + f[:-1]) / 2 * np.diff(phi)))
+
+
+@pytest.mark.parametrize("density", ["parameters", "volume"])
+def test_the_extrapolated_volume_of_one_section_against_its_solid(density):
+    s1, s2, B = 0.12, 0.2, 2.0
+    robot = pyccr.Robot([s2], chart="exponential_extensible", limits=dict(beta_max=[B], s_min=[s1], s_max=[s2]))
+    V = solid_of_revolution(s1, s2, B)
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # saturated: no warning
+        ws = robot.workspace(1_500_000, voxel=0.008, density=density, keep=0)
+    assert ws["saturated"] and ws["samples_needed"] == 1_500_000
+    assert abs(ws["extrapolated_volume"] - V) < 0.01 * V
+    assert ws["extrapolated_volume"] == pytest.approx(
+        ws["corrected_volume"] + (ws["corrected_volume"] - ws["half_corrected_volume"]) / (2 ** (1 / 3) - 1), rel=1e-12)
+    assert ws["volume"] > V > ws["corrected_volume"]  # the raw count over, the corrected one under
+
+
+def test_the_volume_density_draws_s_by_its_cube():
+    # Density 'volume': one section's arc length has density s^2, so s^3 is uniform.
+    s1, s2 = 0.12, 0.2
+    robot = pyccr.Robot([s2], chart="exponential_extensible", limits=dict(beta_max=[2.0], s_min=[s1], s_max=[s2]))
+    q = robot.workspace(20000, density="volume", configurations=True)["q"]
+    s = q[:, 2]  # exponential_extensible: (u, v, s)
+    u = (s**3 - s1**3) / (s2**3 - s1**3)
+    assert np.all((u > -1e-12) & (u < 1 + 1e-12))
+    assert np.mean(u) == pytest.approx(0.5, abs=0.005) and np.mean(u**2) == pytest.approx(1 / 3, abs=0.005)
+    flat = robot.workspace(20000, configurations=True)["q"][:, 2]
+    assert np.mean((flat - s1) / (s2 - s1)) == pytest.approx(0.5, abs=0.005)

@@ -198,7 +198,8 @@ class ConfigurationSampler {
       : model_(&model), method_(method), seed_(seed), ranges_(sampling_ranges(model, box)), density_(density) {
     if (samples < 1) throw Error(Status::invalid_input, "samples = " + std::to_string(samples) + ": must be >= 1");
     if (density == Density::volume)
-      for (int i = 0; i < model.n; ++i) bend_cdf_.push_back(bending_cdf(section_bending(model.charts[i]), ranges_[std::size_t(i)].beta_max));
+      for (int i = 0; i < model.n; ++i)
+        bend_cdf_.push_back(bending_cdf(section_bending(model.charts[i]), double(ranges_[std::size_t(i)].beta_max)));
     for (int i = 0; i < model.n; ++i)
       dims_ += sampled_bending_dimensions(section_bending(model.charts[i])) + (is_extensible(model.charts[i]) ? 1 : 0);
     size_ = samples;
@@ -312,7 +313,8 @@ class ConfigurationSampler {
     };
     const double step = beta_max / kCdfIntervals;
     G.assign(kCdfIntervals + 1, 0.0);
-    for (int j = 1; j <= kCdfIntervals; ++j) G[std::size_t(j)] = G[std::size_t(j - 1)] + step * (g(step * (j - 1)) + g(step * j)) / 2;
+    for (int j = 1; j <= kCdfIntervals; ++j)
+      G[std::size_t(j)] = G[std::size_t(j - 1)] + step * (g(step * (j - 1)) + g(step * j)) / 2;
     return G;
   }
 
@@ -488,7 +490,7 @@ std::vector<S> workspace_column_scale(const Model<S, N>& model) {
 template <typename S>
 struct WorkspaceOptions {
   Sampling sampling = Sampling::halton;  ///< how configurations are drawn
-  Density density = Density::parameters; ///< with which density each section's parameters are drawn
+  Density density = Density::parameters;  ///< with which density each section's parameters are drawn
   long samples = 100000;                 ///< configurations (grid: rounded down to g^D)
   std::uint64_t seed = 0;                ///< uniform: the seed; halton: the shift (0: none)
   std::vector<SampleRange<S>> box;       ///< per section, or empty: the model's limits

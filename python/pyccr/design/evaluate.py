@@ -10,6 +10,7 @@ build of pyccr (tests/python/test_design.py).
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import asdict, dataclass
 from typing import Any, Dict, List, Optional, Sequence
 
@@ -105,8 +106,12 @@ def requirements_met(robot, targets: Targets, q: np.ndarray, k: int) -> Optional
 def workspace_volume(robot, targets: Targets, seed: int) -> float:
     """The volume [m^3] of the robot's workspace within its limits: Robot.workspace's
     Richardson-corrected voxel volume from targets.volume_samples Halton samples (shifted by
-    seed) and voxels of targets.volume_voxel, on this thread (docs/workspace.md gives its error)."""
-    result = robot.workspace(targets.volume_samples, seed=seed, voxel=targets.volume_voxel, keep=0, threads=1)
+    seed) and voxels of targets.volume_voxel, on this thread (docs/workspace.md gives its error).
+    Every design is compared at the same samples and voxel, so the warning that they do not
+    fill the voxels (Robot.workspace's saturated) is not repeated per design."""
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="volume: ", category=UserWarning)
+        result = robot.workspace(targets.volume_samples, seed=seed, voxel=targets.volume_voxel, keep=0, threads=1)
     return float(result["corrected_volume"])
 
 
