@@ -2,7 +2,9 @@
 // and are the (s, beta, theta) their unit points say, for every chart and both angle
 // conventions; the grid, the Halton points and the seeded uniform draws; infinite limits
 // refused naming the field; the voxel volume of one extensible section against the closed
-// form of its solid of revolution; the dexterity (in the exponential charts' variables)
+// form of its solid of revolution (raw, corrected, extrapolated in the samples, and the
+// saturation flag), of an inextensible one's surface; Density::volume's draws against the
+// volume element by central differences; the dexterity (in the exponential charts' variables)
 // and the cable travel against central differences and the single calls. One scalar
 // (double), one size (Dynamic).
 
