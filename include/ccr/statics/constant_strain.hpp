@@ -141,25 +141,18 @@ PoseJet<S, D> section_pose(const S* x, S sigma) noexcept {
   return P;
 }
 
-template <typename S>
-Vec3<S> vee(const Mat3<S>& M) noexcept {
-  return Vec3<S>(M(2, 1) - M(1, 2), M(0, 2) - M(2, 0), M(1, 0) - M(0, 1)) / S(2);
-}
-
-/// vee(A B^T) without forming the product.
-template <typename S>
-Vec3<S> vee_of_product(const Mat3<S>& A, const Mat3<S>& B) noexcept {
-  return Vec3<S>(A.row(2).dot(B.row(1)) - A.row(1).dot(B.row(2)), A.row(0).dot(B.row(2)) - A.row(2).dot(B.row(0)),
-                 A.row(1).dot(B.row(0)) - A.row(0).dot(B.row(1))) /
-         S(2);
-}
-
 /// What the statics reads of a frame at sigma of a section, in the section's base frame,
 /// for its first d strains (the rest zero, up to kStrains): the frame's position p and
 /// rotation R; per strain a, dp_a and the frame's twist at the base origin Y_a = (dp_a -
 /// w_a x p, w_a) (w_a = vee(dR_a R^T)), so that a wrench W = (f, n) at the base origin does
-/// the virtual work Y_a . W; and the second derivatives, d2p_ab (component c: d2p[c]) and
-/// dw_a/dx_b = vee(d2R_ab R^T + dR_a dR_b^T) (component c: dw[c]).
+/// the virtual work Y_a . W; and what the second derivatives need (work_derivative).
+///
+/// All in closed form from the Stumpff functions (no jets): with U = [u]x, z = sigma^2 |u|^2,
+///   R = I + sigma c1 U + sigma^2 c2 U^2,  V = sigma I + sigma^2 c2 U + sigma^3 c3 U^2
+/// (V = the integral of exp(s U) over [0, sigma], sigma times SO(3)'s left Jacobian), p = V v,
+/// w_a = V e_a for a = u_x, u_y, u_z (0 for eps), dp/deps = V e3, and dp/du the derivative of
+/// (1 + eps) V e3 = (1 + eps) (sigma e3 + sigma^2 c2 u x e3 + sigma^3 c3 (u u_z - |u|^2 e3)),
+/// c_k' = dc_k/dz, dz/du = 2 sigma^2 u^T. section_pose's jets are the independent check (tests).
 template <typename S>
 struct FrameDerivatives {
   using Square = Eigen::Matrix<S, kStrains, kStrains>;
@@ -167,63 +160,98 @@ struct FrameDerivatives {
   Vec3<S> p;
   Eigen::Matrix<S, 3, kStrains> dp;
   Eigen::Matrix<S, 6, kStrains> Y;
-  Square d2p[3], dw[3];
   int d = kStrains;
+  // What work_derivative needs: the strains, sigma, the Stumpff functions, V.
+  Vec3<S> u;
+  S nu = S(1), sigma = S(0), c2 = S(0), c3 = S(0), c2d = S(0), c3d = S(0), c2dd = S(0), c3dd = S(0);
+  Mat3<S> V;
 
-  /// d(Y_a . W)/dx_b (d x d, top left) for a wrench W = (f, n) at the base origin held
-  /// fixed (base frame): f . d2p_ab + (n - p x f) . dw_a/dx_b - (dp_b x f) . w_a.
+  /// d(Y_a . W)/dx_b (d x d, top left; the rest zero) for a wrench W = (f, n) at the base
+  /// origin held fixed (base frame): f . d2p_ab + (n - p x f) . dw_a/dx_b - (dp_b x f) . w_a,
+  /// in closed form: the Hessian of f . p (a function of u times 1 + eps), the derivative of
+  /// w_a . m = e_a . V^T m at fixed m = n - p x f, and e_a . V^T (f x dp_b).
   Square work_derivative(const Vec3<S>& f, const Vec3<S>& n) const noexcept {
-    const Vec3<S> n_p = n - p.cross(f);
-    Square K = f[0] * d2p[0] + f[1] * d2p[1] + f[2] * d2p[2] + n_p[0] * dw[0] + n_p[1] * dw[1] + n_p[2] * dw[2];
-    Eigen::Matrix<S, 3, kStrains> pf;  // dp_b x f
-    for (int b = 0; b < d; ++b) pf.col(b) = dp.col(b).cross(f);
-    K.topLeftCorner(d, d).noalias() -= Y.template bottomRows<3>().leftCols(d).transpose() * pf.leftCols(d);
+    const S s2 = sigma * sigma, s3 = s2 * sigma;
+    const S uu = u.squaredNorm();
+    const Vec3<S> gz = (S(2) * s2) * u;  // dz/du
+    // f . p = nu (sigma f_z + sigma^2 c2 A + sigma^3 c3 B): A = u . (e3 x f), B = (f . u) u_z - |u|^2 f_z.
+    const Vec3<S> a(-f.y(), f.x(), S(0));
+    const S A = u.dot(a), fu = f.dot(u), B = fu * u.z() - uu * f.z();
+    const Vec3<S> gB = f * u.z() + Vec3<S>(S(0), S(0), fu) - (S(2) * f.z()) * u;
+    Mat3<S> HB = -(S(2) * f.z()) * Mat3<S>::Identity();
+    HB.col(2) += f;
+    HB.row(2) += f.transpose();
+    const Vec3<S> grad1 = s2 * (c2 * a + (c2d * A) * gz) + s3 * (c3 * gB + (c3d * B) * gz);  // d(f . p)/du / nu
+    Mat3<S> H1 = (s2 * c2d) * (a * gz.transpose() + gz * a.transpose()) + (s3 * c3d) * (gB * gz.transpose() + gz * gB.transpose()) +
+                 (s2 * c2dd * A + s3 * c3dd * B) * (gz * gz.transpose()) + s3 * c3 * HB;
+    H1.diagonal().array() += S(2) * s2 * (s2 * c2d * A + s3 * c3d * B);
+    // d(V^T m)/du at fixed m.
+    const Vec3<S> m = n - p.cross(f);
+    const S um = u.dot(m);
+    const Vec3<S> uxm = u.cross(m), u2m = u * um - uu * m;
+    Mat3<S> G = (s3 * c3) * (u * m.transpose() - S(2) * m * u.transpose());
+    G.diagonal().array() += s3 * c3 * um;
+    G += (s2 * c2) * (Mat3<S>() << S(0), -m.z(), m.y(), m.z(), S(0), -m.x(), -m.y(), m.x(), S(0)).finished();
+    G.noalias() += (S(2) * s2) * (s3 * c3d * u2m - s2 * c2d * uxm) * u.transpose();
+    Square K = Square::Zero();
+    K.template topLeftCorner<3, 3>() = nu * H1 + G;
+    Eigen::Matrix<S, 3, kStrains> fdp;  // f x dp_b
+    for (int b = 0; b < d; ++b) fdp.col(b) = f.cross(Vec3<S>(dp.col(b)));
+    K.template topRows<3>().leftCols(d).noalias() += V.transpose() * fdp.leftCols(d);
+    if (d == 4) {
+      K.template block<3, 1>(0, 3) += grad1;
+      K.template block<1, 3>(3, 0) = grad1.transpose();
+    }
     return K;
   }
 };
 
-/// The FrameDerivatives of the frame at sigma [m] of a section of strains x, by its first D.
+/// The FrameDerivatives of the frame at sigma [m] of a section of strains x, by its first D
+/// (D = 4: u and eps; D = 3: u, eps then held at x[3]).
 template <int D, typename S>
 FrameDerivatives<S> frame_derivatives(const S* x, S sigma) noexcept {
-  const PoseJet<S, D> P = section_pose<S, D>(x, sigma);
-  FrameDerivatives<S> out;
-  out.d = D;
-  for (int r = 0; r < 3; ++r) {
-    out.p[r] = P.p[r].v;
-    for (int c = 0; c < 3; ++c) out.R(r, c) = P.R[r][c].v;
+  static_assert(D == 3 || D == 4, "a section has 3 or 4 strains");
+  FrameDerivatives<S> o;
+  o.d = D;
+  o.u = Vec3<S>(x[0], x[1], x[2]);
+  o.nu = S(1) + x[3];
+  o.sigma = sigma;
+  const Vec3<S>& u = o.u;
+  const S s2 = sigma * sigma, s3 = s2 * sigma;
+  const S uu = u.squaredNorm();
+  const Stumpff<S> f = stumpff(s2 * uu);
+  o.c2 = f.c[1];
+  o.c3 = f.c[2];
+  o.c2d = f.d1[1];
+  o.c3d = f.d1[2];
+  o.c2dd = f.d2[1];
+  o.c3dd = f.d2[2];
+  const Mat3<S> U = (Mat3<S>() << S(0), -u.z(), u.y(), u.z(), S(0), -u.x(), -u.y(), u.x(), S(0)).finished();
+  Mat3<S> U2 = u * u.transpose();
+  U2.diagonal().array() -= uu;
+  o.R = (sigma * f.c[0]) * U + (s2 * f.c[1]) * U2;
+  o.R.diagonal().array() += S(1);
+  o.V = (s2 * f.c[1]) * U + (s3 * f.c[2]) * U2;
+  o.V.diagonal().array() += sigma;
+  const Vec3<S> Ve3 = o.V.col(2);
+  o.p = o.nu * Ve3;
+  // d(V e3)/du
+  const Vec3<S> uxe3(u.y(), -u.x(), S(0)), u2e3(u.x() * u.z(), u.y() * u.z(), u.z() * u.z() - uu);
+  Mat3<S> dV = (s3 * f.c[2]) * (u * Vec3<S>::UnitZ().transpose() - S(2) * Vec3<S>::UnitZ() * u.transpose());
+  dV.diagonal().array() += s3 * f.c[2] * u.z();
+  dV(0, 1) += s2 * f.c[1];  // -sigma^2 c2 [e3]x
+  dV(1, 0) -= s2 * f.c[1];
+  dV.noalias() += (S(2) * s2) * (s2 * f.d1[1] * uxe3 + s3 * f.d1[2] * u2e3) * u.transpose();
+  o.dp.template leftCols<3>() = o.nu * dV;
+  o.dp.col(3) = D == 4 ? Ve3 : Vec3<S>::Zero();
+  for (int a = 0; a < 3; ++a) {
+    const Vec3<S> w = o.V.col(a);
+    o.Y.template block<3, 1>(0, a) = o.dp.col(a) - w.cross(o.p);
+    o.Y.template block<3, 1>(3, a) = w;
   }
-  out.dp.setZero();
-  out.Y.setZero();
-  for (int c = 0; c < 3; ++c) {
-    out.d2p[c].setZero();
-    out.dw[c].setZero();
-  }
-  Mat3<S> dR[D];
-  for (int a = 0; a < D; ++a) {
-    for (int r = 0; r < 3; ++r) {
-      out.dp(r, a) = P.p[r].g[a];
-      for (int c = 0; c < 3; ++c) dR[a](r, c) = P.R[r][c].g[a];
-    }
-    const Vec3<S> w = vee_of_product<S>(dR[a], out.R);
-    out.Y.template block<3, 1>(0, a) = out.dp.col(a) - w.cross(out.p);
-    out.Y.template block<3, 1>(3, a) = w;
-  }
-  for (int a = 0; a < D; ++a)
-    for (int b = a; b < D; ++b) {
-      Mat3<S> d2R;
-      for (int r = 0; r < 3; ++r) {
-        out.d2p[r](a, b) = out.d2p[r](b, a) = P.p[r].h[a][b];
-        for (int c = 0; c < 3; ++c) d2R(r, c) = P.R[r][c].h[a][b];
-      }
-      const Vec3<S> dw_ab = vee_of_product<S>(d2R, out.R) + vee_of_product<S>(dR[a], dR[b]);
-      // dw_b/dx_a differs from dw_a/dx_b by vee(dR_b dR_a^T - dR_a dR_b^T) = -2 vee(dR_a dR_b^T).
-      const Vec3<S> dw_ba = dw_ab - S(2) * vee_of_product<S>(dR[a], dR[b]);
-      for (int c = 0; c < 3; ++c) {
-        out.dw[c](a, b) = dw_ab[c];
-        out.dw[c](b, a) = dw_ba[c];
-      }
-    }
-  return out;
+  o.Y.template block<3, 1>(0, 3) = o.dp.col(3);
+  o.Y.template block<3, 1>(3, 3).setZero();
+  return o;
 }
 
 }  // namespace statics
