@@ -276,6 +276,67 @@ TEST_CASE("statics: the constant-strain section against the integrated backbone,
   }
 }
 
+TEST_CASE("statics: the closed-form frame derivatives against the jets", "[statics]") {
+  // FrameDerivatives (closed form from the Stumpff functions) against section_pose's jets
+  // (forward-mode derivatives, checked above against differences): the twists Y and the
+  // derivative of their work on a fixed wrench, f . d2p_ab + (n - p x f) . dw_a/dx_b -
+  // (dp_b x f) . w_a with dw_a/dx_b = vee(d2R_ab R^T + dR_a dR_b^T).
+  std::mt19937 rng = ccr_test::make_rng("test_statics", "closed form", 2512);
+  std::uniform_real_distribution<double> U(-1, 1);
+  auto vee = [](const M3& W) -> V3 { return V3(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1)) / 2; };
+  for (double scale : {0.0, 1e-8, 1.0, 8.0, 30.0}) {
+    for (int trial = 0; trial < 4; ++trial) {
+      const double x[4] = {scale * U(rng), scale * U(rng), scale * U(rng), 0.1 * U(rng)};
+      const double sigma = 0.2 * (0.5 + 0.5 * std::abs(U(rng)));
+      const V3 f(U(rng), U(rng), U(rng)), n(U(rng), U(rng), U(rng));
+      const PoseJet<double> P = section_pose(x, sigma);
+      M3 R, dR[4];
+      V3 p, dp[4];
+      for (int r = 0; r < 3; ++r) {
+        p[r] = P.p[r].v;
+        for (int c = 0; c < 3; ++c) R(r, c) = P.R[r][c].v;
+      }
+      for (int a = 0; a < 4; ++a)
+        for (int r = 0; r < 3; ++r) {
+          dp[a][r] = P.p[r].g[a];
+          for (int c = 0; c < 3; ++c) dR[a](r, c) = P.R[r][c].g[a];
+        }
+      for (int D : {3, 4}) {
+        const FrameDerivatives<double> fd = D == 4 ? frame_derivatives<4>(x, sigma) : frame_derivatives<3>(x, sigma);
+        const FrameDerivatives<double> pose = D == 4 ? frame_pose<4>(x, sigma) : frame_pose<3>(x, sigma);
+        CHECK((fd.R - R).norm() < 1e-13);
+        CHECK((fd.p - p).norm() < 1e-13);
+        CHECK((pose.p - p).norm() < 1e-13);
+        const Eigen::Matrix4d K = fd.work_derivative(f, n);
+        Eigen::Matrix<double, 6, 1> W;
+        W << f, n;
+        const Eigen::Vector4d Q = fd.Y.transpose() * W;
+        for (int a = 0; a < 4; ++a) {
+          const V3 w = a < D ? vee(dR[a] * R.transpose()) : V3::Zero();
+          const V3 v = a < D ? V3(dp[a] - w.cross(p)) : V3::Zero();
+          CHECK((fd.Y.col(a).head<3>() - v).norm() < 1e-12);
+          CHECK((fd.Y.col(a).tail<3>() - w).norm() < 1e-12);
+          CHECK(pose.generalized_force(f, n)[a] == Approx(Q[a]).margin(1e-12));
+          for (int b2 = 0; b2 < 4; ++b2) {
+            double k = 0;
+            if (a < D && b2 < D) {
+              M3 d2R;
+              V3 d2p;
+              for (int r = 0; r < 3; ++r) {
+                d2p[r] = P.p[r].h[a][b2];
+                for (int c = 0; c < 3; ++c) d2R(r, c) = P.R[r][c].h[a][b2];
+              }
+              const V3 dw = vee(d2R * R.transpose() + dR[a] * dR[b2].transpose());
+              k = f.dot(d2p) + (n - p.cross(f)).dot(dw) - dp[b2].cross(f).dot(w);
+            }
+            CHECK(K(a, b2) == Approx(k).margin(1e-10 * (1 + std::abs(k))));
+          }
+        }
+      }
+    }
+  }
+}
+
 TEST_CASE("statics: the Stumpff functions are continuous across the series' end", "[statics]") {
   const Stumpff<double> below = stumpff(1.0 - 1e-12), above = stumpff(1.0);
   for (int k = 0; k < 3; ++k) {
@@ -878,6 +939,11 @@ TEST_CASE("statics: inverse round trip, tensions -> shape -> tensions", "[static
     REQUIRE(s == TensionStatus::ok);
     CHECK((VX(back) - tau).norm() < 1e-6);
     CHECK(inverse.report().iterations <= inverse.max_iterations());
+    // The active set starts from the last solve's: the answer is a fresh solver's.
+    InverseStatics<double, 2> fresh(b.model, b.mech);
+    ccr::CableVector<double, 2> cold(6);
+    REQUIRE(fresh.solve(x, w, cold) == TensionStatus::ok);
+    CHECK((VX(back) - VX(cold)).norm() < 1e-12);
   }
 }
 

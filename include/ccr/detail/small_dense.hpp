@@ -1,8 +1,9 @@
 #pragma once
 /// \file detail/small_dense.hpp
 /// Unblocked factorisations of small dense matrices (up to a few dozen rows, the statics'
-/// Newton matrix): an LU with partial pivoting, and a Cholesky that only says whether a
-/// symmetric matrix is positive definite. Eigen's PartialPivLU and LLT block and dispatch
+/// Newton matrix, the inverse statics' normal equations): an LU with partial pivoting, a
+/// Cholesky that only says whether a symmetric matrix is positive definite, and a Cholesky
+/// factor in place. Eigen's PartialPivLU and LLT block and dispatch
 /// for large sizes, which at 18 x 18 costs about three times the arithmetic; these are the
 /// textbook loops on the caller's fixed-capacity storage. Allocate nothing, throw nothing.
 
@@ -107,6 +108,31 @@ bool symmetric_part_positive_definite(const Eigen::MatrixBase<A>& a, Eigen::Matr
       Scalar s = work(r, k);
       for (int j = 0; j < k; ++j) s -= work(r, j) * work(k, j);
       work(r, k) = s / l;
+    }
+  }
+  return true;
+}
+
+/// The Cholesky factor L of the leading n x n block of a symmetric positive definite A,
+/// in place (only the lower triangle is read and overwritten; no pivoting), for
+/// cholesky_solve_in_place (detail/spd_solver.hpp). False when A is not positive definite.
+template <typename M>
+bool cholesky_factor_in_place(Eigen::MatrixBase<M>& a, int n) noexcept {
+  using Scalar = typename M::Scalar;
+  Scalar* m = a.derived().data();  // column-major
+  const Eigen::Index ld = a.derived().outerStride();
+  auto at = [m, ld](int r, int c) -> Scalar& { return m[c * ld + r]; };
+  for (int k = 0; k < n; ++k) {
+    Scalar d = at(k, k);
+    for (int j = 0; j < k; ++j) d -= at(k, j) * at(k, j);
+    if (!(d > Scalar(0))) return false;
+    const Scalar l = std::sqrt(d);
+    at(k, k) = l;
+    const Scalar inv = Scalar(1) / l;
+    for (int r = k + 1; r < n; ++r) {
+      Scalar s = at(r, k);
+      for (int j = 0; j < k; ++j) s -= at(r, j) * at(k, j);
+      at(r, k) = s * inv;
     }
   }
   return true;

@@ -9,9 +9,11 @@
 ///   p = (sigma I + sigma^2 c2 [u]x + sigma^3 c3 [u]x^2) v,
 /// with the Stumpff functions c_k = c_k(z), z = sigma^2 |u|^2 (c1 = sin(t)/t, c2 = (1 -
 /// cos t)/t^2, c3 = (t - sin t)/t^3, t = sqrt(z)), entire in z: exact at and near straight.
-/// section_pose carries it through a second-order jet, so that the pose's first and second
-/// derivatives by the strains are exact (the Newton matrix of the statics needs both); an
-/// inextensible section's jets carry three variables, not four.
+/// The statics reads frame_derivatives: the pose, its twists per strain and the derivative
+/// of their work on a fixed wrench, all in closed form from the Stumpff functions (the Newton
+/// matrix needs first and second derivatives), and frame_pose, the pose alone. section_pose
+/// carries the same pose through a second-order jet (exact derivatives by forward-mode
+/// differentiation): the independent reference the tests hold the closed form to.
 
 #include <cmath>
 
@@ -166,6 +168,23 @@ struct FrameDerivatives {
   S nu = S(1), sigma = S(0), c2 = S(0), c3 = S(0), c2d = S(0), c3d = S(0), c2dd = S(0), c3dd = S(0);
   Mat3<S> V;
 
+  /// Y_a . W for a wrench W = (f, n) at the base origin (a < d; the rest 0), from the pose
+  /// alone (frame_pose: no dp, no Y): d(f . p)/du + V^T m with m = n - p x f, and (V e3) . f.
+  Eigen::Matrix<S, kStrains, 1> generalized_force(const Vec3<S>& f, const Vec3<S>& n) const noexcept {
+    const S s2 = sigma * sigma, s3 = s2 * sigma;
+    const S uu = u.squaredNorm(), fu = f.dot(u);
+    const Vec3<S> a(-f.y(), f.x(), S(0));
+    const S A = u.dot(a), B = fu * u.z() - uu * f.z();
+    const Vec3<S> gB = f * u.z() + Vec3<S>(S(0), S(0), fu) - (S(2) * f.z()) * u;
+    const Vec3<S> grad1 = (s2 * c2) * a + (s3 * c3) * gB + (S(2) * s2 * (s2 * c2d * A + s3 * c3d * B)) * u;
+    const Vec3<S> m = n - p.cross(f);
+    Eigen::Matrix<S, kStrains, 1> Q;
+    Q.template head<3>().noalias() = V.transpose() * m;
+    Q.template head<3>() += nu * grad1;
+    Q[3] = d == 4 ? V.col(2).dot(f) : S(0);
+    return Q;
+  }
+
   /// d(Y_a . W)/dx_b (d x d, top left; the rest zero) for a wrench W = (f, n) at the base
   /// origin held fixed (base frame): f . d2p_ab + (n - p x f) . dw_a/dx_b - (dp_b x f) . w_a,
   /// in closed form: the Hessian of f . p (a function of u times 1 + eps), the derivative of
@@ -206,10 +225,10 @@ struct FrameDerivatives {
   }
 };
 
-/// The FrameDerivatives of the frame at sigma [m] of a section of strains x, by its first D
-/// (D = 4: u and eps; D = 3: u, eps then held at x[3]).
+/// The pose part of frame_derivatives (R, p, V and what work_derivative and generalized_force
+/// read; dp and Y unset): enough for the generalized forces.
 template <int D, typename S>
-FrameDerivatives<S> frame_derivatives(const S* x, S sigma) noexcept {
+FrameDerivatives<S> frame_pose(const S* x, S sigma) noexcept {
   static_assert(D == 3 || D == 4, "a section has 3 or 4 strains");
   FrameDerivatives<S> o;
   o.d = D;
@@ -233,15 +252,26 @@ FrameDerivatives<S> frame_derivatives(const S* x, S sigma) noexcept {
   o.R.diagonal().array() += S(1);
   o.V = (s2 * f.c[1]) * U + (s3 * f.c[2]) * U2;
   o.V.diagonal().array() += sigma;
+  o.p = o.nu * o.V.col(2);
+  return o;
+}
+
+/// The FrameDerivatives of the frame at sigma [m] of a section of strains x, by its first D
+/// (D = 4: u and eps; D = 3: u, eps then held at x[3]).
+template <int D, typename S>
+FrameDerivatives<S> frame_derivatives(const S* x, S sigma) noexcept {
+  FrameDerivatives<S> o = frame_pose<D>(x, sigma);
+  const Vec3<S>& u = o.u;
+  const S s2 = sigma * sigma, s3 = s2 * sigma;
+  const S uu = u.squaredNorm();
   const Vec3<S> Ve3 = o.V.col(2);
-  o.p = o.nu * Ve3;
   // d(V e3)/du
   const Vec3<S> uxe3(u.y(), -u.x(), S(0)), u2e3(u.x() * u.z(), u.y() * u.z(), u.z() * u.z() - uu);
-  Mat3<S> dV = (s3 * f.c[2]) * (u * Vec3<S>::UnitZ().transpose() - S(2) * Vec3<S>::UnitZ() * u.transpose());
-  dV.diagonal().array() += s3 * f.c[2] * u.z();
-  dV(0, 1) += s2 * f.c[1];  // -sigma^2 c2 [e3]x
-  dV(1, 0) -= s2 * f.c[1];
-  dV.noalias() += (S(2) * s2) * (s2 * f.d1[1] * uxe3 + s3 * f.d1[2] * u2e3) * u.transpose();
+  Mat3<S> dV = (s3 * o.c3) * (u * Vec3<S>::UnitZ().transpose() - S(2) * Vec3<S>::UnitZ() * u.transpose());
+  dV.diagonal().array() += s3 * o.c3 * u.z();
+  dV(0, 1) += s2 * o.c2;  // -sigma^2 c2 [e3]x
+  dV(1, 0) -= s2 * o.c2;
+  dV.noalias() += (S(2) * s2) * (s2 * o.c2d * uxe3 + s3 * o.c3d * u2e3) * u.transpose();
   o.dp.template leftCols<3>() = o.nu * dV;
   o.dp.col(3) = D == 4 ? Ve3 : Vec3<S>::Zero();
   for (int a = 0; a < 3; ++a) {

@@ -10,7 +10,7 @@
 /// lengths under continuous routing, w = (f, m) the tip wrench (base frame, at the tool
 /// point), m_p g the weight lumped at points p (below), and H = dF/dx, analytic: the elastic
 /// and cable Hessians, the derivative of the loads' generalised forces (the second
-/// derivatives of the pieces' poses, by jets, and the chain's Lie brackets, from the loads
+/// derivatives of the pieces' poses, in closed form, and the chain's Lie brackets, from the loads
 /// summed per piece: O(loads + pieces^2)). H is symmetric unless a tip moment acts (a moment
 /// fixed in space is not conservative).
 ///
@@ -139,9 +139,11 @@ void piece_strains(const Mechanics<S, N>& mech, const V& x, int p, S* out) {
   out[3] = mech.piece_size(p) == 4 ? x[o + 3] : S(0);
 }
 
-/// The FrameDerivatives at sigma of a piece of d (3 or 4) strains x.
+/// The FrameDerivatives at sigma of a piece of d (3 or 4) strains x; with_derivative false:
+/// the pose part only (frame_pose).
 template <typename S>
-FrameDerivatives<S> piece_frame(const S* x, int d, S sigma) noexcept {
+FrameDerivatives<S> piece_frame(const S* x, int d, S sigma, bool with_derivative) noexcept {
+  if (!with_derivative) return d == 4 ? frame_pose<4>(x, sigma) : frame_pose<3>(x, sigma);
   return d == 4 ? frame_derivatives<4>(x, sigma) : frame_derivatives<3>(x, sigma);
 }
 
@@ -219,7 +221,8 @@ void strain_cable_lengths(const Model<S, N>& model, const Mechanics<S, N>& mech,
 /// The residual F and its derivative H (see the file comment) at strains x, tensions tau
 /// [N] and the tip wrench and weight scaled by load_factor (1: the full load; the
 /// continuation of statics/forward.hpp steps it). Also fills J_l, J_tip and the frames.
-/// with_derivative false: H is left zero (F, J_l, J_tip and the frames only).
+/// with_derivative false: F, J_l and the frames only (H, J_tip and the twists Z are left
+/// as they were; the pieces' poses without their derivatives: the inverse statics' use).
 /// Sizes: x mech.size(), tau model.cable_count (the caller checks them).
 ///
 /// The loads' part, per piece i with strains a and end-frame twists Z_i = (v, w) (base
@@ -246,9 +249,9 @@ void evaluate_equilibrium(const Model<S, N>& model, const Mechanics<S, N>& mech,
     S xp[kStrains];
     detail::piece_strains(mech, x, p, xp);
     d.base[p] = g;
-    d.local[p] = detail::piece_frame(xp, np, L);
+    d.local[p] = detail::piece_frame(xp, np, L, with_derivative);
     const FrameDerivatives<S>& fd = d.local[p];
-    d.Z[p] = detail::to_base(g, fd.Y);
+    if (with_derivative) d.Z[p] = detail::to_base(g, fd.Y);
     d.end[p].R = g.R * fd.R;
     d.end[p].p = g.p + g.R * fd.p;
     d.at_end[p] = LoadSum<S>{};
@@ -278,10 +281,9 @@ void evaluate_equilibrium(const Model<S, N>& model, const Mechanics<S, N>& mech,
       const S len = a.norm();
       const Vec3<S> t = a / len;
       const Eigen::Matrix<S, kStrains, 1> At(rs * t.z(), -rc * t.z(), rc * t.y() - rs * t.x(), t.z());
-      for (int c = 0; c < np; ++c) {
-        d.J_l(k, o + c) = L * At[c];
-        d.F[o + c] += tau[k] * L * At[c];
-      }
+      for (int c = 0; c < np; ++c) d.J_l(k, o + c) = L * At[c];
+      if (tau[k] != S(0))
+        for (int c = 0; c < np; ++c) d.F[o + c] += tau[k] * L * At[c];
       if (with_derivative && tau[k] != S(0)) {
         Eigen::Matrix<S, kStrains, kStrains> AtA;
         AtA << rs * rs, -rs * rc, S(0), rs,  //
@@ -297,7 +299,7 @@ void evaluate_equilibrium(const Model<S, N>& model, const Mechanics<S, N>& mech,
   const Frame<S>& e = d.end[P - 1];
   d.tip.R = e.R * model.tool_rotation;
   d.tip.p = e.p + e.R * model.tool_offset;
-  for (int p = 0; p < P; ++p)
+  for (int p = 0; p < P && with_derivative; ++p)
     for (int a = 0; a < mech.piece_size(p); ++a) {
       const Vec3<S> v = d.Z[p].template block<3, 1>(0, a), w = d.Z[p].template block<3, 1>(3, a);
       d.J_tip.template block<3, 1>(0, mech.offsets[p] + a) = v + w.cross(d.tip.p);
@@ -328,18 +330,16 @@ void evaluate_equilibrium(const Model<S, N>& model, const Mechanics<S, N>& mech,
           const int j = k * K / G, q = i * K + j, o = mech.offsets[q], nq = mech.piece_size(q);
           S xq[kStrains];
           detail::piece_strains(mech, x, q, xq);
-          const FrameDerivatives<S> fd = detail::piece_frame(xq, nq, h * S(k) - L * S(j));
+          const FrameDerivatives<S> fd = detail::piece_frame(xq, nq, h * S(k) - L * S(j), with_derivative);
           const Frame<S>& b = d.base[q];
           pt = b.p + b.R * fd.p;
-          const Twist Zq = detail::to_base(b, fd.Y);
-          Eigen::Matrix<S, 6, 1> W;
-          W << f, pt.cross(f);
-          d.F.segment(o, nq) -= (Zq.transpose() * W).head(nq);
+          LoadSum<S> one;
+          one.add(pt, f, none);
+          Vec3<S> fl, nl;
+          detail::wrench_to_local(b, one.F, one.N, fl, nl);
+          d.F.segment(o, nq) -= fd.generalized_force(fl, nl).head(nq);
           if (with_derivative) {
-            LoadSum<S> one;
-            one.add(pt, f, none);
-            Vec3<S> fl, nl;
-            detail::wrench_to_local(b, one.F, one.N, fl, nl);
+            const Twist Zq = detail::to_base(b, fd.Y);
             const Eigen::Matrix<S, 3, kStrains> moved = detail::moved_moment(one, Zq);
             d.H.block(o, o, nq, nq) -= fd.work_derivative(fl, nl).topLeftCorner(nq, nq);
             d.H.block(o, o, nq, nq).noalias() -= (Zq.template bottomRows<3>().transpose() * moved).topLeftCorner(nq, nq);
@@ -365,13 +365,11 @@ void evaluate_equilibrium(const Model<S, N>& model, const Mechanics<S, N>& mech,
     const LoadSum<S>& B = d.beyond[p];
     if (B.empty()) continue;
     const int o = mech.offsets[p], np = mech.piece_size(p);
-    const Twist& Zp = d.Z[p];
-    Eigen::Matrix<S, 6, 1> W;
-    W << B.F, B.N;
-    d.F.segment(o, np) -= (Zp.transpose() * W).head(np);
-    if (!with_derivative) continue;
     Vec3<S> fl, nl;
     detail::wrench_to_local(d.base[p], B.F, B.N, fl, nl);
+    d.F.segment(o, np) -= d.local[p].generalized_force(fl, nl).head(np);
+    if (!with_derivative) continue;
+    const Twist& Zp = d.Z[p];
     const Eigen::Matrix<S, 3, kStrains> moved = detail::moved_moment(B, Zp);
     d.H.block(o, o, np, np) -= d.local[p].work_derivative(fl, nl).topLeftCorner(np, np);
     d.H.block(o, o, np, np).noalias() -= (Zp.template bottomRows<3>().transpose() * moved).topLeftCorner(np, np);
