@@ -90,29 +90,6 @@ class SmallLU {
   bool ok_ = false;
 };
 
-/// True when the symmetric matrix (A + A^T) / 2 is positive definite (Cholesky without
-/// pivoting on work, which it overwrites; A and work of the same size).
-template <typename A, typename W>
-bool symmetric_part_positive_definite(const Eigen::MatrixBase<A>& a, Eigen::MatrixBase<W>& work) noexcept {
-  using Scalar = typename W::Scalar;
-  const int n = static_cast<int>(a.rows());
-  for (int c = 0; c < n; ++c)
-    for (int r = c; r < n; ++r) work(r, c) = (a(r, c) + a(c, r)) / Scalar(2);
-  for (int k = 0; k < n; ++k) {
-    Scalar d = work(k, k);
-    for (int j = 0; j < k; ++j) d -= work(k, j) * work(k, j);
-    if (!(d > Scalar(0))) return false;
-    const Scalar l = std::sqrt(d);
-    work(k, k) = l;
-    for (int r = k + 1; r < n; ++r) {
-      Scalar s = work(r, k);
-      for (int j = 0; j < k; ++j) s -= work(r, j) * work(k, j);
-      work(r, k) = s / l;
-    }
-  }
-  return true;
-}
-
 /// The Cholesky factor L of the leading n x n block of a symmetric positive definite A,
 /// in place (only the lower triangle is read and overwritten; no pivoting), for
 /// cholesky_solve_in_place (detail/spd_solver.hpp). False when A is not positive definite.
@@ -128,14 +105,24 @@ bool cholesky_factor_in_place(Eigen::MatrixBase<M>& a, int n) noexcept {
     if (!(d > Scalar(0))) return false;
     const Scalar l = std::sqrt(d);
     at(k, k) = l;
-    const Scalar inv = Scalar(1) / l;
     for (int r = k + 1; r < n; ++r) {
       Scalar s = at(r, k);
       for (int j = 0; j < k; ++j) s -= at(r, j) * at(k, j);
-      at(r, k) = s * inv;
+      at(r, k) = s / l;
     }
   }
   return true;
+}
+
+/// True when the symmetric matrix (A + A^T) / 2 is positive definite (Cholesky without
+/// pivoting on work, which it overwrites; A and work of the same size).
+template <typename A, typename W>
+bool symmetric_part_positive_definite(const Eigen::MatrixBase<A>& a, Eigen::MatrixBase<W>& work) noexcept {
+  using Scalar = typename W::Scalar;
+  const int n = static_cast<int>(a.rows());
+  for (int c = 0; c < n; ++c)
+    for (int r = c; r < n; ++r) work(r, c) = (a(r, c) + a(c, r)) / Scalar(2);
+  return cholesky_factor_in_place(work, n);
 }
 
 }  // namespace detail

@@ -67,10 +67,8 @@ class InverseStatics {
         Q_(model.cable_count, model.cable_count), M_(model.cable_count, model.cable_count), g_(model.cable_count),
         rhs_(model.cable_count), grad_(model.cable_count), tau_(model.cable_count),
         zero_(Tensions::Zero(model.cable_count)), state_(model.cable_count), free_(model.cable_count), b_(mech.size()) {
-    for (int k = 0; k < model.cable_count; ++k) {
-      state_[k] = kAtLower;
-      tau_[k] = mech.tau_min[k];
-    }
+    state_.setConstant(kAtLower);  // the first solve starts with every cable at tau_min
+    tau_ = mech.tau_min;
   }
 
   /// The active set's cap: 3 per cable, plus 3.
