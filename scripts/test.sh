@@ -74,7 +74,9 @@ stage_asan() {
   (
     export ASAN_OPTIONS="detect_leaks=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
     export UBSAN_OPTIONS="print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
-    export CCR_SWEEP_SCALE=0.05
+    # The sweeps at full scale (CCR_SWEEP_SCALE unset): the release stage no longer runs the
+    # units this build runs (CCR_TEST_SET=unsanitized there), so their sweeps are checked here.
+    unset CCR_SWEEP_SCALE
     ccr_configure "$CCR_ROOT/build/asan" \
       -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -fno-tree-pta" \
       -DCCR_SANITIZE=ON -DCCR_BUILD_PYTHON=OFF -DCCR_BUILD_BENCH=OFF

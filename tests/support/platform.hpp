@@ -1,7 +1,7 @@
 #pragma once
 /// \file platform.hpp
 /// What the tests adapt to the machine they run on: the sample counts of the expensive
-/// references (scaled by CCR_SWEEP_SCALE: the sanitizer stage sets 0.05, the aarch64 stage
+/// references (scaled by CCR_SWEEP_SCALE: the aarch64 stage
 /// under qemu-aarch64 0.1, where long double is IEEE quad in software), and whether the
 /// compiler may fuse a * b + c into one rounding (which changes results that are exact with
 /// separate roundings).
