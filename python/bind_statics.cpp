@@ -481,6 +481,7 @@ from straight (False). Returns a StaticsBatchResult of arrays, one row per case.
             }
             const st::TipWrench<double> w = Wp ? wrench_row(Wp + 6 * k) : st::TipWrench<double>{};
             if (Gp) mech.gravity = ccr::Vec3<double>(Gp[3 * k], Gp[3 * k + 1], Gp[3 * k + 2]);
+            inverse.reset();  // each row on its own, as Robot.tensions (bit for bit)
             status[k] = static_cast<std::int8_t>(inverse.solve(x, w, tau));
             binding[k] = inverse.report().binding_cable;
             res[k] = inverse.report().residual;

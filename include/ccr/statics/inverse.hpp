@@ -74,6 +74,9 @@ class InverseStatics {
   /// The active set's cap: 3 per cable, plus 3.
   int max_iterations() const noexcept { return 3 * model_.cable_count + 3; }
   const TensionReport<S>& report() const noexcept { return report_; }
+  /// Forgets the last solve's active set: the next solve starts as a fresh solver's (every
+  /// cable at tau_min), for cases that are not neighbours (a batch of independent rows).
+  void reset() noexcept { state_.setConstant(kAtLower); }
 
   /// The tensions [N] that hold strains x under the tip wrench (and the mechanics' gravity).
   template <typename XV>
