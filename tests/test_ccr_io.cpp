@@ -781,7 +781,9 @@ TEST_CASE("run_to_files: atomic CSV and sidecar", "[io][output]") {
         {dir.file("old.csv"), dir.file("hard.json")},                 // a hard link
         {dir.file("old.csv"), dir.file("soft.json")},                 // a symbolic link
         {"x.csv", (fs::current_path() / "x.csv").string()}};          // relative and absolute
-    for (const auto& [a, b] : pairs) {
+    for (const auto& pair : pairs) {
+      const std::string& a = pair.first;  // not a structured binding: C++17 lambdas cannot capture one
+      const std::string& b = pair.second;
       const std::string m = error_of([&] { ccr::io::run_to_files(sc, a, b, nullptr, {}, names); });
       INFO(a << " / " << b << ": " << m);
       CHECK(m == "--json '" + b + "' and -o '" + a + "' are the same file; give each output its own");
