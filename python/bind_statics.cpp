@@ -231,7 +231,7 @@ void bind_statics(py::module_& m) {
 
   py::class_<StaticsResult> sr(m, "StaticsResult", "Result of Robot.statics: the equilibrium shape under the loads.");
   sr.def_readonly("status", &StaticsResult::status, "converged, cap_reached, unstable or invalid_input (StaticsStatus).")
-      .def_readonly("iterations", &StaticsResult::iterations, "Newton iterations used (<= the cap, 40).")
+      .def_readonly("iterations", &StaticsResult::iterations, "Newton iterations used (<= the cap, StaticsOptions::max_iterations = 12).")
       .def_readonly("load_steps", &StaticsResult::load_steps, "Load steps of the continuation (0: the full load at once).")
       .def_readonly("load_factor", &StaticsResult::load_factor, "The load at which the answer is in equilibrium (1: all of it).")
       .def_readonly("strains", &StaticsResult::strains,
