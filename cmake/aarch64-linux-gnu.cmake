@@ -8,8 +8,21 @@ set(CMAKE_SYSTEM_NAME Linux)
 set(CMAKE_SYSTEM_PROCESSOR aarch64)
 
 set(CCR_AARCH64_SYSROOT "/usr/aarch64-linux-gnu" CACHE PATH "Target libraries of the aarch64 cross toolchain")
-find_program(CMAKE_C_COMPILER aarch64-linux-gnu-gcc REQUIRED)
-find_program(CMAKE_CXX_COMPILER aarch64-linux-gnu-g++ REQUIRED)
+# The compiler: Debian's cross GCC (the default), or clang 14 targeting aarch64 with that GCC's
+# libstdc++ and libc (CCR_AARCH64_COMPILER=clang: scripts/test_cross.sh, which compiles the
+# template-heavy test units in about half of GCC's time, docs/testing.md).
+set(CCR_AARCH64_COMPILER "gcc" CACHE STRING "gcc (aarch64-linux-gnu-g++) or clang (clang++-14 --target=aarch64-linux-gnu)")
+if(CCR_AARCH64_COMPILER STREQUAL "clang")
+  find_program(CMAKE_C_COMPILER clang-14 REQUIRED)
+  find_program(CMAKE_CXX_COMPILER clang++-14 REQUIRED)
+  set(CMAKE_C_COMPILER_TARGET aarch64-linux-gnu)
+  set(CMAKE_CXX_COMPILER_TARGET aarch64-linux-gnu)
+elseif(CCR_AARCH64_COMPILER STREQUAL "gcc")
+  find_program(CMAKE_C_COMPILER aarch64-linux-gnu-gcc REQUIRED)
+  find_program(CMAKE_CXX_COMPILER aarch64-linux-gnu-g++ REQUIRED)
+else()
+  message(FATAL_ERROR "CCR_AARCH64_COMPILER is '${CCR_AARCH64_COMPILER}': it must be 'gcc' or 'clang'")
+endif()
 find_program(CCR_QEMU_AARCH64 qemu-aarch64 REQUIRED)
 set(CMAKE_CROSSCOMPILING_EMULATOR "${CCR_QEMU_AARCH64};-L;${CCR_AARCH64_SYSROOT}")
 

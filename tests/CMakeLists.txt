@@ -109,13 +109,15 @@ endfunction()
 # target to be built (REUSE_FROM), and this one is small.
 ccr_add_catch_test(test_alloc_counter_selftest support/test_alloc_counter_selftest.cpp)
 
-# Not in the sanitizer build: units whose checks are numbers of code other than the
-# library's, in library calls that sanitized suites make too. test_statics_references calls
-# no library code (tests/support's Cosserat rod, elastica and load sweep; test_statics runs
-# them sanitized against the library); test_baseline checks bench/baseline.hpp against
-# ClikSolver<double, 3>'s step, which test_clik runs sanitized. Both run in the release
-# build; here they cost compile and run time for no check of the library (docs/testing.md).
-set(CCR_TEST_NOT_SANITIZED test_statics_references test_baseline)
+# Not in the sanitizer build: units whose checks are numbers, of code other than the library's
+# or of library calls that sanitized suites make too. test_statics_references calls no library
+# code (tests/support's Cosserat rod, elastica and load sweep); test_statics_accuracy compares
+# the statics with them over seeded load sweeps, through the solver calls test_statics makes
+# sanitized (its sweeps took 370 s of the sanitizer stage's test time); test_baseline checks
+# bench/baseline.hpp against ClikSolver<double, 3>'s step, which test_clik runs sanitized. They
+# run in the release build; here they would cost compile and run time for no check of the
+# library's memory or behaviour (docs/testing.md).
+set(CCR_TEST_NOT_SANITIZED test_statics_references test_statics_accuracy test_baseline)
 # Units that run in both builds: test_batch compares the batch kernels' AVX2 variant with the
 # SSE2 one bit for bit, and the AVX2 variant exists only outside the sanitizer build
 # (CCR_BATCH_NO_DISPATCH above; batch_avx2_calls below reads that binary).

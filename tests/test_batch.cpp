@@ -431,7 +431,14 @@ TEST_CASE("the lanes' sincos equals the scalar sincos lane by lane", "[batch][si
                              1e-300, 823549.6644, 823549.7, std::numeric_limits<double>::infinity(),
                              std::numeric_limits<double>::quiet_NaN(), 1e22, -7.0e5};
   std::vector<double> x(std::begin(specials), std::end(specials));
-  for (int k = 0; k < 4000; ++k) x.push_back(k % 3 == 0 ? large(rng) : small(rng) * std::pow(10.0, 3 * unit(rng)));
+  for (int k = 0; k < 4000; ++k) {
+    if (k % 3 == 0) {
+      x.push_back(large(rng));
+    } else {
+      const double mantissa = small(rng);
+      x.push_back(mantissa * std::pow(10.0, 3 * unit(rng)));
+    }
+  }
   for (std::size_t k = 0; k + W <= x.size(); k += W) {
     L a, s, c;
     for (int i = 0; i < W; ++i) a[i] = x[k + std::size_t(i)];

@@ -3,7 +3,8 @@
 /// integrated backbone, the cable lengths against the hole's path, F against finite
 /// differences of the potential, H against finite differences of F, the closed form
 /// without load against Newton, the global balance on every answer, the sensitivities,
-/// the statuses, and the inverse's round trip.
+/// the statuses, and the inverse's round trip. The accuracy against the Cosserat rod and the
+/// elastica is test_statics_accuracy.cpp's.
 
 #include <catch2/catch.hpp>
 
@@ -12,201 +13,17 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
-#include "build_model.hpp"
-#include "ccr/statics/forward.hpp"
-#include "ccr/statics/mechanics.hpp"
+#include "statics_fixtures.hpp"
 #include "test_seed.hpp"
+
+using namespace ccr_test::statics_fixtures;
 
 namespace {
 
-using namespace ccr::statics;
-using V3 = Eigen::Vector3d;
-using M3 = Eigen::Matrix3d;
-using VX = Eigen::VectorXd;
-constexpr double kPi = 3.14159265358979323846;
-
-// --- An independent backbone: RK4 of R' = R [u]x, p' = R v, v = (0, 0, 1 + eps). ---
-
-M3 hat(const V3& w) {
-  M3 W;
-  W << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
-  return W;
-}
-
-struct Pose {
-  M3 R = M3::Identity();
-  V3 p = V3::Zero();
-};
-
-/// One RK4 step of length h of the backbone of strains (u, eps).
-void rk4_step(Pose& g, const V3& u, double eps, double h) {
-  const V3 v(0, 0, 1 + eps);
-  auto dR = [&](const M3& R) { return M3(R * hat(u)); };
-  auto dp = [&](const M3& R) { return V3(R * v); };
-  const M3 k1 = dR(g.R);
-  const V3 l1 = dp(g.R);
-  const M3 R2 = g.R + 0.5 * h * k1;
-  const M3 k2 = dR(R2);
-  const V3 l2 = dp(R2);
-  const M3 R3 = g.R + 0.5 * h * k2;
-  const M3 k3 = dR(R3);
-  const V3 l3 = dp(R3);
-  const M3 R4 = g.R + h * k3;
-  const M3 k4 = dR(R4);
-  const V3 l4 = dp(R4);
-  g.R += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-  g.p += h / 6 * (l1 + 2 * l2 + 2 * l3 + l4);
-}
-
-/// The frame at arc sigma of a section of strains (u, eps), from its base, by RK4.
-Pose integrate(const V3& u, double eps, double sigma, int steps = 2000) {
-  Pose g;
-  for (int k = 0; k < steps; ++k) rk4_step(g, u, eps, sigma / steps);
-  return g;
-}
-
-Pose compose(const Pose& a, const Pose& b) { return {a.R * b.R, a.p + a.R * b.p}; }
-
-/// A test robot: its spec and mechanics spec.
-struct Robot {
-  ccr::RobotSpec<double> spec;
-  MechanicsSpec<double> mech;
-};
-
-/// tdcr-modeling's benchmark robot (issue 25): two sections of 0.2 m, 10 disks each, NiTi rod
-/// of 0.7 mm outer radius, E = 54 GPa, nu = 0.3, three cables per section at 90, -30, 210 deg, 10 mm.
-Robot benchmark(double rho = 0.0, double disk_mass = 0.0) {
-  Robot r;
-  r.spec.lengths = {0.2, 0.2};
-  r.spec.chart = ccr::Chart::exponential;
-  r.spec.shared_holes = true;
-  r.spec.disk_gaps = 10;
-  for (int j = 1; j <= 2; ++j)
-    for (double deg : {90.0, -30.0, 210.0}) r.spec.cables.push_back({j, 0.01, deg * kPi / 180});
-  SectionMechanics<double> s;
-  s.youngs_modulus = 54e9;
-  s.poisson_ratio = 0.3;
-  s.outer_radius = 0.7e-3;
-  s.mass_per_length = rho * kPi * 0.7e-3 * 0.7e-3;
-  s.disk_mass = disk_mass;
-  r.mech.sections = {s, s};
-  return r;
-}
-
-/// Every feature at once: three sections (the middle one extensible), a spacer, a tool
-/// offset and rotation, cables of several radii, masses and gravity off the axis; each
-/// section in `pieces` pieces (4 disk gaps: with 2 pieces a disk on a piece's end, with 3
-/// disks inside the pieces).
-Robot general(int pieces = 3) {
-  Robot r;
-  r.mech.pieces = pieces;
-  r.spec.lengths = {0.15, 0.1, 0.12};
-  r.spec.chart = ccr::Chart::exponential;
-  r.spec.spacers = {{1, 0.02}};
-  r.spec.disk_gaps = 4;
-  r.spec.tool_offset = V3(0.003, -0.002, 0.01);
-  r.spec.tool_rotation = Eigen::AngleAxisd(0.3, V3(1, 2, 3).normalized()).toRotationMatrix();
-  const double deg = kPi / 180;
-  r.spec.cables = {{1, 0.008, 10 * deg}, {1, 0.008, 130 * deg}, {1, 0.008, 250 * deg}, {2, 0.006, 40 * deg},
-                   {2, 0.006, 160 * deg}, {2, 0.006, 280 * deg}, {3, 0.004, 0}, {3, 0.004, 90 * deg},
-                   {3, 0.004, 180 * deg}, {3, 0.004, 270 * deg}};
-  SectionMechanics<double> a;
-  a.bending_stiffness = 0.02;
-  a.torsional_stiffness = 0.015;
-  a.mass_per_length = 0.05;
-  a.disk_mass = 0.002;
-  SectionMechanics<double> b = a;
-  b.extensible = true;
-  b.axial_stiffness = 30.0;
-  b.bending_stiffness = 0.012;
-  SectionMechanics<double> c = a;
-  c.youngs_modulus = 60e9;
-  c.shear_modulus = 22e9;
-  c.outer_radius = 0.8e-3;
-  c.inner_radius = 0.3e-3;
-  c.bending_stiffness = 0;
-  c.torsional_stiffness = 0;
-  r.mech.sections = {a, b, c};
-  r.mech.gravity = V3(1.0, -2.0, -9.0);
-  return r;
-}
-
-/// general() without its third section: two sections, the second extensible, a spacer, a tool.
-Robot general_two() {
-  Robot r = general();
-  r.spec.lengths.pop_back();
-  r.spec.cables.resize(6);
-  r.mech.sections.pop_back();
-  return r;
-}
-
+/// The potential of the conservative loads: elastic energy + sum tau l - f . p_tool - sum m g . p;
+/// the integrated tool frame it used in `tool`.
 template <int N>
-struct Built {
-  ccr::Model<double, N> model;
-  Mechanics<double, N> mech;
-};
-
-template <int N>
-Built<N> build(const Robot& r) {
-  Built<N> b;
-  b.model = ccr_test::build<N>(r.spec);
-  const ccr::BuildResult res = make_mechanics(b.model, r.mech, b.mech);
-  INFO(res.message);
-  REQUIRE(res.status == ccr::Status::ok);
-  return b;
-}
-
-/// Piece p's strains (u, eps) from x.
-template <int N>
-void strains_of(const Mechanics<double, N>& mech, const VX& x, int p, V3& u, double& eps) {
-  const int o = mech.offsets[p];
-  u = x.segment<3>(o);
-  eps = mech.piece_size(p) == 4 ? x[o + 3] : 0.0;
-}
-
-/// The frame at arc s of section i (its pieces of constant strain integrated one after the
-/// other), from the section's base.
-template <int N>
-Pose section_frame(const Built<N>& b, const VX& x, int i, double s) {
-  const int K = b.mech.pieces;
-  const double Lp = b.model.lengths[i] / K;
-  Pose g;
-  for (int j = 0; j < K && s > j * Lp; ++j) {
-    V3 u;
-    double eps;
-    strains_of(b.mech, x, i * K + j, u, eps);
-    const double run = std::min(Lp, s - j * Lp);
-    g = compose(g, integrate(u, eps, run, static_cast<int>(2000 * run / Lp) + 1));
-  }
-  return g;
-}
-
-/// Every lumped mass point (position and mass) and the tool frame, by the integrated backbone:
-/// the trapezoidal rule over each section's disk_gaps gaps plus the disk masses.
-template <int N>
-void integrated_robot(const Built<N>& b, const VX& x, std::vector<V3>& points, std::vector<double>& masses, Pose& tool) {
-  points.clear();
-  masses.clear();
-  Pose g;
-  const int G = b.model.disk_gaps;
-  for (int i = 0; i < b.model.n; ++i) {
-    const double L = b.model.lengths[i], h = L / G;
-    for (int k = 0; k <= G; ++k) {
-      const Pose at = compose(g, section_frame(b, x, i, h * k));
-      const double m = b.mech.mass_per_length[i] * h * (k == 0 || k == G ? 0.5 : 1.0) + (k > 0 ? b.mech.disk_mass[i] : 0.0);
-      if (i == 0 && k == 0) continue;
-      points.push_back(at.p);
-      masses.push_back(m);
-    }
-    g = compose(g, section_frame(b, x, i, L));
-    if (i + 1 < b.model.n) g.p += g.R.col(2) * b.model.spacer_after[i];
-  }
-  tool = {g.R * b.model.tool_rotation, g.p + g.R * b.model.tool_offset};
-}
-
-/// The potential of the conservative loads: elastic energy + sum tau l - f . p_tool - sum m g . p.
-template <int N>
-double potential(const Built<N>& b, const VX& x, const VX& tau, const V3& f) {
+double potential(const Built<N>& b, const VX& x, const VX& tau, const V3& f, Pose& tool) {
   double V = 0;
   for (int p = 0; p < b.mech.piece_count(); ++p) {
     V3 u;
@@ -221,7 +38,6 @@ double potential(const Built<N>& b, const VX& x, const VX& tau, const V3& f) {
   V += tau.dot(l);
   std::vector<V3> points;
   std::vector<double> masses;
-  Pose tool;
   integrated_robot(b, x, points, masses, tool);
   V -= f.dot(tool.p);
   for (std::size_t k = 0; k < points.size(); ++k) V -= masses[k] * b.mech.gravity.dot(points[k]);
@@ -288,7 +104,8 @@ TEST_CASE("statics: the closed-form frame derivatives against the jets", "[stati
     for (int trial = 0; trial < 4; ++trial) {
       const double x[4] = {scale * U(rng), scale * U(rng), scale * U(rng), 0.1 * U(rng)};
       const double sigma = 0.2 * (0.5 + 0.5 * std::abs(U(rng)));
-      const V3 f(U(rng), U(rng), U(rng)), n(U(rng), U(rng), U(rng));
+      const V3 f = ccr_test::draw3<V3>(U, rng);
+      const V3 n = ccr_test::draw3<V3>(U, rng);
       const PoseJet<double> P = section_pose(x, sigma);
       M3 R, dR[4];
       V3 p, dp[4];
@@ -415,33 +232,29 @@ TEST_CASE("statics: F is the derivative of the potential, plus the tip moment's 
     VX tau(b.model.cable_count);
     for (int k = 0; k < tau.size(); ++k) tau[k] = 2 + U(rng);
     TipWrench<double> w;
-    w.force = V3(U(rng), U(rng), U(rng)) * 0.3;
-    w.moment = V3(U(rng), U(rng), U(rng)) * 0.02;
+    w.force = ccr_test::draw3<V3>(U, rng) * 0.3;
+    w.moment = ccr_test::draw3<V3>(U, rng) * 0.02;
     StaticsData<double, ccr::Dynamic> d(b.model, b.mech);
     evaluate_equilibrium(b.model, b.mech, x, tau, w, 1.0, d);
+    std::vector<V3> pts;
+    std::vector<double> ms;
+    Pose t0;
+    integrated_robot(b, x, pts, ms, t0);
     const double h = 1e-6;
     for (int a = 0; a < x.size(); ++a) {
       VX xp = x, xm = x;
       xp[a] += h;
       xm[a] -= h;
-      const double dV = (potential(b, xp, tau, w.force) - potential(b, xm, tau, w.force)) / (2 * h);
-      // The moment's virtual work: m . vee(dR R^T) of the integrated tool frame.
-      std::vector<V3> pts;
-      std::vector<double> ms;
-      Pose tp, tm, t0;
-      integrated_robot(b, xp, pts, ms, tp);
-      integrated_robot(b, xm, pts, ms, tm);
-      integrated_robot(b, x, pts, ms, t0);
+      // dV by central differences, and the moment's virtual work, m . vee(dR R^T), from the
+      // tool frames the two potentials integrated.
+      Pose tp, tm;
+      const double dV = (potential(b, xp, tau, w.force, tp) - potential(b, xm, tau, w.force, tm)) / (2 * h);
       const M3 W = (tp.R - tm.R) / (2 * h) * t0.R.transpose();
       const V3 omega(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1));
       const double expected = dV - w.moment.dot(omega / 2);
       CHECK(d.F[a] == Approx(expected).margin(1e-8 * (1 + std::abs(expected))));
     }
     // The tool frame itself.
-    std::vector<V3> pts;
-    std::vector<double> ms;
-    Pose t0;
-    integrated_robot(b, x, pts, ms, t0);
     CHECK((d.tip.p - t0.p).norm() < 1e-11);
     CHECK((d.tip.R - t0.R).norm() < 1e-10);
   }
@@ -458,8 +271,8 @@ TEST_CASE("statics: H against central differences of F (tensions, tip wrench, we
     VX tau(b.model.cable_count);
     for (int k = 0; k < tau.size(); ++k) tau[k] = 2 + U(rng);
     TipWrench<double> w;
-    w.force = V3(U(rng), U(rng), U(rng)) * 0.3;
-    w.moment = V3(U(rng), U(rng), U(rng)) * 0.02;
+    w.force = ccr_test::draw3<V3>(U, rng) * 0.3;
+    w.moment = ccr_test::draw3<V3>(U, rng) * 0.02;
     StaticsData<double, ccr::Dynamic> d(b.model, b.mech), dp(b.model, b.mech), dm(b.model, b.mech);
     evaluate_equilibrium(b.model, b.mech, x, tau, w, 1.0, d);
     const double h = 1e-6;
@@ -476,36 +289,6 @@ TEST_CASE("statics: H against central differences of F (tensions, tip wrench, we
 }
 
 namespace {
-
-/// The backbone's wrench on the base, from the integrated shape (the robot's balance as a
-/// whole: tip wrench + weight - the cables' pull where they leave the base, along each
-/// hole's tangent, here the difference quotient of the integrated hole path at s = 0).
-template <int N>
-Eigen::Matrix<double, 6, 1> integrated_base_wrench(const Built<N>& b, const VX& x, const VX& tau, const TipWrench<double>& w) {
-  std::vector<V3> points;
-  std::vector<double> masses;
-  Pose tool;
-  integrated_robot(b, x, points, masses, tool);
-  V3 n = w.force, m = w.moment + tool.p.cross(w.force);
-  for (std::size_t k = 0; k < points.size(); ++k) {
-    n += masses[k] * b.mech.gravity;
-    m += points[k].cross(masses[k] * b.mech.gravity);
-  }
-  V3 u;
-  double eps;
-  strains_of(b.mech, x, 0, u, eps);  // the first piece's
-  const double h = 1e-6;
-  const Pose ahead = integrate(u, eps, h, 4), behind = integrate(u, eps, -h, 4);
-  for (int k = 0; k < b.model.cable_count; ++k) {
-    const V3 r(b.model.cable_rc[k], b.model.cable_rs[k], 0);
-    const V3 t = ((ahead.p + ahead.R * r) - (behind.p + behind.R * r)).normalized();
-    n -= tau[k] * t;
-    m -= r.cross(tau[k] * t);
-  }
-  Eigen::Matrix<double, 6, 1> out;
-  out << n, m;
-  return out;
-}
 
 /// F = 0 to the documented tolerance: per piece, the turn it would give on the elastic
 /// stiffness alone (|F| / EI ...), below 1e-11 rad.
@@ -586,8 +369,8 @@ TEST_CASE("statics: every answer in global equilibrium, warm and cold", "[static
     VX tau(b.model.cable_count);
     for (int k = 0; k < tau.size(); ++k) tau[k] = 2 + 2 * U(rng);
     TipWrench<double> w;  // below the straight robot's buckling load, about 0.2 N
-    w.force = V3(U(rng), U(rng), U(rng)) * 0.1;
-    w.moment = V3(U(rng), U(rng), U(rng)) * 0.01;
+    w.force = ccr_test::draw3<V3>(U, rng) * 0.1;
+    w.moment = ccr_test::draw3<V3>(U, rng) * 0.01;
     const VX cold = solve_checked(b, solver, tau, w, VX::Zero(b.mech.size()));
     const VX x = solve_checked(b, solver, tau, w, warm);
     CHECK((x - cold).norm() < 1e-9);
@@ -719,200 +502,6 @@ TEMPLATE_TEST_CASE_SIG("statics: no allocation in a solve, fixed and dynamic siz
   solver.tension_sensitivity(dx);
   CHECK(guard.count() == 0);
   CHECK(status == StaticsStatus::converged);
-}
-
-// --- Against the independent references (tests/support): the Cosserat rod and the elastica. ---
-
-#include "cosserat_reference.hpp"
-#include "elastica_reference.hpp"
-
-namespace {
-
-/// The p-quantile of values (sorted copy, nearest rank).
-double quantile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
-}
-
-/// A random vector of length <= size, uniform in direction.
-V3 random_vector(std::mt19937& rng, double size) {
-  std::normal_distribution<double> N01(0, 1);
-  std::uniform_real_distribution<double> U(0, 1);
-  return V3(N01(rng), N01(rng), N01(rng)).normalized() * size * U(rng);
-}
-
-/// Tip errors [fraction of the length] of the order-0 statics against the Cosserat rod on the
-/// benchmark robot over `cases` random load cases (tensions 0-5 N; tip force up to `force`,
-/// moment up to `moment`), every answer also checked for balance; counts the cases where the
-/// reference converged and ours did not.
-std::vector<double> benchmark_sweep(int cases, double force, double moment, double rho, unsigned seed,
-                                    int& missed) {
-  namespace cr = ccr_test::cosserat;
-  Robot robot = benchmark(rho);
-  if (rho > 0) robot.mech.gravity = V3(0, -9.81, 0);
-  const Built<2> b = build<2>(robot);
-  const cr::Robot ref_robot = cr::tdcr_benchmark(rho);
-  StaticsSolver<double, 2> solver(b.model, b.mech);
-  std::mt19937 rng = ccr_test::make_rng("test_statics", "benchmark sweep", seed);
-  std::uniform_real_distribution<double> U(0, 5);
-  std::vector<double> errors;
-  missed = 0;
-  for (int c = 0; c < cases; ++c) {
-    cr::Load load;
-    load.tensions = Eigen::VectorXd(6);
-    for (int k = 0; k < 6; ++k) load.tensions[k] = U(rng);
-    load.tip_force = random_vector(rng, force);
-    load.tip_moment = random_vector(rng, moment);
-    load.gravity = robot.mech.gravity;
-    const cr::Solution ref = cr::solve(ref_robot, load);
-    if (!ref.converged) continue;
-    TipWrench<double> w;
-    w.force = load.tip_force;
-    w.moment = load.tip_moment;
-    StrainVector<double, 2> x = StrainVector<double, 2>::Zero(b.mech.size());  // the straight guess
-    const StaticsStatus s = solver.solve(load.tensions, w, x);
-    if (s != StaticsStatus::converged) {
-      ++missed;
-      continue;
-    }
-    const Eigen::Matrix<double, 6, 1> base = solver.base_wrench(load.tensions, w);
-    const Eigen::Matrix<double, 6, 1> balance = integrated_base_wrench(b, VX(x), load.tensions, w);
-    CHECK((base - balance).norm() < 1e-9);
-    errors.push_back((solver.data().tip.p - ref.disks.back().p).norm() / 0.4);
-  }
-  return errors;
-}
-
-/// Prints a sweep's tip errors and checks its cases converged and its median and p90 bounds.
-void check_sweep(const char* what, const std::vector<double>& e, int missed, std::size_t min_cases, double median,
-                 double p90) {
-  std::printf("[test_statics] %s: %zu cases, median %.4f %%, p90 %.4f %%, worst %.4f %% of L\n", what, e.size(),
-              100 * quantile(e, 0.5), 100 * quantile(e, 0.9), 100 * quantile(e, 1.0));
-  CHECK(missed == 0);
-  CHECK(e.size() >= min_cases);
-  CHECK(quantile(e, 0.5) <= median);
-  CHECK(quantile(e, 0.9) <= p90);
-}
-
-}  // namespace
-
-TEST_CASE("statics: the benchmark robot against the Cosserat rod, tensions alone", "[statics][reference]") {
-  int missed = 0;
-  const std::vector<double> e = benchmark_sweep(40, 0.0, 0.0, 0.0, 2507, missed);
-  check_sweep("Cosserat, tensions alone", e, missed, 30, 0.0005, 0.0005);
-  CHECK(quantile(e, 1.0) <= 0.0005);
-}
-
-TEST_CASE("statics: the benchmark robot against the Cosserat rod, with tip loads", "[statics][reference]") {
-  int missed = 0;
-  const std::vector<double> e = benchmark_sweep(80, 0.157, 0.02, 0.0, 2508, missed);
-  // Issue 25's budget: median 0.5 %, p90 2 % of the length (three pieces per section, the
-  // default; one piece gave 1.97 % / 4.07 %, see the next test for the convergence).
-  check_sweep("Cosserat, tip loads", e, missed, 60, 0.005, 0.02);
-}
-
-TEST_CASE("statics: more pieces per section converge to the Cosserat rod, as split sections do", "[statics][reference]") {
-  namespace cr = ccr_test::cosserat;
-  const cr::Robot ref_robot = cr::tdcr_benchmark(0.0);
-  std::mt19937 rng = ccr_test::make_rng("test_statics", "refinement", 2510);
-  std::uniform_real_distribution<double> U(0, 5);
-  std::vector<cr::Load> loads;
-  std::vector<cr::Solution> refs;
-  for (int c = 0; c < 6; ++c) {
-    cr::Load load;
-    load.tensions = Eigen::VectorXd(6);
-    for (int k = 0; k < 6; ++k) load.tensions[k] = U(rng);
-    load.tip_force = random_vector(rng, 0.157);
-    load.tip_moment = random_vector(rng, 0.02);
-    const cr::Solution ref = cr::solve(ref_robot, load);
-    if (!ref.converged) continue;
-    loads.push_back(load);
-    refs.push_back(ref);
-  }
-  REQUIRE(loads.size() >= 4);
-  // The tips of the benchmark robot with `pieces` pieces per section, and of the same
-  // backbone split into `split` times as many sections (its cables end on the last).
-  auto tips = [&](int pieces, int split) {
-    Robot robot = benchmark();
-    robot.mech.pieces = pieces;
-    robot.spec.lengths.assign(2 * split, 0.2 / split);
-    robot.spec.disk_gaps = 10 / split;
-    for (int k = 0; k < 6; ++k) robot.spec.cables[k].section = (k / 3 + 1) * split;
-    robot.mech.sections.assign(2 * split, robot.mech.sections[0]);
-    const Built<ccr::Dynamic> b = build<ccr::Dynamic>(robot);
-    StaticsSolver<double, ccr::Dynamic> solver(b.model, b.mech);
-    std::vector<V3> out;
-    for (const cr::Load& l : loads) {
-      TipWrench<double> w;
-      w.force = l.tip_force;
-      w.moment = l.tip_moment;
-      StrainVector<double, ccr::Dynamic> x = StrainVector<double, ccr::Dynamic>::Zero(b.mech.size());
-      REQUIRE(solver.solve(l.tensions, w, x) == StaticsStatus::converged);
-      out.push_back(solver.data().tip.p);
-    }
-    return out;
-  };
-  double previous = 1;
-  for (int pieces : {1, 2, 4}) {
-    const std::vector<V3> t = tips(pieces, 1);
-    double worst = 0;
-    for (std::size_t c = 0; c < loads.size(); ++c) worst = std::max(worst, (t[c] - refs[c].disks.back().p).norm() / 0.4);
-    std::printf("[test_statics] %d pieces of %.3f m per section: worst tip error %.4f %% of L\n", pieces, 0.2 / pieces,
-                100 * worst);
-    if (pieces > 1) CHECK(worst < previous / 3);  // second order: a quarter per halving
-    previous = worst;
-    // k pieces per section are k sections of one piece each, sharing the cables (no weight here).
-    if (pieces > 1) {
-      const std::vector<V3> split = tips(1, pieces);
-      for (std::size_t c = 0; c < loads.size(); ++c) CHECK((t[c] - split[c]).norm() < 1e-12);
-    }
-  }
-  CHECK(previous < 0.003);
-}
-
-TEST_CASE("statics: the benchmark robot against the Cosserat rod, with gravity", "[statics][reference]") {
-  int missed = 0;
-  const std::vector<double> e = benchmark_sweep(40, 0.157, 0.02, 6450.0, 2509, missed);
-  // Issue 25's budget, as without gravity (one piece per section gave 1.42 % / 3.92 %).
-  check_sweep("Cosserat, tip loads and gravity", e, missed, 30, 0.005, 0.02);
-}
-
-TEST_CASE("statics: the planar cantilever against the elastica", "[statics][reference]") {
-  namespace el = ccr_test::elastica;
-  const Built<2> b = build<2>(benchmark());
-  const double EI = b.mech.EI[0], L = 0.4;
-  StaticsSolver<double, 2> solver(b.model, b.mech);
-  const VX tau = VX::Zero(b.model.cable_count);
-  // The elastica's clamp frame (x along the axis, y across) is (z, x) here; its z is our y.
-  SECTION("a tip moment bends the robot into the arc of curvature M / EI: exact at order 0") {
-    for (double M : {0.002, 0.01, 0.02}) {
-      TipWrench<double> w;
-      w.moment = V3(0, M, 0);
-      StrainVector<double, 2> x = StrainVector<double, 2>::Zero(b.mech.size());
-      REQUIRE(solver.solve(tau, w, x) == StaticsStatus::converged);
-      const el::Tip t = el::tip_under_moment(L, EI, M);
-      CHECK((solver.data().tip.p - V3(t.y, 0, t.x)).norm() < 1e-12);
-    }
-  }
-  SECTION("a tip force: order 0's error, measured") {
-    std::vector<double> errors;
-    for (double P : {0.02, 0.05, 0.1, 0.157})
-      for (double phi_deg : {30.0, 60.0, 90.0, 120.0, 150.0}) {
-        const double phi = phi_deg * kPi / 180;
-        TipWrench<double> w;
-        w.force = V3(P * std::sin(phi), 0, P * std::cos(phi));
-        StrainVector<double, 2> x = StrainVector<double, 2>::Zero(b.mech.size());
-        REQUIRE(solver.solve(tau, w, x) == StaticsStatus::converged);
-        const el::Tip t = el::tip_under_force(L, EI, P, phi);
-        errors.push_back((solver.data().tip.p - V3(t.y, 0, t.x)).norm() / L);
-      }
-    std::printf("[test_statics] elastica, tip force: %zu cases, median %.4f %%, p90 %.4f %%, worst %.4f %% of L\n",
-                errors.size(), 100 * quantile(errors, 0.5), 100 * quantile(errors, 0.9), 100 * quantile(errors, 1.0));
-    // The Ritz error of constant curvatures under a moment that varies linearly (one piece
-    // per section, small deflections: 10/32 of P L^3 / EI instead of 1/3; measured 1.47 %
-    // median); two pieces per section (the default) are within issue 25's 0.5 %.
-    CHECK(quantile(errors, 0.5) <= 0.005);
-  }
 }
 
 #include "ccr/statics/inverse.hpp"

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "support/platform.hpp"
+#include "support/test_seed.hpp"
 
 namespace {
 
@@ -187,7 +188,7 @@ TEST_CASE("sweep: random targets through the one-shot IK and the solver stay fin
   for (long k = 0; k < count; ++k) {
     // Targets inside and well outside the 1.5 m (at most 4.5 m stretched) workspace.
     const double radius = (k % 2 == 0 ? 1.0 : 6.0) * std::abs(u(rng));
-    ccr::Vec3<double> dir(u(rng), u(rng), u(rng));
+    ccr::Vec3<double> dir = ccr_test::draw3<ccr::Vec3<double>>(u, rng);
     if (dir.norm() < 1e-3) dir = ccr::Vec3<double>::UnitZ();
     const ccr::Vec3<double> target = radius * dir.normalized();
     ccr::JointVector<double, 3> q = q_start;

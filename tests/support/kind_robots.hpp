@@ -45,7 +45,10 @@ inline Eigen::VectorXd random_q(const ccr::RobotSpec<double>& spec, std::mt19937
   std::uniform_real_distribution<double> bend(0.2, 0.9), turn(-3.1, 3.1), stretch(0.8, 1.3), sign(-1, 1);
   std::vector<double> q;
   for (std::size_t i = 0; i < spec.lengths.size(); ++i) {
-    const double L = spec.lengths[i], b = bend(rng) * (sign(rng) < 0 ? -1 : 1), th = turn(rng), s = stretch(rng) * L;
+    const double L = spec.lengths[i];
+    const double magnitude = bend(rng);
+    const double b = sign(rng) < 0 ? -magnitude : magnitude;
+    const double th = turn(rng), s = stretch(rng) * L;
     append_kind_variables(spec.section_charts[i], b, th, s, q);
   }
   return Eigen::Map<Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size()));

@@ -16,6 +16,17 @@ inline unsigned test_seed(unsigned default_seed) {
   return default_seed;
 }
 
+/// Three draws of `dist` in the order x, y, z, as a `Vec(x, y, z)`. `Vec(d(rng), d(rng), d(rng))`
+/// leaves the order of its draws to the compiler (GCC right to left, clang left to right),
+/// so the same seed would give other vectors, and other test cases, under each.
+template <class Vec, class Dist>
+Vec draw3(Dist& dist, std::mt19937& rng) {
+  const auto x = dist(rng);
+  const auto y = dist(rng);
+  const auto z = dist(rng);
+  return Vec(x, y, z);
+}
+
 /// A generator seeded by test_seed(default_seed), announced as "[test] what: seed N".
 inline std::mt19937 make_rng(const char* test, const char* what, unsigned default_seed) {
   const unsigned seed = test_seed(default_seed);
