@@ -17,6 +17,11 @@ if(CCR_AARCH64_COMPILER STREQUAL "clang")
   find_program(CMAKE_CXX_COMPILER clang++-14 REQUIRED)
   set(CMAKE_C_COMPILER_TARGET aarch64-linux-gnu)
   set(CMAKE_CXX_COMPILER_TARGET aarch64-linux-gnu)
+  # GCC's default on aarch64: multiply-adds contracted into FMAs across statements too (clang's
+  # default contracts within an expression only), so the tests' tolerances meet the most
+  # contraction either compiler chooses.
+  set(CMAKE_C_FLAGS_INIT "-ffp-contract=fast")
+  set(CMAKE_CXX_FLAGS_INIT "-ffp-contract=fast")
 elseif(CCR_AARCH64_COMPILER STREQUAL "gcc")
   find_program(CMAKE_C_COMPILER aarch64-linux-gnu-gcc REQUIRED)
   find_program(CMAKE_CXX_COMPILER aarch64-linux-gnu-g++ REQUIRED)
