@@ -4,7 +4,8 @@
 #     target fuzz_scenario (tests/fuzz; ASan + UBSan + libFuzzer, toml++ header-only);
 #  2. replays tests/fuzz/regressions and the seed corpus once (ctest fuzz_*);
 #  3. fuzzes for a bounded time from a copy of the corpus in build/fuzz/run (the
-#     repository's corpus is never written): CCR_FUZZ_SECONDS (default 60) seconds,
+#     repository's corpus is never written): CCR_FUZZ_SECONDS (default 60) worker-seconds
+#     shared by CCR_JOBS workers (libFuzzer's -fork; 30 s of wall time on two cores),
 #     -timeout=10 s per input, -rss_limit_mb=2048.
 # A crash, sanitizer report, leak, timeout or out-of-memory fails the stage; the
 # input is kept in build/fuzz/run/artifacts/ (make it a regression: copy it into
@@ -51,25 +52,31 @@ cp tests/fuzz/corpus/* "$RUN_DIR/corpus/"
 cp tests/fuzz/regressions/* "$RUN_DIR/corpus/"
 for f in scenarios/*.toml; do cp "$f" "$RUN_DIR/corpus/scenarios_$(basename "$f")"; done
 LOG="$RUN_DIR/fuzz.log"
-echo "fuzz: fuzzing for $FUZZ_SECONDS s (CCR_FUZZ_SECONDS) from $(ls "$RUN_DIR/corpus" | wc -l) seed inputs; log: $LOG"
+# The worker-seconds shared by one worker per core (libFuzzer's fork mode, which merges what
+# the workers find into the corpus): the same fuzzing in 1/CCR_JOBS of the wall time. Fork
+# mode ignores timeouts and out-of-memory inputs by default; here they fail the stage, as
+# crashes do.
+FUZZ_WORKERS=$((CCR_JOBS > 1 ? CCR_JOBS : 1))
+FUZZ_WALL=$(((FUZZ_SECONDS + FUZZ_WORKERS - 1) / FUZZ_WORKERS))
+echo "fuzz: fuzzing for $FUZZ_SECONDS worker-seconds (CCR_FUZZ_SECONDS), $FUZZ_WORKERS workers for $FUZZ_WALL s," \
+  "from $(ls "$RUN_DIR/corpus" | wc -l) seed inputs; log: $LOG"
 rc=0
 (
   cd "$RUN_DIR"
   ASAN_OPTIONS="detect_leaks=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}" \
   UBSAN_OPTIONS="print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}" \
-    "$FUZZER" -max_total_time="$FUZZ_SECONDS" -timeout=10 -rss_limit_mb=2048 \
+    "$FUZZER" -fork="$FUZZ_WORKERS" -ignore_crashes=0 -ignore_timeouts=0 -ignore_ooms=0 \
+      -max_total_time="$FUZZ_WALL" -timeout=10 -rss_limit_mb=2048 \
       -dict="$CCR_ROOT/tests/fuzz/scenario.dict" -artifact_prefix="$RUN_DIR/artifacts/" \
       -print_final_stats=1 -print_pcs=0 "$RUN_DIR/corpus" >"$LOG" 2>&1
 ) || rc=$?
 t_fuzzed=$SECONDS
 
-# The last status line ("#N DONE cov: ... ft: ... corp: ...") and the final stats.
+# The last status line of the merged run ("#N: cov: ... corp: ... exec/s ... oom/timeout/crash: ...").
 last_status="$(grep -E '^#[0-9]+' "$LOG" | tail -n 1 || true)"
 echo "fuzz: last status: ${last_status:-none}"
-grep -E '^stat::(number_of_executed_units|average_exec_per_sec|new_units_added|slowest_unit_time_sec|peak_rss_mb)' "$LOG" \
-  | sed 's/^/fuzz: /' || true
 grep -E '^fuzz_scenario: note:' "$LOG" | sort -u | sed 's/^/fuzz: /' || true
-echo "fuzz: fuzzing: $((t_fuzzed - t_replayed)) s (asked for $FUZZ_SECONDS s); the fuzz stage: $((t_fuzzed - t_start)) s"
+echo "fuzz: fuzzing: $((t_fuzzed - t_replayed)) s (asked for $FUZZ_SECONDS worker-seconds); the fuzz stage: $((t_fuzzed - t_start)) s"
 
 artifacts=("$RUN_DIR"/artifacts/*)
 if [[ $rc -ne 0 || -e "${artifacts[0]}" ]]; then
