@@ -164,6 +164,54 @@ Vec3<S> hole_tangent(const S* x, S rc, S rs) {
   return Vec3<S>(-x[2] * rs, x[2] * rc, S(1) + x[3] + x[0] * rs - x[1] * rc);
 }
 
+/// The terms of the cables through piece p of section i (its D strains xp at offset o, its
+/// length L [m]): its columns of J_l, J_l^T tau added to F and, with_derivative, the cables'
+/// Hessian sum_k tau_k d2l_k/dx2 added to H's diagonal block. Per cable l = L |a|, a =
+/// hole_tangent, t = a / |a|, dl = L A^T t, d2l = L / |a| (A^T A - (A^T t) (A^T t)^T), A =
+/// da/dx: its columns (0, 0, r_s), (0, 0, -r_c), (-r_s, r_c, 0), (0, 0, 1), so A^T A is written out.
+template <int D, typename S, int N, typename TV>
+void add_cable_terms(const Model<S, N>& model, int i, const S* xp, S L, int o, const TV& tau, StaticsData<S, N>& d,
+                     bool with_derivative) noexcept {
+  S f[D] = {}, h[D][D] = {};  // sum tau A^T t; sum tau / |a| (A^T A - (A^T t) (A^T t)^T), lower triangle
+  S* J = &d.J_l(0, o);          // the piece's columns of J_l (column-major)
+  const Eigen::Index ld = d.J_l.outerStride();
+  for (int k = 0; k < model.cable_count; ++k) {
+    if (model.cable_section[k] < i) continue;
+    const S rc = model.cable_rc[k], rs = model.cable_rs[k];
+    const Vec3<S> a = hole_tangent(xp, rc, rs);
+    const S inv = S(1) / a.norm();
+    const S tx = a.x() * inv, ty = a.y() * inv, tz = a.z() * inv;
+    const S At[4] = {rs * tz, -rc * tz, rc * ty - rs * tx, tz};
+    const S tk = tau[k];
+    for (int c = 0; c < D; ++c) {
+      J[c * ld + k] = L * At[c];
+      f[c] += tk * At[c];
+    }
+    if (!with_derivative) continue;
+    const S AtA[4][4] = {{rs * rs, -rs * rc, S(0), rs},
+                         {-rs * rc, rc * rc, S(0), -rc},
+                         {S(0), S(0), rs * rs + rc * rc, S(0)},
+                         {rs, -rc, S(0), S(1)}};
+    const S w = tk * inv;
+    for (int r = 0; r < D; ++r)
+      for (int c = 0; c <= r; ++c) h[r][c] += w * (AtA[r][c] - At[r] * At[c]);
+  }
+  for (int c = 0; c < D; ++c) d.F[o + c] += L * f[c];
+  if (!with_derivative) return;
+  for (int r = 0; r < D; ++r)
+    for (int c = 0; c <= r; ++c) {
+      d.H(o + r, o + c) += L * h[r][c];
+      if (c != r) d.H(o + c, o + r) += L * h[r][c];
+    }
+}
+
+/// H's block of rows x cols at (r0, c0) minus the top left corner of the piece-pair block A.
+template <typename M, typename S>
+void subtract_corner(M& H, int r0, int c0, int rows, int cols, const Eigen::Matrix<S, kStrains, kStrains>& A) noexcept {
+  for (int c = 0; c < cols; ++c)
+    for (int r = 0; r < rows; ++r) H(r0 + r, c0 + c) -= A(r, c);
+}
+
 /// The change of the loads' wrench (force, moment about the origin) relative to frames that
 /// turn with angular velocity w while the loads stay fixed in space, per unit w (6 x 3):
 /// (-w x F, -tr(T) w + T w - w x Mo).
@@ -237,6 +285,7 @@ void evaluate_equilibrium(const Model<S, N>& model, const Mechanics<S, N>& mech,
                           const TipWrench<S>& wrench, S load_factor, StaticsData<S, N>& d,
                           bool with_derivative = true) noexcept {
   using Twist = Eigen::Matrix<S, 6, kStrains>;
+  using Square = Eigen::Matrix<S, kStrains, kStrains>;
   const int n = model.n, K = mech.pieces, P = mech.piece_count();
   d.F.setZero();
   if (with_derivative) d.H.setZero();
@@ -271,29 +320,10 @@ void evaluate_equilibrium(const Model<S, N>& model, const Mechanics<S, N>& mech,
       d.H(o + 2, o + 2) += L * mech.GJ[i];
       if (np == 4) d.H(o + 3, o + 3) += L * mech.EA[i];
     }
-    // Cables through the piece: l = L |a|, dl = L A^T t, d2l = L / |a| A^T (I - t t^T) A =
-    // L / |a| (A^T A - (A^T t) (A^T t)^T), A = da/dx (written out).
-    Eigen::Matrix<S, kStrains, kStrains> cable_hessian = Eigen::Matrix<S, kStrains, kStrains>::Zero();
-    for (int k = 0; k < model.cable_count; ++k) {
-      if (model.cable_section[k] < i) continue;
-      const S rc = model.cable_rc[k], rs = model.cable_rs[k];
-      const Vec3<S> a = detail::hole_tangent(xp, rc, rs);
-      const S len = a.norm();
-      const Vec3<S> t = a / len;
-      const Eigen::Matrix<S, kStrains, 1> At(rs * t.z(), -rc * t.z(), rc * t.y() - rs * t.x(), t.z());
-      for (int c = 0; c < np; ++c) d.J_l(k, o + c) = L * At[c];
-      if (tau[k] != S(0))
-        for (int c = 0; c < np; ++c) d.F[o + c] += tau[k] * L * At[c];
-      if (with_derivative && tau[k] != S(0)) {
-        Eigen::Matrix<S, kStrains, kStrains> AtA;
-        AtA << rs * rs, -rs * rc, S(0), rs,  //
-            -rs * rc, rc * rc, S(0), -rc,    //
-            S(0), S(0), rs * rs + rc * rc, S(0),  //
-            rs, -rc, S(0), S(1);
-        cable_hessian.noalias() += (tau[k] * L / len) * (AtA - At * At.transpose());
-      }
-    }
-    if (with_derivative) d.H.block(o, o, np, np) += cable_hessian.topLeftCorner(np, np);
+    if (np == 4)
+      detail::add_cable_terms<4>(model, i, xp, L, o, tau, d, with_derivative);
+    else
+      detail::add_cable_terms<3>(model, i, xp, L, o, tau, d, with_derivative);
   }
   // The tool frame and its Jacobian.
   const Frame<S>& e = d.end[P - 1];
@@ -341,8 +371,9 @@ void evaluate_equilibrium(const Model<S, N>& model, const Mechanics<S, N>& mech,
           if (with_derivative) {
             const Twist Zq = detail::to_base(b, fd.Y);
             const Eigen::Matrix<S, 3, kStrains> moved = detail::moved_moment(one, Zq);
-            d.H.block(o, o, nq, nq) -= fd.work_derivative(fl, nl).topLeftCorner(nq, nq);
-            d.H.block(o, o, nq, nq).noalias() -= (Zq.template bottomRows<3>().transpose() * moved).topLeftCorner(nq, nq);
+            Square Hqq = fd.work_derivative(fl, nl);
+            Hqq.noalias() += Zq.template bottomRows<3>().transpose() * moved;
+            detail::subtract_corner(d.H, o, o, nq, nq, Hqq);
             d.move[q] += moved;
             d.turn[q].noalias() += Zq.transpose() * detail::relative_turn(one);
           }
@@ -371,23 +402,27 @@ void evaluate_equilibrium(const Model<S, N>& model, const Mechanics<S, N>& mech,
     if (!with_derivative) continue;
     const Twist& Zp = d.Z[p];
     const Eigen::Matrix<S, 3, kStrains> moved = detail::moved_moment(B, Zp);
-    d.H.block(o, o, np, np) -= d.local[p].work_derivative(fl, nl).topLeftCorner(np, np);
-    d.H.block(o, o, np, np).noalias() -= (Zp.template bottomRows<3>().transpose() * moved).topLeftCorner(np, np);
+    Square Hpp = d.local[p].work_derivative(fl, nl);
+    Hpp.noalias() += Zp.template bottomRows<3>().transpose() * moved;
+    detail::subtract_corner(d.H, o, o, np, np, Hpp);
     d.move[p] += moved;
     d.turn[p].noalias() += Zp.transpose() * detail::relative_turn(B);
   }
   if (!with_derivative) return;
-  // Between pieces: j > i moves the loads beyond j's base; j < i turns the loads relative to i.
-  for (int i = 0; i < P; ++i) {
-    const int oi = mech.offsets[i], ni = mech.piece_size(i);
-    for (int j = 0; j < P; ++j) {
-      if (j == i) continue;
-      const int oj = mech.offsets[j], nj = mech.piece_size(j);
-      if (j > i)
-        d.H.block(oi, oj, ni, nj).noalias() -=
-            (d.Z[i].template bottomRows<3>().transpose() * d.move[j]).topLeftCorner(ni, nj);
-      else
-        d.H.block(oi, oj, ni, nj).noalias() -= (d.turn[i] * d.Z[j].template bottomRows<3>()).topLeftCorner(ni, nj);
+  // Between pieces, column by column of piece j (strain a): H_ij -= w_i^T move_j e_a for j > i
+  // (j moves the loads beyond its base; w_i = Z_i's angular rows) and H_ij -= turn_i w_j e_a for
+  // j < i (j turns the loads relative to i).
+  for (int j = 0; j < P; ++j) {
+    const int oj = mech.offsets[j], nj = mech.piece_size(j);
+    for (int a = 0; a < nj; ++a) {
+      S* Hc = &d.H(0, oj + a);
+      const Vec3<S> mv = d.move[j].col(a), w = d.Z[j].template block<3, 1>(3, a);
+      for (int i = 0; i < P; ++i) {
+        if (i == j) continue;
+        const int oi = mech.offsets[i], ni = mech.piece_size(i);
+        for (int r = 0; r < ni; ++r)
+          Hc[oi + r] -= i < j ? d.Z[i].template block<3, 1>(3, r).dot(mv) : d.turn[i].row(r).dot(w.transpose());
+      }
     }
   }
 }
