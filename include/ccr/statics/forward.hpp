@@ -73,7 +73,11 @@ template <typename S>
 struct StaticsReport {
   StaticsStatus status = StaticsStatus::converged;
   int iterations = 0;      ///< Newton iterations used (<= max_iterations)
-  int evaluations = 0;     ///< evaluations of F and H: one per iteration, one more per Newton run (the first and each load step), one at the end (<= 2 max_iterations + 2)
+  /// evaluations of F (with H but for a Newton run's check after its last step): one per
+  /// iteration, one more per Newton run (the first and each load step), one more when that
+  /// check converges (H at the answer), one at the end (<= 3 max_iterations + 2: at most
+  /// max_iterations + 1 runs)
+  int evaluations = 0;
   int load_steps = 0;      ///< load steps taken by the continuation (0: the full load from the warm start; <= max_iterations)
   S load_factor = S(0);    ///< the load at which x is in equilibrium (1: the full load)
 };
@@ -196,9 +200,9 @@ class StaticsSolver {
   const StaticsData<S, N>& data() const noexcept { return data_; }
   /// What the last solve did.
   const StaticsReport<S>& report() const noexcept { return report_; }
-  /// The cap on Newton iterations per solve, and on evaluations (2 max_iterations + 2).
+  /// The cap on Newton iterations per solve, and on evaluations (3 max_iterations + 2).
   int max_iterations() const noexcept { return options_.max_iterations; }
-  int max_evaluations() const noexcept { return 2 * options_.max_iterations + 2; }
+  int max_evaluations() const noexcept { return 3 * options_.max_iterations + 2; }
 
   /// dx/dtau = -H^-1 J_l^T at the last answer (strains x cables).
   template <typename Out>
@@ -240,10 +244,13 @@ class StaticsSolver {
   }
 
  private:
+  /// F and, with_derivative, H, J_tip and the twists at x (data_; last_x_ names x only then,
+  /// so that the predictor reads a whole evaluation).
   template <typename TV>
-  void evaluate(const TV& tau, const TipWrench<S>& wrench, S lambda, const Vector& x) noexcept {
-    evaluate_equilibrium(model_, mech_, x, tau, wrench, lambda, data_);
-    last_x_ = x;
+  void evaluate(const TV& tau, const TipWrench<S>& wrench, S lambda, const Vector& x,
+                bool with_derivative = true) noexcept {
+    evaluate_equilibrium(model_, mech_, x, tau, wrench, lambda, data_, with_derivative);
+    if (with_derivative) last_x_ = x;
     ++report_.evaluations;
   }
 
@@ -302,14 +309,20 @@ class StaticsSolver {
 
   /// Newton at load lambda from x, at most `budget` iterations (and the solve's cap): true
   /// when the residual at x is below the tolerance (data_ then holds x's evaluation).
+  /// The check after the last step it may take evaluates F alone (no step follows, so no H):
+  /// H only when that check converges.
   template <typename TV>
   bool newton(const TV& tau, const TipWrench<S>& wrench, S lambda, Vector& x, int budget) noexcept {
     for (int it = 0;; ++it) {
-      evaluate(tau, wrench, lambda, x);
+      const bool last = it == budget || report_.iterations >= options_.max_iterations;
+      evaluate(tau, wrench, lambda, x, !last);
       const S residual = residual_turn();
       if (!std::isfinite(residual)) return false;
-      if (residual < options_.tolerance) return true;
-      if (it == budget || report_.iterations >= options_.max_iterations) return false;
+      if (residual < options_.tolerance) {
+        if (last) evaluate(tau, wrench, lambda, x);
+        return true;
+      }
+      if (last) return false;
       lu_.compute(data_.H);
       step_ = -data_.F;
       lu_.solve_in_place(step_);
