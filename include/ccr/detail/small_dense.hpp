@@ -48,7 +48,13 @@ class SmallLU {
       }
       const Scalar inv = Scalar(1) / d;
       for (int r = k + 1; r < n; ++r) ck[r] *= inv;
-      for (int c = k + 1; c < n; ++c) update(m + c * n, ck, m[c * n + k], k + 1, n);
+      int c = k + 1;
+      for (; c + 1 < n; c += 2) update(m + c * n, m + (c + 1) * n, ck, k + 1, n);
+      if (c < n) {
+        Scalar* col = m + c * n;
+        const Scalar u = col[k];
+        for (int r = k + 1; r < n; ++r) col[r] -= ck[r] * u;
+      }
     }
     return ok_;
   }
@@ -79,10 +85,14 @@ class SmallLU {
   bool ok() const noexcept { return ok_; }
 
  private:
-  /// col[r] -= pivot_col[r] u for r in [from, to) (distinct columns: no aliasing).
-  static void update(Scalar* __restrict col, const Scalar* __restrict pivot_col, Scalar u, int from, int to) noexcept {
-    if (u == Scalar(0)) return;
-    for (int r = from; r < to; ++r) col[r] -= pivot_col[r] * u;
+  /// The trailing update of two columns a, b (distinct from the pivot column: no aliasing):
+  /// a[r] -= p[r] a[k], b[r] -= p[r] b[k] for r in [from, to), k = from - 1.
+  static void update(Scalar* __restrict a, Scalar* __restrict b, const Scalar* __restrict p, int from, int to) noexcept {
+    const Scalar u = a[from - 1], v = b[from - 1];
+    for (int r = from; r < to; ++r) {
+      a[r] -= p[r] * u;
+      b[r] -= p[r] * v;
+    }
   }
 
   M lu_;
