@@ -7,12 +7,14 @@
 #   2. instructions per call from callgrind, the difference of two runs of K1 and K2 calls
 #      divided by K2 - K1 (so set-up cost cancels), for fk_jac, cables, clik_step and
 #      baseline_step, baseline x86-64 and native, against the budget of DESIGN section 7;
+#      the statics (statics_forward, statics_forward_cap, statics_no_load, statics_inverse; n = 2)
+#      against issue 25's budgets, with the largest iteration count of any call;
 #   3. the step as the paper robot runs it: clik_step_paper (limits off), clik_step_limits (the
 #      paper scenario's options), clik_step_travel (and a binding cable travel): instructions per
 #      step over whole spans of the path, the largest evaluation and solve counts of any step
 #      against the solver's bounds;
 #   4. the timing table (mean, p50, p99, worst per call; n = 1..32, fixed and Dynamic; the
-#      clik_step_* cases with their largest counts);
+#      clik_step_* cases with their largest counts, the statics' rows with their iterations);
 #   5. the baselines side by side from this run, with ratios: the plain-Eigen C++ step
 #      (bench/baseline.hpp), a plain NumPy step (bench/numpy_clik.py) and, when pyccr is
 #      importable from .venv, pyccr's whole trajectory and batch FK (bench/pyccr_bench.py).
@@ -67,13 +69,13 @@ echo "           native, callgrind: ${FLAGS# } -march=native -mno-avx512f$([ "$H
 echo "eigen    : $(sed -n 's/#define EIGEN_\(WORLD\|MAJOR\|MINOR\)_VERSION \([0-9]*\)/\2/p' /usr/include/eigen3/Eigen/src/Core/util/Macros.h 2>/dev/null | paste -sd. -)"
 
 say "Instructions per call (callgrind; n = 3, double, paper chart, fixed N; (I(K2) - I(K1)) / (K2 - K1), K1 = $K1, K2 = $K2)"
-instr() {  # binary case iters -> total instructions
-  valgrind --tool=callgrind --callgrind-out-file=/dev/null "$1" --case "$2" --sections 3 --iters "$3" 2>&1 |
+instr() {  # binary case iters [sections, default 3] -> total instructions
+  valgrind --tool=callgrind --callgrind-out-file=/dev/null "$1" --case "$2" --sections "${4:-3}" --iters "$3" 2>&1 |
     awk '/Collected/ {print $4}'
 }
-per_call() {  # binary case
+per_call() {  # binary case [sections, default 3]
   local a b
-  a=$(instr "$1" "$2" "$K1") && b=$(instr "$1" "$2" "$K2") && [ -n "$a" ] && [ -n "$b" ] &&
+  a=$(instr "$1" "$2" "$K1" "${3:-3}") && b=$(instr "$1" "$2" "$K2" "${3:-3}") && [ -n "$a" ] && [ -n "$b" ] &&
     echo $(((b - a) / (K2 - K1))) || echo "n/a"
 }
 if need valgrind valgrind; then
@@ -84,6 +86,18 @@ if need valgrind valgrind; then
     nat=$(per_call "$NATIVE_CG" "$c")
     printf '%-15s %8s %16s %16s\n' "$c" "$budget" "$base" "$nat"
     echo "$c $base $nat" >>"$TMP/instr.txt"
+  done
+  echo
+  echo "statics, instructions per call (issue 25's benchmark robot, n = 2, double, fixed N; bench/bench_statics.hpp;"
+  echo "budgets of issue 25; iterations: the largest of any of K2 calls, of the solver's cap):"
+  printf '%-20s %8s %16s %16s   %s\n' case budget "baseline x86-64" native iterations
+  for c in statics_forward statics_forward_cap statics_no_load statics_inverse; do
+    case $c in statics_forward_cap) budget=100000 ;; statics_no_load) budget=3000 ;; statics_inverse) budget=5000 ;; *) budget=- ;; esac
+    base=$(per_call "$BENCH" "$c" 2)
+    nat=$(per_call "$NATIVE_CG" "$c" 2)
+    its=$("$BENCH" --case "$c" --sections 2 --iters "$K2" 2>&1 | sed -n 's/^counts: largest per step \([0-9]*\) evaluations.*bounds \([0-9]*\),.*/\1 of \2/p')
+    [ "$c" = statics_no_load ] && its="- (closed form)"
+    printf '%-20s %8s %16s %16s   %s\n' "$c" "$budget" "$base" "$nat" "$its"
   done
   echo
   echo "batch cases, instructions per configuration (one thread; calls of 4096 configurations, K = 2, 6;"
@@ -176,6 +190,8 @@ for r in rows["baseline"]:
     n = native.get(k)
     cols += [n[c] for c in ("mean_ns", "p50_ns", "p99_ns", "max_ns")] if n else ["-"] * 4
     counts = f"  {r['max_evaluations']}/{r['max_solves']} of {r['bound_evaluations']}/{r['bound_solves']}" if int(r.get("bound_evaluations", 0) or 0) > 0 else ""
+    if counts and r["case"].startswith("statics_"):  # the statics report iterations (Newton, active set) of their cap
+        counts = f"  {r['max_evaluations']} iterations of {r['bound_evaluations']}"
     print(f"{r['case']:<16} {r['sections']:>3} {r['size']:<8}" + "".join(f"{c:>15}" for c in cols) + counts)
 # The batch goals (DESIGN section 7, issue 16): two threads, 4096 configurations per call.
 def row(v, case):
