@@ -270,7 +270,8 @@ void strain_cable_lengths(const Model<S, N>& model, const Mechanics<S, N>& mech,
 /// [N] and the tip wrench and weight scaled by load_factor (1: the full load; the
 /// continuation of statics/forward.hpp steps it). Also fills J_l, J_tip and the frames.
 /// with_derivative false: F, J_l and the frames only (H, J_tip and the twists Z are left
-/// as they were; the pieces' poses without their derivatives: the inverse statics' use).
+/// as they were; the pieces' poses without their derivatives: the inverse statics' use, and the
+/// forward's check after a Newton run's last step).
 /// Sizes: x mech.size(), tau model.cable_count (the caller checks them).
 ///
 /// The loads' part, per piece i with strains a and end-frame twists Z_i = (v, w) (base
