@@ -201,8 +201,8 @@ struct FrameDerivatives {
     HB.col(2) += f;
     HB.row(2) += f.transpose();
     const Vec3<S> grad1 = s2 * (c2 * a + (c2d * A) * gz) + s3 * (c3 * gB + (c3d * B) * gz);  // d(f . p)/du / nu
-    Mat3<S> H1 = (s2 * c2d) * (a * gz.transpose() + gz * a.transpose()) + (s3 * c3d) * (gB * gz.transpose() + gz * gB.transpose()) +
-                 (s2 * c2dd * A + s3 * c3dd * B) * (gz * gz.transpose()) + s3 * c3 * HB;
+    const Vec3<S> q = (s2 * c2d) * a + (s3 * c3d) * gB;  // the terms in c_k' gz^T, symmetrised
+    Mat3<S> H1 = q * gz.transpose() + gz * q.transpose() + (s2 * c2dd * A + s3 * c3dd * B) * (gz * gz.transpose()) + s3 * c3 * HB;
     H1.diagonal().array() += S(2) * s2 * (s2 * c2d * A + s3 * c3d * B);
     // d(V^T m)/du at fixed m.
     const Vec3<S> m = n - p.cross(f);
@@ -214,9 +214,9 @@ struct FrameDerivatives {
     G.noalias() += (S(2) * s2) * (s3 * c3d * u2m - s2 * c2d * uxm) * u.transpose();
     Square K = Square::Zero();
     K.template topLeftCorner<3, 3>() = nu * H1 + G;
-    Eigen::Matrix<S, 3, kStrains> fdp;  // f x dp_b
-    for (int b = 0; b < d; ++b) fdp.col(b) = f.cross(Vec3<S>(dp.col(b)));
-    K.template topRows<3>().leftCols(d).noalias() += V.transpose() * fdp.leftCols(d);
+    Eigen::Matrix<S, 3, kStrains> fdp;  // f x dp_b (dp_eps = 0 when d = 3: its column stays zero)
+    for (int b = 0; b < kStrains; ++b) fdp.col(b) = f.cross(Vec3<S>(dp.col(b)));
+    K.template topRows<3>().noalias() += V.transpose() * fdp;
     if (d == 4) {
       K.template block<3, 1>(0, 3) += grad1;
       K.template block<1, 3>(3, 0) = grad1.transpose();

@@ -105,6 +105,9 @@ struct StaticsData {
   PieceArray<LoadSum<S>, N> beyond;     ///< the loads at or beyond each piece's end
   PieceArray<Eigen::Matrix<S, kStrains, 3>, N> turn;  ///< per piece d(its F)/d(a proximal twist's angular velocity), see evaluate_equilibrium
   PieceArray<Eigen::Matrix<S, 3, kStrains>, N> move;  ///< per piece d(moment of the loads it moves)/d(its strains)
+  /// Per strain (rows, as x): its piece's angular velocity w (base frame) and its row of `turn`,
+  /// gathered for the blocks of H between pieces.
+  Eigen::Matrix<S, Dynamic, 3, Eigen::ColMajor, times(kStrains * kMaxPieces, N), 3> w_rows, turn_rows;
   Vec3<S> weight_force = Vec3<S>::Zero();   ///< total weight [N]
   Vec3<S> weight_moment = Vec3<S>::Zero();  ///< moment of the weight about the base origin [N m]
 
@@ -115,6 +118,8 @@ struct StaticsData {
     H.setZero(m, m);
     J_l.setZero(model.cable_count, m);
     J_tip.setZero(6, m);
+    w_rows.setZero(m, 3);
+    turn_rows.setZero(m, 3);
     ccr::detail::resize(base, P);
     ccr::detail::resize(end, P);
     ccr::detail::resize(local, P);
@@ -412,18 +417,27 @@ void evaluate_equilibrium(const Model<S, N>& model, const Mechanics<S, N>& mech,
   if (!with_derivative) return;
   // Between pieces, column by column of piece j (strain a): H_ij -= w_i^T move_j e_a for j > i
   // (j moves the loads beyond its base; w_i = Z_i's angular rows) and H_ij -= turn_i w_j e_a for
-  // j < i (j turns the loads relative to i).
+  // j < i (j turns the loads relative to i): over the rows of the strains before and after piece j.
+  const int m = mech.size();
+  for (int p = 0; p < P; ++p)
+    for (int a = 0; a < mech.piece_size(p); ++a) {
+      d.w_rows.row(mech.offsets[p] + a) = d.Z[p].template block<3, 1>(3, a).transpose();
+      d.turn_rows.row(mech.offsets[p] + a) = d.turn[p].row(a);
+    }
+  const S* __restrict W0 = d.w_rows.data();
+  const S* __restrict W1 = W0 + m;
+  const S* __restrict W2 = W1 + m;
+  const S* __restrict T0 = d.turn_rows.data();
+  const S* __restrict T1 = T0 + m;
+  const S* __restrict T2 = T1 + m;
   for (int j = 0; j < P; ++j) {
     const int oj = mech.offsets[j], nj = mech.piece_size(j);
     for (int a = 0; a < nj; ++a) {
-      S* Hc = &d.H(0, oj + a);
-      const Vec3<S> mv = d.move[j].col(a), w = d.Z[j].template block<3, 1>(3, a);
-      for (int i = 0; i < P; ++i) {
-        if (i == j) continue;
-        const int oi = mech.offsets[i], ni = mech.piece_size(i);
-        for (int r = 0; r < ni; ++r)
-          Hc[oi + r] -= i < j ? d.Z[i].template block<3, 1>(3, r).dot(mv) : d.turn[i].row(r).dot(w.transpose());
-      }
+      S* __restrict Hc = &d.H(0, oj + a);
+      const S m0 = d.move[j](0, a), m1 = d.move[j](1, a), m2 = d.move[j](2, a);
+      const S w0 = W0[oj + a], w1 = W1[oj + a], w2 = W2[oj + a];
+      for (int r = 0; r < oj; ++r) Hc[r] -= W0[r] * m0 + W1[r] * m1 + W2[r] * m2;
+      for (int r = oj + nj; r < m; ++r) Hc[r] -= T0[r] * w0 + T1[r] * w1 + T2[r] * w2;
     }
   }
 }
