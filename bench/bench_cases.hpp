@@ -79,8 +79,8 @@ bool run_paper_steps(bool limits, S travel, long span, const Config& cfg, Result
 
 /// Runs (iters > 0) or times one case for one instantiation.
 template <typename S, int N>
-bool run_case(const std::string& name, int n, ccr::Chart chart, const Config& cfg, Result& out) {
-  Fixture<S, N> fx(n, chart);
+bool run_case(const std::string& name, int n, Kinds kinds, const Config& cfg, Result& out) {
+  Fixture<S, N> fx(n, kinds);
   const ccr::Model<S, N>& m = fx.model;
   const auto count = static_cast<long>(fx.configs.size());
   ccr::KinematicsData<S, N> kin(m);
@@ -118,7 +118,7 @@ bool run_case(const std::string& name, int n, ccr::Chart chart, const Config& cf
     ccr::CirclePath<S> circle;
     circle.center = kin.op_tip - ccr::Vec3<S>(S(0.05), S(0), S(0));
     circle.radius = S(0.05);
-    const bool paper = n == 3 && chart == ccr::Chart::paper;
+    const bool paper = n == 3 && kinds.all(ccr::Chart::paper);
     ccr::AnyPath<S> path = paper ? ccr::AnyPath<S>(ccr::PaperPath<S>{}) : ccr::AnyPath<S>(circle);
     ccr::solve_to(solver, ccr::evaluate_path(path, S(0)).position, q);
     const ccr::JointVector<S, N> q_start = q;
@@ -141,7 +141,7 @@ bool run_case(const std::string& name, int n, ccr::Chart chart, const Config& cf
   }
   if (name == "clik_step_paper" || name == "clik_step_limits" || name == "clik_step_travel") {
     // The paper robot and scenario (relative angles), double, n = 3: the step as it runs.
-    if (!(n == 3 && N == 3 && chart == ccr::Chart::paper && std::is_same<S, double>::value)) return false;
+    if (!(n == 3 && N == 3 && kinds.all(ccr::Chart::paper) && std::is_same<S, double>::value)) return false;
     if (name == "clik_step_paper")  // limits off, where the path stays in the chart (about 3 s)
       return run_paper_steps<S, N>(false, std::numeric_limits<S>::infinity(), 3000, cfg, out);
     if (name == "clik_step_limits")  // the paper scenario's options, the whole path
@@ -150,7 +150,7 @@ bool run_case(const std::string& name, int n, ccr::Chart chart, const Config& cf
   }
   if (name == "clik_run") {
     // The paper's robot (relative angles) and path, as pyccr.paper_robot() and pyccr.Solver.run.
-    if (!(n == 3 && N == 3 && chart == ccr::Chart::paper)) return false;
+    if (!(n == 3 && N == 3 && kinds.all(ccr::Chart::paper))) return false;
     ccr::Model<S, 3> paper;
     ccr::make_model(ccr::paper_robot<S>(), paper);
     ccr::SolverOptions<S> options;
@@ -180,7 +180,7 @@ bool run_case(const std::string& name, int n, ccr::Chart chart, const Config& cf
     return run_statics_case<S, N>(
         name, n, cfg, [&](auto&& call, int samples) { run_or_time(call, cfg, samples, 1, out); }, out);
   if (name == "baseline_step") {
-    if (!(n == 3 && N == 3 && chart == ccr::Chart::paper && std::is_same<S, double>::value)) return false;
+    if (!(n == 3 && N == 3 && kinds.all(ccr::Chart::paper) && std::is_same<S, double>::value)) return false;
     PlainClik plain;
     ccr::SolverOptions<double> options;
     ccr::Model<double, 3> relative;  // the paper's robot (relative angles), to start on the path

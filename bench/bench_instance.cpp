@@ -4,6 +4,6 @@
 
 #include "bench_cases.hpp"
 
-template bool ccr_bench::run_case<CCR_BENCH_SCALAR, CCR_BENCH_SECTIONS>(const std::string&, int, ccr::Chart,
+template bool ccr_bench::run_case<CCR_BENCH_SCALAR, CCR_BENCH_SECTIONS>(const std::string&, int, ccr_bench::Kinds,
                                                                         const ccr_bench::Config&,
                                                                         ccr_bench::Result&);

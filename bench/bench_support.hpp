@@ -50,10 +50,25 @@ void keep(const T& value) {
   asm volatile("" : : "g"(&value) : "memory");
 }
 
-inline ccr::Chart parse_chart(const std::string& name) {
-  if (name == "inextensible") return ccr::Chart::inextensible;
-  if (name == "exponential") return ccr::Chart::exponential;
-  return ccr::Chart::paper;
+/// The kinds of a benchmark robot's sections: all of one chart, or mixed (section i of
+/// kMixedCycle[i % 3]: paper, inextensible, exponential), which the kernels run through their
+/// per-section dispatch (layout.hpp's Mixed) even at fixed N.
+struct Kinds {
+  static constexpr ccr::Chart kMixedCycle[3] = {ccr::Chart::paper, ccr::Chart::inextensible, ccr::Chart::exponential};
+  ccr::Chart chart = ccr::Chart::paper;
+  bool mixed = false;
+  ccr::Chart of(int i) const { return mixed ? kMixedCycle[i % 3] : chart; }
+  /// True for a robot all of chart c.
+  bool all(ccr::Chart c) const { return !mixed && chart == c; }
+};
+
+/// "paper", "inextensible", "exponential" or "mixed".
+inline Kinds parse_kinds(const std::string& name) {
+  Kinds k;
+  if (name == "inextensible") k.chart = ccr::Chart::inextensible;
+  if (name == "exponential") k.chart = ccr::Chart::exponential;
+  k.mixed = name == "mixed";
+  return k;
 }
 
 /// A moderately bent configuration of section i in the chart (absolute angles).
@@ -84,10 +99,12 @@ struct Fixture {
   ccr::Model<S, N> model;
   std::vector<ccr::JointVector<S, N>> configs;
 
-  Fixture(int n, ccr::Chart chart) {
+  Fixture(int n, Kinds kinds) {
     ccr::RobotSpec<S> spec;
     for (int i = 0; i < n; ++i) spec.lengths.push_back(S(0.3 + 0.1 * (i % 3)));
-    spec.chart = chart;
+    spec.chart = kinds.of(0);
+    if (kinds.mixed)
+      for (int i = 0; i < n; ++i) spec.section_charts.push_back(kinds.of(i));
     spec.angles = ccr::AngleConvention::absolute;
     spec.cables = ccr::paper_cables<S>(n, S(0.01));
     spec.shared_holes = true;
@@ -99,7 +116,7 @@ struct Fixture {
     std::mt19937 rng(7);
     for (int k = 0; k < 64; ++k) {
       ccr::JointVector<S, N> q(model.dof());
-      for (int i = 0; i < n; ++i) bent_section<S>(chart, i, model.lengths[i], rng, q.data() + model.offset(i));
+      for (int i = 0; i < n; ++i) bent_section<S>(kinds.of(i), i, model.lengths[i], rng, q.data() + model.offset(i));
       configs.push_back(q);
     }
   }
@@ -134,6 +151,6 @@ Result time_calls(Call&& call, int samples, int batch) {
 /// scalar S and compile-time size N; false when that combination is not built. Defined in
 /// bench_cases.hpp, instantiated once per translation unit by bench_instance.cpp.
 template <typename S, int N>
-bool run_case(const std::string& name, int n, ccr::Chart chart, const Config& cfg, Result& out);
+bool run_case(const std::string& name, int n, Kinds kinds, const Config& cfg, Result& out);
 
 }  // namespace ccr_bench

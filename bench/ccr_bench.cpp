@@ -26,7 +26,7 @@
 /// avx2} (batch cases: the kernels' variant, batch/isa.hpp; default: automatic, and baseline
 /// beside it where the two differ),
 /// --scalar {double, float}, --size {fixed, dynamic}, --chart {paper, inextensible,
-/// exponential}, --iters K, --format {table, csv, json}, --samples S (timed batches).
+/// exponential, mixed: the three in turn, section by section}, --iters K, --format {table, csv, json}, --samples S (timed batches).
 
 #include <cstdio>
 #include <cstdlib>
@@ -44,14 +44,14 @@ using ccr_bench::Result;
 using ccr_bench::run_case;
 
 template <typename S>
-bool dispatch_size(const std::string& name, int n, bool fixed, ccr::Chart chart, const Config& cfg, Result& out) {
-  if (!fixed) return run_case<S, ccr::Dynamic>(name, n, chart, cfg, out);
+bool dispatch_size(const std::string& name, int n, bool fixed, ccr_bench::Kinds kinds, const Config& cfg, Result& out) {
+  if (!fixed) return run_case<S, ccr::Dynamic>(name, n, kinds, cfg, out);
   switch (n) {
-    case 1: return run_case<S, 1>(name, n, chart, cfg, out);
-    case 2: return run_case<S, 2>(name, n, chart, cfg, out);
-    case 3: return run_case<S, 3>(name, n, chart, cfg, out);
-    case 4: return run_case<S, 4>(name, n, chart, cfg, out);
-    case 8: return run_case<S, 8>(name, n, chart, cfg, out);
+    case 1: return run_case<S, 1>(name, n, kinds, cfg, out);
+    case 2: return run_case<S, 2>(name, n, kinds, cfg, out);
+    case 3: return run_case<S, 3>(name, n, kinds, cfg, out);
+    case 4: return run_case<S, 4>(name, n, kinds, cfg, out);
+    case 8: return run_case<S, 8>(name, n, kinds, cfg, out);
     default: return false;
   }
 }
@@ -59,7 +59,7 @@ bool dispatch_size(const std::string& name, int n, bool fixed, ccr::Chart chart,
 bool dispatch(const std::string& name, int n, const std::string& scalar, const std::string& size,
               const std::string& chart, const Config& cfg, Result& out) {
   const bool fixed = size == "fixed";
-  const ccr::Chart c = ccr_bench::parse_chart(chart);
+  const ccr_bench::Kinds c = ccr_bench::parse_kinds(chart);
   const bool ok = scalar == "float" ? dispatch_size<float>(name, n, fixed, c, cfg, out)
                                     : dispatch_size<double>(name, n, fixed, c, cfg, out);
   out.case_name = name;
@@ -110,7 +110,7 @@ int usage(const char* message) {
                "ccr_bench: %s\nusage: ccr_bench [--case fk|fk_jac|cables|clik_step|clik_step_paper|clik_step_limits|\n"
                "                         clik_step_travel|baseline_step|clik_run|batch_fk|batch_fk_jac|loop_fk|\n"
                "                         loop_fk_jac] [--sections N] [--threads T] [--isa automatic|baseline|avx2]\n"
-               "                 [--scalar double|float] [--size fixed|dynamic] [--chart paper|inextensible|exponential]\n"
+               "                 [--scalar double|float] [--size fixed|dynamic] [--chart paper|inextensible|exponential|mixed]\n"
                "                 [--iters K] [--format table|csv|json] [--samples S]\n",
                message);
   return 1;
@@ -152,12 +152,14 @@ int main(int argc, char** argv) {
   const std::vector<int> counts = {1, 2, 3, 4, 8, 16, 32};
   const std::vector<std::string> scalars = {"double", "float"};
   const std::vector<std::string> sizes = {"fixed", "dynamic"};
-  const std::vector<std::string> charts = {"paper", "inextensible", "exponential"};
+  const std::vector<std::string> charts = {"paper", "inextensible", "exponential", "mixed"};
   auto pick = [](const std::vector<std::string>& all, const std::string& chosen) {
     return chosen.empty() ? all : std::vector<std::string>{chosen};
   };
   if (!cfg.case_name.empty() && std::find(cases.begin(), cases.end(), cfg.case_name) == cases.end())
     return usage(("unknown case " + cfg.case_name).c_str());
+  if (!cfg.chart.empty() && std::find(charts.begin(), charts.end(), cfg.chart) == charts.end())
+    return usage(("unknown chart " + cfg.chart).c_str());
   if (cfg.iters > 0) {
     if (cfg.case_name.empty() || cfg.sections < 1) return usage("--iters needs --case and --sections");
     Result r;
@@ -179,6 +181,7 @@ int main(int argc, char** argv) {
           for (const std::string& size : pick(sizes, cfg.size)) {
             const bool batch = name.rfind("batch_", 0) == 0;
             if ((batch || name.rfind("loop_", 0) == 0) && n != 3) continue;  // the batch cases: n = 3 only
+            if (chart == "mixed" && n < 2) continue;                            // one section is of one kind
             // The batch cases in the variant a user gets (automatic) and, where the build has
             // an AVX2 variant for this processor, in the build's own (suffix /sse2) beside it.
             std::vector<std::string> isas{cfg.isa};

@@ -69,14 +69,14 @@ echo "           native, callgrind: ${FLAGS# } -march=native -mno-avx512f$([ "$H
 echo "eigen    : $(sed -n 's/#define EIGEN_\(WORLD\|MAJOR\|MINOR\)_VERSION \([0-9]*\)/\2/p' /usr/include/eigen3/Eigen/src/Core/util/Macros.h 2>/dev/null | paste -sd. -)"
 
 say "Instructions per call (callgrind; n = 3, double, paper chart, fixed N; (I(K2) - I(K1)) / (K2 - K1), K1 = $K1, K2 = $K2)"
-instr() {  # binary case iters [sections, default 3] -> total instructions
-  valgrind --tool=callgrind --callgrind-out-file=/dev/null "$1" --case "$2" --sections "${4:-3}" --iters "$3" 2>&1 |
-    awk '/Collected/ {print $4}'
+instr() {  # binary case iters [sections, default 3] [chart, default paper] -> total instructions
+  valgrind --tool=callgrind --callgrind-out-file=/dev/null "$1" --case "$2" --sections "${4:-3}" --chart "${5:-paper}" \
+    --iters "$3" 2>&1 | awk '/Collected/ {print $4}'
 }
-per_call() {  # binary case [sections, default 3]
+per_call() {  # binary case [sections, default 3] [chart, default paper]
   local a b
-  a=$(instr "$1" "$2" "$K1" "${3:-3}") && b=$(instr "$1" "$2" "$K2" "${3:-3}") && [ -n "$a" ] && [ -n "$b" ] &&
-    echo $(((b - a) / (K2 - K1))) || echo "n/a"
+  a=$(instr "$1" "$2" "$K1" "${3:-3}" "${4:-paper}") && b=$(instr "$1" "$2" "$K2" "${3:-3}" "${4:-paper}") &&
+    [ -n "$a" ] && [ -n "$b" ] && echo $(((b - a) / (K2 - K1))) || echo "n/a"
 }
 if need valgrind valgrind; then
   printf '%-15s %8s %16s %16s\n' case budget "baseline x86-64" native
@@ -87,6 +87,10 @@ if need valgrind valgrind; then
     printf '%-15s %8s %16s %16s\n' "$c" "$budget" "$base" "$nat"
     echo "$c $base $nat" >>"$TMP/instr.txt"
   done
+  # The same step on a robot of three kinds (paper, inextensible, exponential; fixed N = 3): the
+  # kernels' per-section dispatch (layout.hpp's Mixed) against clik_step's one kind.
+  printf '%-15s %8s %16s %16s\n' "clik_step mixed" - "$(per_call "$BENCH" clik_step 3 mixed)" \
+    "$(per_call "$NATIVE_CG" clik_step 3 mixed)"
   echo
   echo "statics, instructions per call (issue 25's benchmark robot, n = 2, double, fixed N; bench/bench_statics.hpp;"
   echo "budgets of issue 25; iterations: the largest of any of K2 calls, of the solver's cap):"
