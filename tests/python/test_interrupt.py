@@ -35,8 +35,11 @@ def interrupt(code):
     (return code, stdout, stderr). A child that ignores the signal is killed after 120 s
     and fails the test."""
     env = dict(os.environ)
+    # SIGINT as a terminal delivers it: a runner started in the background (`&` in a script,
+    # nohup, some CI services) passes SIGINT on ignored, and an interpreter that starts with
+    # it ignored installs no KeyboardInterrupt handler, so the child would never see Ctrl-C.
     child = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                             text=True, env=env)
+                             text=True, env=env, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     first = child.stdout.readline()
     assert first.strip() == "started", child.communicate()[1]
     child.send_signal(signal.SIGINT)
