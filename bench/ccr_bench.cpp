@@ -168,7 +168,11 @@ int main(int argc, char** argv) {
     const std::string chart = cfg.chart.empty() ? "paper" : cfg.chart;
     if (!dispatch(cfg.case_name, cfg.sections, scalar, size, chart, cfg, r))
       return usage("that combination is not built (fixed sizes: 1, 2, 3, 4, 8)");
-    if (r.bound_evaluations > 0)
+    // The statics cases report Newton (forward) or active-set (inverse) iterations per call
+    // against the solver's cap in the evaluation fields (bench_statics.hpp).
+    if (r.bound_evaluations > 0 && cfg.case_name.rfind("statics_", 0) == 0)
+      std::fprintf(stderr, "counts: largest per call %d iterations; cap %d\n", r.max_evaluations, r.bound_evaluations);
+    else if (r.bound_evaluations > 0)
       std::fprintf(stderr, "counts: largest per step %d evaluations, %d solves; bounds %d, %d; %ld steps capped\n",
                    r.max_evaluations, r.max_solves, r.bound_evaluations, r.bound_solves, r.capped_steps);
     return 0;

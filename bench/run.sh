@@ -99,7 +99,7 @@ if need valgrind valgrind; then
     case $c in statics_forward_cap) budget=100000 ;; statics_no_load) budget=3000 ;; statics_inverse) budget=5000 ;; *) budget=- ;; esac
     base=$(per_call "$BENCH" "$c" 2)
     nat=$(per_call "$NATIVE_CG" "$c" 2)
-    its=$("$BENCH" --case "$c" --sections 2 --iters "$K2" 2>&1 | sed -n 's/^counts: largest per step \([0-9]*\) evaluations.*bounds \([0-9]*\),.*/\1 of \2/p')
+    its=$("$BENCH" --case "$c" --sections 2 --iters "$K2" 2>&1 | sed -n 's/^counts: largest per call \([0-9]*\) iterations; cap \([0-9]*\)$/\1 of \2/p')
     [ "$c" = statics_no_load ] && its="- (closed form)"
     printf '%-20s %8s %16s %16s   %s\n' "$c" "$budget" "$base" "$nat" "$its"
   done
