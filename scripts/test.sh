@@ -42,14 +42,35 @@ declare -A STAGE_BUDGET=([deps]=90 [release]=300 [asan]=380 [python]=130 [extra]
 CCR_TOTAL_BUDGET=1200
 
 # stage <name> <command...>: runs the command, prints its duration beside its budget.
+# stage NAME FUNCTION: runs the stage in a subshell with errexit, so that its first failing
+# command ends it; a failed stage is recorded and the next stages still run (each builds what
+# it needs), so one run reports every stage. test.sh fails at the end if any stage failed;
+# deps is the exception: without the packages nothing after it can run.
+FAILED_STAGES=()
 stage() {
   CURRENT_STAGE="$1"
   shift
   CURRENT_STAGE_START=$SECONDS
   echo
   echo "==== [stage] $CURRENT_STAGE (budget ${STAGE_BUDGET[$CURRENT_STAGE]} s) ===="
-  "$@"
+  local rc=0
+  set +e
+  (
+    set -e
+    "$@"
+  )
+  rc=$?
+  set -e
   local dt=$((SECONDS - CURRENT_STAGE_START)) budget="${STAGE_BUDGET[$CURRENT_STAGE]}" note=""
+  if ((rc != 0)); then
+    local name="$CURRENT_STAGE"
+    echo "[stage] $name: FAILED (exit $rc) after $dt s"
+    STAGE_SUMMARY+=("$name: FAILED (exit $rc) after $dt s")
+    FAILED_STAGES+=("$name")
+    CURRENT_STAGE=""
+    [[ $name != deps ]] || exit "$rc"
+    return 0
+  fi
   ((dt <= budget)) || note=", OVER BUDGET"
   echo "[stage] $CURRENT_STAGE: $dt s (budget $budget s$note)"
   STAGE_SUMMARY+=("$CURRENT_STAGE: $dt s (budget $budget s$note)")
@@ -133,3 +154,7 @@ if [[ -f scripts/test_extra.sh ]]; then
 fi
 stage firmware stage_firmware
 stage aarch64 stage_aarch64
+if ((${#FAILED_STAGES[@]} > 0)); then
+  echo "test.sh: failed stages: ${FAILED_STAGES[*]}" >&2
+  exit 1
+fi
