@@ -88,9 +88,9 @@ stage_release() {
 
 stage_asan() {
   # clang (installed with the test set for the fuzz stage): the same units in 45 % of GCC 12's
-  # CPU time and 40 % of its memory (docs/testing.md). -O1 -gline-tables-only, no NDEBUG (so
-  # Eigen's asserts incl. EIGEN_RUNTIME_NO_MALLOC are live): line tables are all a sanitizer
-  # report needs for file:line.
+  # CPU time and 40 % of its memory (docs/testing.md); CCR_ASAN_CXX / CCR_ASAN_CC choose
+  # another compiler. -O1 -g1, no NDEBUG (so Eigen's asserts incl. EIGEN_RUNTIME_NO_MALLOC are
+  # live): -g1 is line tables (clang's -gline-tables-only), all a sanitizer report needs for file:line.
   (
     export ASAN_OPTIONS="detect_leaks=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
     export UBSAN_OPTIONS="print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
@@ -99,7 +99,7 @@ stage_asan() {
     unset CCR_SWEEP_SCALE
     ccr_configure "$CCR_ROOT/build/asan" \
       "-DCMAKE_CXX_COMPILER=${CCR_ASAN_CXX:-clang++-14}" "-DCMAKE_C_COMPILER=${CCR_ASAN_CC:-clang-14}" \
-      -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" \
+      -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" \
       -DCCR_SANITIZE=ON -DCCR_BUILD_PYTHON=OFF -DCCR_BUILD_BENCH=OFF
     ccr_build "$CCR_ROOT/build/asan"
     ctest --test-dir "$CCR_ROOT/build/asan" --output-on-failure --no-tests=error -j2

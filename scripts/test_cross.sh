@@ -128,7 +128,9 @@ firmware_footprint() {
 }
 
 aarch64() {
-  cross_tools aarch64-linux-gnu-g++ clang++-14 qemu-aarch64 || return 0
+  local compiler="${CCR_AARCH64_COMPILER:-clang}" tools=(aarch64-linux-gnu-g++ qemu-aarch64)
+  [[ $compiler != clang ]] || tools+=(clang++-14)
+  cross_tools "${tools[@]}" || return 0
   local dir="$CCR_ROOT/build/aarch64"
   # The core's suites only: no toml++ (ccr_io is x86-64 here), no apps, benchmarks or Python.
   # The tests compile without forced inlining (tests/CMakeLists.txt); their tolerances hold
@@ -137,7 +139,7 @@ aarch64() {
   # clang targeting aarch64 (with the cross GCC's libstdc++): these template-heavy units in
   # about 60 % of the cross GCC's CPU time (docs/testing.md); the firmware stage builds with GCC.
   ccr_configure "$dir" "-DCMAKE_TOOLCHAIN_FILE=$CCR_ROOT/cmake/aarch64-linux-gnu.cmake" \
-    "-DCCR_AARCH64_COMPILER=${CCR_AARCH64_COMPILER:-clang}" \
+    "-DCCR_AARCH64_COMPILER=$compiler" \
     -DCMAKE_BUILD_TYPE=Release -DCCR_BUILD_APPS=OFF -DCCR_BUILD_BENCH=OFF -DCCR_BUILD_PYTHON=OFF \
     -DCMAKE_DISABLE_FIND_PACKAGE_tomlplusplus=ON
   local suites=(test_alloc_counter_selftest test_kinematics test_cables test_clik test_clik_tasks)

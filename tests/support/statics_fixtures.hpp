@@ -42,7 +42,7 @@ struct Pose {
 };
 
 /// One RK4 step of length h of the backbone of strains (u, eps).
-void rk4_step(Pose& g, const V3& u, double eps, double h) {
+inline void rk4_step(Pose& g, const V3& u, double eps, double h) {
   const V3 v(0, 0, 1 + eps);
   auto dR = [&](const M3& R) { return M3(R * hat(u)); };
   auto dp = [&](const M3& R) { return V3(R * v); };
