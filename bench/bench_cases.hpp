@@ -176,8 +176,10 @@ bool run_case(const std::string& name, int n, Kinds kinds, const Config& cfg, Re
             out))
       return true;
   }
+  // The statics' benchmark robot is its own (bench_statics.hpp, paper chart): one row, not one
+  // per chart label.
   if (name.rfind("statics_", 0) == 0)
-    return run_statics_case<S, N>(
+    return kinds.all(ccr::Chart::paper) && run_statics_case<S, N>(
         name, n, cfg, [&](auto&& call, int samples) { run_or_time(call, cfg, samples, 1, out); }, out);
   if (name == "baseline_step") {
     if (!(n == 3 && N == 3 && kinds.all(ccr::Chart::paper) && std::is_same<S, double>::value)) return false;
